@@ -1,0 +1,10 @@
+//! hisrl-envs: the roll-plane half car with passive and hydraulically interconnected
+//! suspensions, its road inputs and metrics. No burn dependency: this crate is the fast,
+//! dependency-light part that users step from their own code.
+pub mod error;
+pub mod metrics;
+pub mod physics;
+pub mod presets;
+pub mod roads;
+
+pub use error::{ConfigError, SimError};

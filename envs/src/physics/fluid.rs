@@ -1,0 +1,269 @@
+//! Hydraulic fluid properties and the constitutive law of one lumped fluid node: pressure as a
+//! closed-form function of the node's free volume, with liquid + wall compliance, entrained
+//! isothermal air, an optional gas accumulator with a membrane stop, and a cavitation floor.
+//!
+//! A node holds liquid content `L` [m³] in a geometric volume `V` [m³]. Its free volume
+//! `φ = V + V_acc − L` balances the gas volumes against the liquid/wall compression:
+//!
+//! ```text
+//! φ = K/p + V_gas,acc(p) − C (p − p_atm)
+//!   C = V_nom (1/β_liquid + 1/β_wall)          liquid + wall compliance [m³/Pa]
+//!   K = α V_nom p_atm                          entrained air, isothermal: p V_air = K [Pa·m³]
+//!   V_gas,acc = V_acc p_pre / p  for p ≥ p_pre, V_acc below (membrane on its stop)
+//! ```
+//!
+//! Each branch is a quadratic in `p`, solved in closed form. The pressure never falls below
+//! the air-release pressure: beyond that free volume the node holds a cavity, and the content
+//! must first refill it before the pressure rises again. Because `p` depends on `V − L` only,
+//! the law derives from a potential `Ψ(φ)` with `∂Ψ/∂V = −(p − p_atm)` and `∂Ψ/∂L = p − p_atm`:
+//! piston work and pipe flow exchange energy exactly, and mass (content) is a state.
+use serde::{Deserialize, Serialize};
+
+use crate::error::{non_negative, positive, ConfigError};
+
+/// Properties of the hydraulic fluid (DOT 5 brake fluid by default; the paper gives none).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FluidConfig {
+    /// Density `ρ` [kg/m³] (DOT 5 silicone brake fluid ≈ 965).
+    pub density: f64,
+    /// Kinematic viscosity `ν` [m²/s] (DOT 5 ≈ 100 mm²/s at 25 °C).
+    pub kinematic_viscosity: f64,
+    /// Liquid bulk modulus `β` [Pa] (≈ 1 GPa for brake fluids).
+    pub bulk_modulus: f64,
+    /// Effective bulk modulus of the walls (steel tubes and barrels) [Pa].
+    pub wall_bulk_modulus: f64,
+    /// Entrained free-air volume fraction at atmospheric pressure [–] (tools default ~0.5 %).
+    pub air_fraction: f64,
+    /// Air-release / vapour pressure: the cavitation floor [Pa absolute].
+    pub air_release_pressure: f64,
+    /// Atmospheric pressure [Pa absolute].
+    pub atmospheric_pressure: f64,
+}
+
+impl Default for FluidConfig {
+    fn default() -> Self {
+        Self {
+            density: 965.0,
+            kinematic_viscosity: 1.0e-4,
+            bulk_modulus: 1.0e9,
+            wall_bulk_modulus: 1.0e10,
+            air_fraction: 0.005,
+            air_release_pressure: 1.0e4,
+            atmospheric_pressure: 101_325.0,
+        }
+    }
+}
+
+impl FluidConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("hydraulics.fluid.density", self.density)?;
+        non_negative("hydraulics.fluid.kinematic_viscosity", self.kinematic_viscosity)?;
+        positive("hydraulics.fluid.bulk_modulus", self.bulk_modulus)?;
+        positive("hydraulics.fluid.wall_bulk_modulus", self.wall_bulk_modulus)?;
+        if !(0.0..0.5).contains(&self.air_fraction) {
+            return Err(ConfigError::OutOfRange {
+                field: "hydraulics.fluid.air_fraction".into(),
+                value: self.air_fraction,
+                accepted: "[0, 0.5)",
+            });
+        }
+        positive(
+            "hydraulics.fluid.air_release_pressure",
+            self.air_release_pressure,
+        )?;
+        positive(
+            "hydraulics.fluid.atmospheric_pressure",
+            self.atmospheric_pressure,
+        )?;
+        if self.air_release_pressure >= self.atmospheric_pressure {
+            return Err(ConfigError::OutOfRange {
+                field: "hydraulics.fluid.air_release_pressure".into(),
+                value: self.air_release_pressure,
+                accepted: "below atmospheric_pressure",
+            });
+        }
+        Ok(())
+    }
+
+    /// Dynamic viscosity `μ = ρ ν` [Pa·s].
+    pub fn dynamic_viscosity(&self) -> f64 {
+        self.density * self.kinematic_viscosity
+    }
+}
+
+/// The pressure–free-volume law of one node (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct NodeLaw {
+    /// Liquid + wall compliance `C` [m³/Pa].
+    pub compliance: f64,
+    /// Entrained-air constant `K = p V_air` [Pa·m³].
+    pub air: f64,
+    /// Accumulator shell volume [m³] (0 without accumulator).
+    pub acc_volume: f64,
+    /// Accumulator gas precharge pressure [Pa].
+    pub acc_precharge: f64,
+    /// Cavitation floor [Pa].
+    pub floor: f64,
+    /// Atmospheric pressure [Pa].
+    pub p_atm: f64,
+}
+
+/// Positive root of `C p² + b p − K = 0` without cancellation [Pa].
+#[inline]
+fn quadratic_root(c: f64, b: f64, k: f64) -> f64 {
+    if k == 0.0 {
+        return (-b / c).max(0.0);
+    }
+    let disc = (b * b + 4.0 * c * k).sqrt();
+    if b > 0.0 {
+        2.0 * k / (b + disc)
+    } else {
+        (disc - b) / (2.0 * c)
+    }
+}
+
+impl NodeLaw {
+    /// Builds the law of a node of nominal volume `v_nom` [m³].
+    pub fn new(
+        fluid: &FluidConfig,
+        v_nom: f64,
+        acc_volume: f64,
+        acc_precharge: f64,
+    ) -> Self {
+        Self {
+            compliance: v_nom * (1.0 / fluid.bulk_modulus + 1.0 / fluid.wall_bulk_modulus),
+            air: fluid.air_fraction * v_nom * fluid.atmospheric_pressure,
+            acc_volume,
+            acc_precharge,
+            floor: fluid.air_release_pressure,
+            p_atm: fluid.atmospheric_pressure,
+        }
+    }
+
+    /// Pressure before the cavitation floor [Pa] at free volume `phi` [m³].
+    #[inline]
+    fn raw_pressure(&self, phi: f64) -> f64 {
+        let c = self.compliance;
+        if self.acc_volume > 0.0 {
+            let k = self.air + self.acc_volume * self.acc_precharge;
+            let p = quadratic_root(c, phi - c * self.p_atm, k);
+            if p >= self.acc_precharge {
+                return p;
+            }
+            quadratic_root(c, phi - self.acc_volume - c * self.p_atm, self.air)
+        } else {
+            quadratic_root(c, phi - c * self.p_atm, self.air)
+        }
+    }
+
+    /// Absolute pressure [Pa] at free volume `phi` [m³], never below the floor; the flag says
+    /// whether the node is cavitated (holds a cavity at the floor pressure).
+    #[inline]
+    pub fn pressure(&self, phi: f64) -> (f64, bool) {
+        let p = self.raw_pressure(phi);
+        if p < self.floor {
+            (self.floor, true)
+        } else {
+            (p, false)
+        }
+    }
+
+    /// Free volume [m³] at which the node has pressure `p` [Pa] (inverse of the law, p ≥ floor).
+    pub fn free_volume(&self, p: f64) -> f64 {
+        let gas = if self.acc_volume > 0.0 {
+            self.acc_volume * (self.acc_precharge / p).min(1.0)
+        } else {
+            0.0
+        };
+        self.air / p + gas - self.compliance * (p - self.p_atm)
+    }
+
+    /// Tangent compliance `−dφ/dp` [m³/Pa] at pressure `p` (for the linear model).
+    pub fn tangent_compliance(&self, p: f64) -> f64 {
+        let gas = if self.acc_volume > 0.0 && p >= self.acc_precharge {
+            self.acc_volume * self.acc_precharge
+        } else {
+            0.0
+        };
+        (self.air + gas) / (p * p) + self.compliance
+    }
+
+    /// Stored energy `Ψ(φ)` [J] up to a constant, with `dΨ/dφ = −(p − p_atm)`.
+    pub fn energy(&self, phi: f64) -> f64 {
+        let (p, cavitated) = self.pressure(phi);
+        let pa = self.p_atm;
+        let at = |p: f64| {
+            let g = self.acc_volume * self.acc_precharge;
+            let (k, shift) = if self.acc_volume > 0.0 && p < self.acc_precharge {
+                let pp = self.acc_precharge;
+                (self.air, g * (pp.ln() + pa / pp))
+            } else {
+                (self.air + g, 0.0)
+            };
+            k * (p.ln() + pa / p) + self.compliance * (0.5 * p * p - pa * p) + shift
+        };
+        if cavitated {
+            let phi_floor = self.free_volume(self.floor);
+            at(self.floor) - (self.floor - pa) * (phi - phi_floor)
+        } else {
+            at(p)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn law(acc: bool) -> NodeLaw {
+        let f = FluidConfig::default();
+        if acc {
+            NodeLaw::new(&f, 1.5e-4, 5.0e-4, 1.5e6)
+        } else {
+            NodeLaw::new(&f, 1.5e-4, 0.0, 0.0)
+        }
+    }
+
+    #[test]
+    fn pressure_inverts_the_free_volume_law_on_every_branch() {
+        for acc in [false, true] {
+            let l = law(acc);
+            for p in [2.0e4, 1.0e5, 1.0e6, 1.49e6, 1.51e6, 5.0e6, 2.0e7] {
+                let (back, cav) = l.pressure(l.free_volume(p));
+                // closed-form root: only rounding error, relative 1e-9 is generous
+                assert!(((back - p) / p).abs() < 1e-9, "acc={acc} p={p} back={back}");
+                assert!(!cav);
+            }
+        }
+    }
+
+    #[test]
+    fn pressure_never_falls_below_the_floor() {
+        let l = law(false);
+        for phi in [1e-6, 1e-5, 1e-4, 1e-2, 1.0] {
+            let (p, _) = l.pressure(phi);
+            assert!(p >= l.floor);
+        }
+        assert!(l.pressure(1e-2).1, "large free volume is a cavity");
+    }
+
+    #[test]
+    fn energy_derivative_is_minus_gauge_pressure() {
+        for acc in [false, true] {
+            let l = law(acc);
+            for p in [5.0e3, 5.0e4, 1.0e5, 1.0e6, 3.0e6] {
+                let phi = if p < l.floor { l.free_volume(l.floor) * 1.5 } else { l.free_volume(p) };
+                let h = 1e-12;
+                let d = (l.energy(phi + h) - l.energy(phi - h)) / (2.0 * h);
+                let (pp, _) = l.pressure(phi);
+                // central difference of a smooth function; 1e-5 relative covers its rounding
+                assert!(
+                    ((d + (pp - l.p_atm)) / pp).abs() < 1e-5,
+                    "acc={acc} p={pp}: dΨ/dφ={d}"
+                );
+            }
+        }
+    }
+}

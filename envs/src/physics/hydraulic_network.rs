@@ -1,0 +1,580 @@
+//! The generic hydraulic network: lumped fluid nodes (fluid content as state), laminar pipes
+//! with inertance (eq 11 of the paper), valves with a drivable opening, gas accumulators, free
+//! (balancing) pistons, and cylinders tied to the mechanics by one signed area matrix `G`.
+//!
+//! Geometry: node volume `V = V₀ + G q` (q the mechanical coordinates); the forces on the
+//! mechanics are `F = Gᵀ (p − p_atm) − F_static`, so piston work and fluid energy balance by
+//! construction. Every HIS layout is a [`HydraulicConfig`] (see `envs/presets/`).
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+
+use super::fluid::{FluidConfig, NodeLaw};
+use crate::error::{non_negative, positive, ConfigError};
+
+/// A hydraulic network as written in a preset.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HydraulicConfig {
+    /// The fluid.
+    pub fluid: FluidConfig,
+    /// Lumped fluid volumes.
+    pub nodes: Vec<NodeConfig>,
+    /// Double-acting cylinders (rod on the upper side), on a strut or a free piston.
+    pub cylinders: Vec<CylinderConfig>,
+    /// Free pistons (the paper's volume-balancing cylinders).
+    pub free_pistons: Vec<FreePistonConfig>,
+    /// Pipes between nodes, optionally with a valve.
+    pub pipes: Vec<PipeConfig>,
+}
+
+/// A lumped fluid volume: cylinder chambers attached to it, its dead volume, half of each
+/// connected pipe, and optionally a gas accumulator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeConfig {
+    /// Unique name (CSV column `p_<name>`).
+    pub name: String,
+    /// Dead volume of ports and fittings [m³].
+    #[serde(default)]
+    pub dead_volume: f64,
+    /// Pressure at static equilibrium [Pa absolute].
+    pub initial_pressure: f64,
+    /// Optional gas accumulator on the node.
+    #[serde(default)]
+    pub accumulator: Option<AccumulatorConfig>,
+}
+
+/// A gas-charged accumulator (isothermal gas, membrane stop at the precharge volume).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AccumulatorConfig {
+    /// Shell (maximum gas) volume [m³].
+    pub volume: f64,
+    /// Gas precharge pressure [Pa absolute].
+    pub precharge: f64,
+}
+
+/// What a cylinder's piston and barrel are attached to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Mount {
+    /// Barrel on the wheel hub, rod on the body: piston displacement `d = −s`.
+    Strut(usize),
+    /// Barrel on the body, free piston `i`: `d = w − (x_s + y_mount θ)`.
+    FreePiston(usize),
+}
+
+/// A double-acting cylinder: lower chamber full bore, upper chamber annulus (rod side).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderConfig {
+    /// Unique name.
+    pub name: String,
+    /// `strut_l`, `strut_r`, or the name of a free piston.
+    pub mount: String,
+    /// Bore diameter [m].
+    pub bore: f64,
+    /// Rod diameter [m] (upper chamber).
+    pub rod: f64,
+    /// Total stroke [m]; the piston starts mid-stroke.
+    pub stroke: f64,
+    /// Node of the lower (full-bore) chamber.
+    pub lower: String,
+    /// Node of the upper (annulus) chamber.
+    pub upper: String,
+    /// Viscous seal friction [N·s/m].
+    #[serde(default)]
+    pub viscous_friction: f64,
+    /// Coulomb seal friction [N], smoothed as `F_c tanh(v / v_eps)`.
+    #[serde(default)]
+    pub coulomb_friction: f64,
+    /// Smoothing velocity `v_eps` of the Coulomb friction [m/s].
+    #[serde(default = "default_friction_velocity")]
+    pub friction_velocity: f64,
+}
+
+fn default_friction_velocity() -> f64 {
+    0.01
+}
+
+/// A free piston: its own mass and end stops; the barrel is fixed to the body.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreePistonConfig {
+    /// Unique name (a cylinder's `mount`).
+    pub name: String,
+    /// Piston mass [kg].
+    pub mass: f64,
+    /// Lateral position of the barrel on the body, + right [m].
+    pub mount_y: f64,
+    /// Travel from mid-stroke at which the end stop engages, ± [m].
+    pub travel_limit: f64,
+    /// End-stop stiffness [N/m].
+    pub stop_stiffness: f64,
+}
+
+/// A pipe between two nodes: laminar resistance `R = 128 μ L / (π D⁴)` (eq 11), optional
+/// inertance `ρ L / A` (the flow is then a state), optional turbulent (Blasius) correction and
+/// optional valve in series.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PipeConfig {
+    /// Upstream node (positive flow leaves it).
+    pub from: String,
+    /// Downstream node.
+    pub to: String,
+    /// Length [m].
+    pub length: f64,
+    /// Inner diameter [m].
+    pub diameter: f64,
+    /// Fluid inertance on (flow is a state) or off (flow is algebraic).
+    #[serde(default = "yes")]
+    pub inertance: bool,
+    /// Blasius turbulent correction above Re = 2300 (needs inertance).
+    #[serde(default)]
+    pub turbulent: bool,
+    /// Optional valve in series.
+    #[serde(default)]
+    pub valve: Option<ValveConfig>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A valve: `Δp = (r Q + c Q|Q|)` at full opening, `r/o` and `c/o²` at opening `o`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValveConfig {
+    /// Linear coefficient `r` at full opening [Pa·s/m³].
+    #[serde(default)]
+    pub linear: f64,
+    /// Quadratic coefficient `c` at full opening [Pa·s²/m⁶].
+    #[serde(default)]
+    pub quadratic: f64,
+    /// Smallest opening the actuator reaches [–], in (0, 1].
+    #[serde(default = "default_min_opening")]
+    pub min_opening: f64,
+}
+
+fn default_min_opening() -> f64 {
+    0.05
+}
+
+/// One node of the built network.
+#[derive(Clone, Debug)]
+pub(crate) struct Node {
+    pub name: String,
+    pub law: NodeLaw,
+    /// Geometric volume at equilibrium [m³].
+    pub v0: f64,
+    /// Smallest geometric volume inside the travel limits [m³].
+    pub v_min: f64,
+    /// Accumulator shell volume [m³] (0 if none).
+    pub v_acc: f64,
+    /// Content at equilibrium [m³].
+    pub content0: f64,
+    /// Pressure at equilibrium [Pa].
+    pub p0: f64,
+    /// Index of the closed circuit (connected component) it belongs to.
+    pub circuit: usize,
+}
+
+/// One pipe of the built network.
+#[derive(Clone, Debug)]
+pub(crate) struct Pipe {
+    pub from: usize,
+    pub to: usize,
+    /// Laminar resistance [Pa·s/m³].
+    pub resistance: f64,
+    /// Inertance [kg/m⁴], `None` when the flow is algebraic.
+    pub inertance: Option<f64>,
+    /// `Re = re_per_flow · |Q|` when the turbulent correction is on.
+    pub re_per_flow: Option<f64>,
+    /// Index into the valve inputs, with the valve.
+    pub valve: Option<(usize, ValveConfig)>,
+}
+
+/// One cylinder (its piston coordinate) of the built network.
+#[derive(Clone, Debug)]
+pub(crate) struct Cylinder {
+    pub mount: Mount,
+    pub viscous: f64,
+    pub coulomb: f64,
+    pub friction_velocity: f64,
+}
+
+/// One free piston of the built network.
+#[derive(Clone, Debug)]
+pub(crate) struct FreePiston {
+    pub name: String,
+    pub mass: f64,
+    pub mount_y: f64,
+    pub travel_limit: f64,
+    pub stop_stiffness: f64,
+}
+
+/// A validated network ready for simulation.
+#[derive(Clone, Debug)]
+pub(crate) struct HydraulicNetwork {
+    pub fluid: FluidConfig,
+    pub nodes: Vec<Node>,
+    pub pipes: Vec<Pipe>,
+    pub cylinders: Vec<Cylinder>,
+    pub pistons: Vec<FreePiston>,
+    /// Chamber entries `(node, cylinder, dV/dd)` [m²]: lower `+A₁`, upper `−A₂`.
+    pub chambers: Vec<(usize, usize, f64)>,
+    /// Number of valves (semi-active inputs).
+    pub n_valves: usize,
+    /// Number of closed circuits.
+    pub n_circuits: usize,
+}
+
+fn index_of(
+    names: &HashMap<String, usize>,
+    field: String,
+    name: &str,
+) -> Result<usize, ConfigError> {
+    names.get(name).copied().ok_or_else(|| {
+        let mut accepted: Vec<&str> = names.keys().map(String::as_str).collect();
+        accepted.sort_unstable();
+        ConfigError::UnknownName {
+            field,
+            value: name.to_string(),
+            accepted: accepted.join(", "),
+        }
+    })
+}
+
+fn unique_names<'a>(
+    field: &str,
+    names: impl Iterator<Item = &'a String>,
+) -> Result<HashMap<String, usize>, ConfigError> {
+    let mut map = HashMap::new();
+    for (i, n) in names.enumerate() {
+        if map.insert(n.clone(), i).is_some() {
+            return Err(ConfigError::Duplicate {
+                field: field.into(),
+                value: n.clone(),
+            });
+        }
+    }
+    Ok(map)
+}
+
+impl HydraulicConfig {
+    /// Validates and builds the network; `travel_limit` is the strut travel limit [m].
+    pub(crate) fn build(&self, travel_limit: f64) -> Result<HydraulicNetwork, ConfigError> {
+        let fluid = &self.fluid;
+        fluid.validate()?;
+        if self.nodes.is_empty() {
+            return Err(ConfigError::Network("a hydraulic network needs nodes".into()));
+        }
+        let node_idx = unique_names("hydraulics.nodes.name", self.nodes.iter().map(|n| &n.name))?;
+        let piston_idx = unique_names(
+            "hydraulics.free_pistons.name",
+            self.free_pistons.iter().map(|p| &p.name),
+        )?;
+        unique_names(
+            "hydraulics.cylinders.name",
+            self.cylinders.iter().map(|c| &c.name),
+        )?;
+
+        let mut pistons = Vec::new();
+        for (i, p) in self.free_pistons.iter().enumerate() {
+            let f = |s: &str| format!("hydraulics.free_pistons[{i}].{s}");
+            positive(f("mass"), p.mass)?;
+            positive(f("travel_limit"), p.travel_limit)?;
+            non_negative(f("stop_stiffness"), p.stop_stiffness)?;
+            if !p.mount_y.is_finite() {
+                return Err(ConfigError::OutOfRange {
+                    field: f("mount_y"),
+                    value: p.mount_y,
+                    accepted: "a finite lateral position",
+                });
+            }
+            pistons.push(FreePiston {
+                name: p.name.clone(),
+                mass: p.mass,
+                mount_y: p.mount_y,
+                travel_limit: p.travel_limit,
+                stop_stiffness: p.stop_stiffness,
+            });
+        }
+
+        // node geometric volumes: dead volume + chambers at mid-stroke + half of each pipe
+        let mut v0: Vec<f64> = Vec::with_capacity(self.nodes.len());
+        for (i, n) in self.nodes.iter().enumerate() {
+            non_negative(format!("hydraulics.nodes[{i}].dead_volume"), n.dead_volume)?;
+            positive(
+                format!("hydraulics.nodes[{i}].initial_pressure"),
+                n.initial_pressure,
+            )?;
+            if n.initial_pressure < fluid.air_release_pressure {
+                return Err(ConfigError::OutOfRange {
+                    field: format!("hydraulics.nodes[{i}].initial_pressure"),
+                    value: n.initial_pressure,
+                    accepted: "at or above hydraulics.fluid.air_release_pressure",
+                });
+            }
+            if let Some(a) = &n.accumulator {
+                positive(format!("hydraulics.nodes[{i}].accumulator.volume"), a.volume)?;
+                positive(
+                    format!("hydraulics.nodes[{i}].accumulator.precharge"),
+                    a.precharge,
+                )?;
+            }
+            v0.push(n.dead_volume);
+        }
+        let mut v_min = v0.clone();
+
+        let mut cylinders = Vec::new();
+        let mut chambers = Vec::new();
+        for (i, c) in self.cylinders.iter().enumerate() {
+            let f = |s: &str| format!("hydraulics.cylinders[{i}].{s}");
+            positive(f("bore"), c.bore)?;
+            non_negative(f("rod"), c.rod)?;
+            positive(f("stroke"), c.stroke)?;
+            non_negative(f("viscous_friction"), c.viscous_friction)?;
+            non_negative(f("coulomb_friction"), c.coulomb_friction)?;
+            positive(f("friction_velocity"), c.friction_velocity)?;
+            if c.rod >= c.bore {
+                return Err(ConfigError::OutOfRange {
+                    field: f("rod"),
+                    value: c.rod,
+                    accepted: "smaller than the bore",
+                });
+            }
+            let mount = match c.mount.as_str() {
+                "strut_l" => Mount::Strut(0),
+                "strut_r" => Mount::Strut(1),
+                name => match piston_idx.get(name) {
+                    Some(&p) => Mount::FreePiston(p),
+                    None => {
+                        let mut acc: Vec<&str> = piston_idx.keys().map(String::as_str).collect();
+                        acc.sort_unstable();
+                        acc.insert(0, "strut_r");
+                        acc.insert(0, "strut_l");
+                        return Err(ConfigError::UnknownName {
+                            field: f("mount"),
+                            value: name.into(),
+                            accepted: acc.join(", "),
+                        });
+                    }
+                },
+            };
+            let travel = match mount {
+                Mount::Strut(_) => travel_limit,
+                Mount::FreePiston(p) => pistons[p].travel_limit,
+            };
+            if travel >= 0.5 * c.stroke {
+                return Err(ConfigError::OutOfRange {
+                    field: f("stroke"),
+                    value: c.stroke,
+                    accepted: "more than twice the travel limit of its mount",
+                });
+            }
+            let a1 = 0.25 * PI * c.bore * c.bore;
+            let a2 = 0.25 * PI * (c.bore * c.bore - c.rod * c.rod);
+            let lower = index_of(&node_idx, f("lower"), &c.lower)?;
+            let upper = index_of(&node_idx, f("upper"), &c.upper)?;
+            if lower == upper {
+                return Err(ConfigError::Network(format!(
+                    "cylinder {:?} has both chambers on node {:?}",
+                    c.name, c.lower
+                )));
+            }
+            let half = 0.5 * c.stroke;
+            v0[lower] += a1 * half;
+            v0[upper] += a2 * half;
+            v_min[lower] += a1 * (half - travel);
+            v_min[upper] += a2 * (half - travel);
+            chambers.push((lower, i, a1));
+            chambers.push((upper, i, -a2));
+            cylinders.push(Cylinder {
+                mount,
+                viscous: c.viscous_friction,
+                coulomb: c.coulomb_friction,
+                friction_velocity: c.friction_velocity,
+            });
+        }
+        for (p, piston) in pistons.iter().enumerate() {
+            let n = cylinders
+                .iter()
+                .filter(|c| c.mount == Mount::FreePiston(p))
+                .count();
+            if n != 1 {
+                return Err(ConfigError::Network(format!(
+                    "free piston {:?} must drive exactly one cylinder, found {n}",
+                    piston.name
+                )));
+            }
+        }
+
+        let mu = fluid.dynamic_viscosity();
+        let mut pipes = Vec::new();
+        let mut n_valves = 0;
+        for (i, p) in self.pipes.iter().enumerate() {
+            let f = |s: &str| format!("hydraulics.pipes[{i}].{s}");
+            positive(f("length"), p.length)?;
+            positive(f("diameter"), p.diameter)?;
+            let from = index_of(&node_idx, f("from"), &p.from)?;
+            let to = index_of(&node_idx, f("to"), &p.to)?;
+            if from == to {
+                return Err(ConfigError::Network(format!(
+                    "pipe {i} connects node {:?} to itself",
+                    p.from
+                )));
+            }
+            let area = 0.25 * PI * p.diameter * p.diameter;
+            let resistance = 128.0 * mu * p.length / (PI * p.diameter.powi(4));
+            let valve = match &p.valve {
+                Some(v) => {
+                    non_negative(f("valve.linear"), v.linear)?;
+                    non_negative(f("valve.quadratic"), v.quadratic)?;
+                    if !(v.min_opening > 0.0 && v.min_opening <= 1.0) {
+                        return Err(ConfigError::OutOfRange {
+                            field: f("valve.min_opening"),
+                            value: v.min_opening,
+                            accepted: "(0, 1]",
+                        });
+                    }
+                    n_valves += 1;
+                    Some((n_valves - 1, v.clone()))
+                }
+                None => None,
+            };
+            if !p.inertance {
+                let linear = resistance + valve.as_ref().map_or(0.0, |(_, v)| v.linear);
+                if linear <= 0.0 {
+                    return Err(ConfigError::Network(format!(
+                        "pipe {i} without inertance needs a linear resistance > 0 \
+                         (viscosity or valve.linear)"
+                    )));
+                }
+                if p.turbulent {
+                    return Err(ConfigError::Network(format!(
+                        "pipe {i}: the turbulent correction needs inertance = true"
+                    )));
+                }
+            }
+            let half = 0.5 * area * p.length;
+            v0[from] += half;
+            v0[to] += half;
+            v_min[from] += half;
+            v_min[to] += half;
+            pipes.push(Pipe {
+                from,
+                to,
+                resistance,
+                inertance: p.inertance.then(|| fluid.density * p.length / area),
+                re_per_flow: (p.turbulent && fluid.kinematic_viscosity > 0.0)
+                    .then(|| 4.0 / (PI * p.diameter * fluid.kinematic_viscosity)),
+                valve,
+            });
+        }
+
+        // circuits: connected components over pipes; pipes join equal initial pressures
+        let mut circuit: Vec<usize> = (0..self.nodes.len()).collect();
+        fn root(c: &mut [usize], mut i: usize) -> usize {
+            while c[i] != i {
+                c[i] = c[c[i]];
+                i = c[i];
+            }
+            i
+        }
+        for (i, p) in pipes.iter().enumerate() {
+            let (pa, pb) = (
+                self.nodes[p.from].initial_pressure,
+                self.nodes[p.to].initial_pressure,
+            );
+            if (pa - pb).abs() > 1e-9 * pa.max(pb) {
+                return Err(ConfigError::Network(format!(
+                    "pipe {i} joins nodes {:?} ({pa} Pa) and {:?} ({pb} Pa): nodes joined by a \
+                     pipe must share the initial pressure",
+                    self.nodes[p.from].name, self.nodes[p.to].name
+                )));
+            }
+            let (a, b) = (root(&mut circuit, p.from), root(&mut circuit, p.to));
+            circuit[a] = b;
+        }
+        let mut ids: HashMap<usize, usize> = HashMap::new();
+        let mut circuit_of = Vec::with_capacity(self.nodes.len());
+        for i in 0..self.nodes.len() {
+            let r = root(&mut circuit, i);
+            let next = ids.len();
+            circuit_of.push(*ids.entry(r).or_insert(next));
+        }
+
+        let mut nodes = Vec::new();
+        for (i, n) in self.nodes.iter().enumerate() {
+            if v0[i] <= 0.0 {
+                return Err(ConfigError::Network(format!(
+                    "node {:?} has no volume: attach a chamber, a pipe or a dead_volume",
+                    n.name
+                )));
+            }
+            let (v_acc, pre) = n
+                .accumulator
+                .as_ref()
+                .map_or((0.0, 0.0), |a| (a.volume, a.precharge));
+            let law = NodeLaw::new(fluid, v0[i], v_acc, pre);
+            let content0 = v0[i] + v_acc - law.free_volume(n.initial_pressure);
+            nodes.push(Node {
+                name: n.name.clone(),
+                law,
+                v0: v0[i],
+                v_min: v_min[i],
+                v_acc,
+                content0,
+                p0: n.initial_pressure,
+                circuit: circuit_of[i],
+            });
+        }
+
+        let network = HydraulicNetwork {
+            fluid: fluid.clone(),
+            nodes,
+            pipes,
+            cylinders,
+            pistons,
+            chambers,
+            n_valves,
+            n_circuits: ids.len(),
+        };
+        network.check_free_pistons_balanced()?;
+        Ok(network)
+    }
+}
+
+impl HydraulicNetwork {
+    /// Static net force on each cylinder's piston [N] at the initial pressures:
+    /// `Σ dV/dd (p₀ − p_atm)`.
+    pub fn static_cylinder_forces(&self) -> Vec<f64> {
+        let pa = self.fluid.atmospheric_pressure;
+        let mut f = vec![0.0; self.cylinders.len()];
+        for &(node, cyl, area) in &self.chambers {
+            f[cyl] += area * (self.nodes[node].p0 - pa);
+        }
+        f
+    }
+
+    /// A free piston has no spring to carry a static load: its chambers' initial pressures
+    /// must balance (`p_lower,g A₁ = p_upper,g A₂`).
+    fn check_free_pistons_balanced(&self) -> Result<(), ConfigError> {
+        let forces = self.static_cylinder_forces();
+        for (c, cyl) in self.cylinders.iter().enumerate() {
+            if let Mount::FreePiston(p) = cyl.mount {
+                if forces[c].abs() > 0.1 {
+                    return Err(ConfigError::Network(format!(
+                        "free piston {:?} is not balanced at the initial pressures (net {:.3} N): \
+                         set its upper-chamber gauge pressure to A1/A2 times the lower one",
+                        self.pistons[p].name, forces[c]
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,20 @@
+//! Half-car physics: the vehicle, its struts and tyres, the generic hydraulic network, the
+//! assembled model with its linearisation, and the integrators that step it.
+pub use fluid::FluidConfig;
+pub use hydraulic_network::{
+    AccumulatorConfig, CylinderConfig, FreePistonConfig, HydraulicConfig, NodeConfig,
+    PipeConfig, ValveConfig,
+};
+pub use linear::{LinearModel, Mode};
+pub use model::{HalfCarModel, Inputs, Signals, StateLayout};
+pub use simulator::{PhysicsMode, Simulator, StepSettings};
+pub use suspension::SuspensionConfig;
+pub use vehicle::{StrutConfig, TyreConfig, VehicleConfig};
+
+mod fluid;
+mod hydraulic_network;
+mod linear;
+mod model;
+mod simulator;
+mod suspension;
+mod vehicle;

@@ -1,0 +1,552 @@
+//! The assembled half-car model: state layout, the nonlinear right-hand side `ẋ = f(x, u, r)`,
+//! the per-step signals, and the total energy (for the conservation invariant).
+//!
+//! Mechanics about static equilibrium (gravity only through preloads), coordinates
+//! `q = [x_s, θ, x_ul, x_ur, w_1 … w_n]` (body heave [m], roll [rad], wheel heaves [m],
+//! free-piston heaves [m]):
+//!
+//! ```text
+//! s_i   = x_ui − z_i,  z_L = x_s − l_l θ,  z_R = x_s + l_r θ        strut compression [m]
+//! F_i   = k_s s_i + c_s ṡ_i + F_stop(s_i) + u_i                      strut force on body [N]
+//! F_t,i = max(0, F_t0,i + k_t (x_gi − x_ui) + c_t (ẋ_gi − ẋ_ui)) − F_t0,i
+//! M q̈   = −Σ J_iᵀ F_i + F_tyre + Σ_c D_cᵀ f_c + Gᵀ (p − p_atm) − F_static
+//! ```
+//!
+//! with `J_i = ∂s_i/∂q`, cylinder coordinates `d_c = D_c q` carrying seal friction and piston
+//! end stops `f_c`, and the hydraulic network of [`super::hydraulic_network`]: node contents
+//! `L_j` with `L̇ = Σ ±Q`, inertial pipe flows `I Q̇ = p_from − p_to − Δp_loss(Q)`.
+use super::hydraulic_network::{HydraulicNetwork, Mount};
+use super::suspension::SuspensionConfig;
+use super::vehicle::{StrutConfig, VehicleConfig};
+use crate::error::ConfigError;
+
+/// Road input at the two contact points at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RoadInput {
+    /// Road heights `x_g` (left, right) [m].
+    pub height: [f64; 2],
+    /// Road height rates `ẋ_g` (left, right) [m/s].
+    pub rate: [f64; 2],
+}
+
+/// Control inputs held over one control step.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Active strut forces `u_l, u_r` on the body, + up [N].
+    pub force: [f64; 2],
+    /// Valve openings in pipe order [–] (clamped to `[min_opening, 1]`); empty = fully open.
+    pub valve_opening: Vec<f64>,
+}
+
+/// Where each quantity sits in the state vector `x = [q | q̇ | L | Q]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateLayout {
+    /// Number of mechanical coordinates `q` (4 + free pistons).
+    pub n_q: usize,
+    /// Number of fluid nodes.
+    pub n_nodes: usize,
+    /// Number of pipes whose flow is a state (inertance on).
+    pub n_flows: usize,
+}
+
+impl StateLayout {
+    /// Total state dimension.
+    pub fn len(&self) -> usize {
+        2 * self.n_q + self.n_nodes + self.n_flows
+    }
+
+    /// Always false (a half car has states); present for the `len` convention.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Offset of the velocities.
+    pub fn v(&self) -> usize {
+        self.n_q
+    }
+
+    /// Offset of the node contents.
+    pub fn content(&self) -> usize {
+        2 * self.n_q
+    }
+
+    /// Offset of the pipe flows.
+    pub fn flow(&self) -> usize {
+        2 * self.n_q + self.n_nodes
+    }
+}
+
+/// Physical signals at one instant, for observations, metrics and CSV.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Signals {
+    /// Body heave acceleration `ẍ_s` [m/s²].
+    pub acc_body: f64,
+    /// Roll acceleration `θ̈` [rad/s²].
+    pub acc_roll: f64,
+    /// Strut compressions `s_l, s_r` [m].
+    pub travel: [f64; 2],
+    /// Strut compression rates [m/s].
+    pub travel_rate: [f64; 2],
+    /// Total tyre loads [N] (0 = off the road).
+    pub tyre_load: [f64; 2],
+    /// Road heights at the contacts [m].
+    pub road: [f64; 2],
+    /// Active forces applied [N].
+    pub force: [f64; 2],
+    /// Actuator power `Σ u_i ṡ_i`-type mechanical power delivered by the actuators [W].
+    pub actuator_power: f64,
+    /// Node pressures [Pa absolute], in node order.
+    pub pressure: Vec<f64>,
+    /// Number of nodes holding a cavity.
+    pub cavitated_nodes: usize,
+}
+
+/// A coordinate `d = Σ coef_k q_k` of one cylinder, with its friction and end stop.
+#[derive(Clone, Debug)]
+pub(crate) struct CylinderCoordinate {
+    pub coefs: Vec<(usize, f64)>,
+    pub viscous: f64,
+    pub coulomb: f64,
+    pub friction_velocity: f64,
+    /// End stop `(limit [m], stiffness [N/m])` for free pistons.
+    pub stop: Option<(f64, f64)>,
+}
+
+/// Scratch buffers for one right-hand-side evaluation (no allocation per call).
+#[derive(Clone, Debug)]
+pub(crate) struct Scratch {
+    force: Vec<f64>,
+    pressure: Vec<f64>,
+    cavitated: Vec<bool>,
+    volume: Vec<f64>,
+}
+
+/// The half car with its suspension, ready to evaluate.
+#[derive(Clone, Debug)]
+pub struct HalfCarModel {
+    pub(crate) config: SuspensionConfig,
+    pub(crate) vehicle: VehicleConfig,
+    pub(crate) strut: StrutConfig,
+    pub(crate) network: Option<HydraulicNetwork>,
+    pub(crate) layout: StateLayout,
+    pub(crate) static_tyre: [f64; 2],
+    /// Diagonal mass matrix [kg, kg·m², …].
+    pub(crate) mass: Vec<f64>,
+    /// Strut Jacobians `∂s_i/∂q` over the first four coordinates.
+    pub(crate) strut_jacobian: [[f64; 4]; 2],
+    /// Area-matrix entries `(node, k, G_jk)` [m²] (or m³/rad for roll).
+    pub(crate) area_matrix: Vec<(usize, usize, f64)>,
+    /// Static hydraulic force `Gᵀ (p₀ − p_atm)` absorbed by the spring preloads [N].
+    pub(crate) static_force: Vec<f64>,
+    pub(crate) cylinders: Vec<CylinderCoordinate>,
+}
+
+/// Loss pressure of a pipe at flow `q` [Pa]: laminar (eq 11) with optional Blasius correction
+/// above Re 2000 (blended to Re 4000), plus the valve `r/o Q + c/o² Q|Q|`.
+#[inline]
+fn pipe_loss(resistance: f64, re_per_flow: Option<f64>, valve: (f64, f64), q: f64) -> f64 {
+    let mut r = resistance;
+    if let Some(k) = re_per_flow {
+        let re = k * q.abs();
+        if re > 2000.0 {
+            let blasius = |re: f64| 0.3164 * re.powf(0.75) / 64.0;
+            let factor = if re >= 4000.0 {
+                blasius(re)
+            } else {
+                let w = (re - 2000.0) / 2000.0;
+                1.0 + w * (blasius(4000.0) - 1.0)
+            };
+            r *= factor;
+        }
+    }
+    (r + valve.0) * q + valve.1 * q * q.abs()
+}
+
+impl HalfCarModel {
+    /// Builds the model from a suspension preset; every field is validated.
+    pub fn new(config: &SuspensionConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let vehicle = config.vehicle.clone();
+        let strut = config.strut.clone();
+        let network = config
+            .hydraulics
+            .as_ref()
+            .map(|h| h.build(strut.travel_limit))
+            .transpose()?;
+        let n_pistons = network.as_ref().map_or(0, |n| n.pistons.len());
+        let n_q = 4 + n_pistons;
+        let layout = StateLayout {
+            n_q,
+            n_nodes: network.as_ref().map_or(0, |n| n.nodes.len()),
+            n_flows: network
+                .as_ref()
+                .map_or(0, |n| n.pipes.iter().filter(|p| p.inertance.is_some()).count()),
+        };
+        let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
+        let strut_jacobian = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
+        let mut mass = vec![
+            vehicle.body_mass,
+            vehicle.roll_inertia,
+            vehicle.wheel_mass,
+            vehicle.wheel_mass,
+        ];
+        let mut cylinders = Vec::new();
+        let mut area_matrix = Vec::new();
+        let mut static_force = vec![0.0; n_q];
+        if let Some(net) = &network {
+            mass.extend(net.pistons.iter().map(|p| p.mass));
+            for c in &net.cylinders {
+                let (coefs, stop) = match c.mount {
+                    Mount::Strut(i) => (
+                        strut_jacobian[i]
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, &j)| j != 0.0)
+                            .map(|(k, &j)| (k, -j))
+                            .collect(),
+                        None,
+                    ),
+                    Mount::FreePiston(p) => {
+                        let fp = &net.pistons[p];
+                        (
+                            vec![(4 + p, 1.0), (0, -1.0), (1, -fp.mount_y)],
+                            Some((fp.travel_limit, fp.stop_stiffness)),
+                        )
+                    }
+                };
+                cylinders.push(CylinderCoordinate {
+                    coefs,
+                    viscous: c.viscous,
+                    coulomb: c.coulomb,
+                    friction_velocity: c.friction_velocity,
+                    stop,
+                });
+            }
+            let pa = net.fluid.atmospheric_pressure;
+            for &(node, cyl, area) in &net.chambers {
+                for &(k, coef) in &cylinders[cyl].coefs {
+                    if coef != 0.0 {
+                        area_matrix.push((node, k, area * coef));
+                        static_force[k] += area * coef * (net.nodes[node].p0 - pa);
+                    }
+                }
+            }
+        }
+        Ok(Self {
+            config: config.clone(),
+            static_tyre: vehicle.static_tyre_loads(),
+            vehicle,
+            strut,
+            network,
+            layout,
+            mass,
+            strut_jacobian,
+            area_matrix,
+            static_force,
+            cylinders,
+        })
+    }
+
+    /// The preset this model was built from.
+    pub fn config(&self) -> &SuspensionConfig {
+        &self.config
+    }
+
+    /// Where each quantity sits in the state vector.
+    pub fn layout(&self) -> &StateLayout {
+        &self.layout
+    }
+
+    /// Node names in state order (empty for the passive car).
+    pub fn node_names(&self) -> Vec<&str> {
+        self.network
+            .as_ref()
+            .map_or(Vec::new(), |n| n.nodes.iter().map(|n| n.name.as_str()).collect())
+    }
+
+    /// Number of drivable valves.
+    pub fn n_valves(&self) -> usize {
+        self.network.as_ref().map_or(0, |n| n.n_valves)
+    }
+
+    /// Number of closed fluid circuits.
+    pub fn n_circuits(&self) -> usize {
+        self.network.as_ref().map_or(0, |n| n.n_circuits)
+    }
+
+    /// Human-readable names of the state entries, in state order.
+    pub fn state_names(&self) -> Vec<String> {
+        let mut q = vec!["x_s".to_string(), "theta".into(), "x_ul".into(), "x_ur".into()];
+        let mut rest = Vec::new();
+        if let Some(net) = &self.network {
+            q.extend(net.pistons.iter().map(|p| format!("w_{}", p.name)));
+            rest.extend(net.nodes.iter().map(|n| format!("content_{}", n.name)));
+            rest.extend(
+                net.pipes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| p.inertance.is_some())
+                    .map(|(i, p)| format!("flow_{}_{}_{i}", net.nodes[p.from].name, net.nodes[p.to].name)),
+            );
+        }
+        let v: Vec<String> = q.iter().map(|n| format!("d{n}")).collect();
+        q.into_iter().chain(v).chain(rest).collect()
+    }
+
+    /// The state at static equilibrium: zero displacements and flows, initial contents.
+    pub fn equilibrium(&self) -> Vec<f64> {
+        let mut x = vec![0.0; self.layout.len()];
+        if let Some(net) = &self.network {
+            let off = self.layout.content();
+            for (j, n) in net.nodes.iter().enumerate() {
+                x[off + j] = n.content0;
+            }
+        }
+        x
+    }
+
+    /// Total fluid content of each closed circuit [m³].
+    pub fn circuit_contents(&self, x: &[f64]) -> Vec<f64> {
+        let Some(net) = &self.network else {
+            return Vec::new();
+        };
+        let mut c = vec![0.0; net.n_circuits];
+        for (j, n) in net.nodes.iter().enumerate() {
+            c[n.circuit] += x[self.layout.content() + j];
+        }
+        c
+    }
+
+    pub(crate) fn scratch(&self) -> Scratch {
+        let n = self.layout.n_nodes;
+        Scratch {
+            force: vec![0.0; self.layout.n_q],
+            pressure: vec![0.0; n],
+            cavitated: vec![false; n],
+            volume: vec![0.0; n],
+        }
+    }
+
+    /// Strut compressions and rates `(s, ṡ)` [m, m/s].
+    #[inline]
+    fn struts(&self, q: &[f64], v: &[f64]) -> ([f64; 2], [f64; 2]) {
+        let mut s = [0.0; 2];
+        let mut sd = [0.0; 2];
+        for i in 0..2 {
+            let j = &self.strut_jacobian[i];
+            s[i] = j[0] * q[0] + j[1] * q[1] + j[2] * q[2] + j[3] * q[3];
+            sd[i] = j[0] * v[0] + j[1] * v[1] + j[2] * v[2] + j[3] * v[3];
+        }
+        (s, sd)
+    }
+
+    /// Node pressures [Pa] and cavitation flags at state `x`, into the scratch buffers.
+    #[inline]
+    fn pressures(&self, net: &HydraulicNetwork, q: &[f64], content: &[f64], sc: &mut Scratch) {
+        for (j, n) in net.nodes.iter().enumerate() {
+            sc.volume[j] = n.v0;
+        }
+        for &(node, k, g) in &self.area_matrix {
+            sc.volume[node] += g * q[k];
+        }
+        for (j, n) in net.nodes.iter().enumerate() {
+            let phi = sc.volume[j] + n.v_acc - content[j];
+            let (p, cav) = n.law.pressure(phi);
+            sc.pressure[j] = p;
+            sc.cavitated[j] = cav;
+        }
+    }
+
+    /// Valve coefficients `(r/o, c/o²)` of pipe `i` at the given openings.
+    #[inline]
+    fn valve_coefficients(valve: &Option<(usize, super::ValveConfig)>, opening: &[f64]) -> (f64, f64) {
+        match valve {
+            None => (0.0, 0.0),
+            Some((idx, v)) => {
+                let o = opening.get(*idx).copied().unwrap_or(1.0).clamp(v.min_opening, 1.0);
+                (v.linear / o, v.quadratic / (o * o))
+            }
+        }
+    }
+
+    /// The right-hand side `dx = f(x, inputs, road)`; returns the tyre loads [N].
+    pub(crate) fn derivative(
+        &self,
+        x: &[f64],
+        inputs: &Inputs,
+        road: &RoadInput,
+        dx: &mut [f64],
+        sc: &mut Scratch,
+    ) -> [f64; 2] {
+        let lay = &self.layout;
+        let nq = lay.n_q;
+        let (q, rest) = x.split_at(nq);
+        let (v, rest) = rest.split_at(nq);
+        let (content, flows) = rest.split_at(lay.n_nodes);
+        let f = &mut sc.force;
+        f.fill(0.0);
+
+        let (s, sd) = self.struts(q, v);
+        for i in 0..2 {
+            let fi = self.strut.spring * s[i]
+                + self.strut.damper * sd[i]
+                + self.strut.stop_force(s[i])
+                + inputs.force[i];
+            let j = &self.strut_jacobian[i];
+            for k in 0..4 {
+                f[k] -= j[k] * fi;
+            }
+        }
+        let tyre = &self.vehicle.tyre;
+        let mut load = [0.0; 2];
+        for i in 0..2 {
+            load[i] = tyre.load(
+                self.static_tyre[i],
+                road.height[i] - q[2 + i],
+                road.rate[i] - v[2 + i],
+            );
+            f[2 + i] += load[i] - self.static_tyre[i];
+        }
+
+        if let Some(net) = &self.network {
+            for c in &self.cylinders {
+                let (mut d, mut dd) = (0.0, 0.0);
+                for &(k, coef) in &c.coefs {
+                    d += coef * q[k];
+                    dd += coef * v[k];
+                }
+                let mut fc = -c.viscous * dd;
+                if c.coulomb > 0.0 {
+                    fc -= c.coulomb * (dd / c.friction_velocity).tanh();
+                }
+                if let Some((limit, k_stop)) = c.stop {
+                    let excess = d.abs() - limit;
+                    if excess > 0.0 {
+                        fc -= k_stop * excess * d.signum();
+                    }
+                }
+                for &(k, coef) in &c.coefs {
+                    f[k] += coef * fc;
+                }
+            }
+            self.pressures(net, q, content, sc);
+            let pa = net.fluid.atmospheric_pressure;
+            for &(node, k, g) in &self.area_matrix {
+                sc.force[k] += g * (sc.pressure[node] - pa);
+            }
+            let (dcontent, dflows) = dx[lay.content()..].split_at_mut(lay.n_nodes);
+            dcontent.fill(0.0);
+            let mut fi = 0;
+            for p in &net.pipes {
+                let valve = Self::valve_coefficients(&p.valve, &inputs.valve_opening);
+                let dp = sc.pressure[p.from] - sc.pressure[p.to];
+                let flow = match p.inertance {
+                    Some(inertance) => {
+                        let qf = flows[fi];
+                        dflows[fi] = (dp - pipe_loss(p.resistance, p.re_per_flow, valve, qf))
+                            / inertance;
+                        fi += 1;
+                        qf
+                    }
+                    None => {
+                        let a = p.resistance + valve.0;
+                        let b = valve.1;
+                        if b == 0.0 {
+                            dp / a
+                        } else {
+                            dp.signum() * 2.0 * dp.abs() / (a + (a * a + 4.0 * b * dp.abs()).sqrt())
+                        }
+                    }
+                };
+                dcontent[p.from] -= flow;
+                dcontent[p.to] += flow;
+            }
+        }
+        let f = &sc.force;
+        for k in 0..nq {
+            dx[k] = v[k];
+            dx[nq + k] = (f[k] - self.static_force[k]) / self.mass[k];
+        }
+        load
+    }
+
+    /// The signals at state `x` (evaluates the right-hand side once for the accelerations).
+    pub(crate) fn signals(
+        &self,
+        x: &[f64],
+        inputs: &Inputs,
+        road: &RoadInput,
+        dx: &mut [f64],
+        sc: &mut Scratch,
+        out: &mut Signals,
+    ) {
+        let load = self.derivative(x, inputs, road, dx, sc);
+        let nq = self.layout.n_q;
+        let (s, sd) = self.struts(&x[..nq], &x[nq..2 * nq]);
+        out.acc_body = dx[nq];
+        out.acc_roll = dx[nq + 1];
+        out.travel = s;
+        out.travel_rate = sd;
+        out.tyre_load = load;
+        out.road = road.height;
+        out.force = inputs.force;
+        // the actuator pushes body up and wheel down: power = u (ż − ẋ_u) = −u ṡ
+        out.actuator_power = -(inputs.force[0] * sd[0] + inputs.force[1] * sd[1]);
+        out.pressure.clear();
+        out.pressure.extend_from_slice(&sc.pressure);
+        out.cavitated_nodes = sc.cavitated.iter().filter(|&&c| c).count();
+    }
+
+    /// Total stored + kinetic energy [J] (mechanical, tyres, stops, fluid and gas, pipe
+    /// inertance) relative to equilibrium, on a road held at height `road` [m].
+    pub fn total_energy(&self, x: &[f64], road: [f64; 2]) -> f64 {
+        let lay = &self.layout;
+        let nq = lay.n_q;
+        let (q, v) = (&x[..nq], &x[nq..2 * nq]);
+        let mut e: f64 = (0..nq).map(|k| 0.5 * self.mass[k] * v[k] * v[k]).sum();
+        let (s, _) = self.struts(q, v);
+        for si in s {
+            e += 0.5 * self.strut.spring * si * si + self.strut.stop_energy(si);
+        }
+        let kt = self.vehicle.tyre.stiffness;
+        for i in 0..2 {
+            let f0 = self.static_tyre[i];
+            let delta = road[i] - q[2 + i];
+            e += if delta >= -f0 / kt {
+                0.5 * kt * delta * delta
+            } else {
+                -f0 * delta - 0.5 * f0 * f0 / kt
+            };
+        }
+        for k in 0..nq {
+            e += self.static_force[k] * q[k];
+        }
+        if let Some(net) = &self.network {
+            for c in &self.cylinders {
+                if let Some((limit, k_stop)) = c.stop {
+                    let d: f64 = c.coefs.iter().map(|&(k, coef)| coef * q[k]).sum();
+                    let excess = (d.abs() - limit).max(0.0);
+                    e += 0.5 * k_stop * excess * excess;
+                }
+            }
+            let mut volume: Vec<f64> = net.nodes.iter().map(|n| n.v0).collect();
+            for &(node, k, g) in &self.area_matrix {
+                volume[node] += g * q[k];
+            }
+            for (j, n) in net.nodes.iter().enumerate() {
+                let phi = volume[j] + n.v_acc - x[lay.content() + j];
+                let phi0 = n.v0 + n.v_acc - n.content0;
+                e += n.law.energy(phi) - n.law.energy(phi0);
+            }
+            let mut fi = 0;
+            for p in &net.pipes {
+                if let Some(inertance) = p.inertance {
+                    let qf = x[lay.flow() + fi];
+                    e += 0.5 * inertance * qf * qf;
+                    fi += 1;
+                }
+            }
+        }
+        e
+    }
+}

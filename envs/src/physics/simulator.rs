@@ -1,0 +1,452 @@
+//! Time stepping of the half car over one control interval: the nonlinear model by classical
+//! RK4 on sub-steps sized from the model's stiffness bound, or the linear model by its exact
+//! discretisation (matrix exponential; inputs held, road heights linear over the interval).
+use nalgebra::DMatrix;
+
+use super::linear::LinearModel;
+use super::model::{HalfCarModel, Inputs, RoadInput, Scratch, Signals};
+use crate::error::{positive, ConfigError, SimError};
+use crate::roads::Road;
+
+/// Which model the simulator integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PhysicsMode {
+    /// Full model: lift-off, stops, cavitation, pressure-dependent compliance, friction.
+    Nonlinear,
+    /// Linear model about equilibrium, stepped exactly.
+    Linear,
+}
+
+/// Step-size settings of the simulator.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StepSettings {
+    /// Control interval [s] (200 Hz by default).
+    pub control_dt: f64,
+    /// Largest RK4 sub-step, for accuracy [s].
+    pub max_substep: f64,
+    /// RK4 stability budget `|λ|_max · h` (the RK4 region reaches 2.78 on the real and 2.83
+    /// on the imaginary axis; 2.5 keeps a margin) [–].
+    pub stability_budget: f64,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        Self {
+            control_dt: 0.005,
+            max_substep: 0.001,
+            stability_budget: 2.5,
+        }
+    }
+}
+
+impl StepSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("step.control_dt", self.control_dt)?;
+        positive("step.max_substep", self.max_substep)?;
+        if !(self.stability_budget > 0.0 && self.stability_budget <= 2.78) {
+            return Err(ConfigError::OutOfRange {
+                field: "step.stability_budget".into(),
+                value: self.stability_budget,
+                accepted: "(0, 2.78]",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The exact discretisation `x⁺ = E [δx; x_g; u; ẋ_g]` over one control interval.
+#[derive(Clone, Debug)]
+struct DiscreteLinear {
+    lin: LinearModel,
+    /// `[Φ | Φ_road | Γ_u | Γ_rate]`, n × (n + 6).
+    e: Vec<f64>,
+    n: usize,
+    /// Pressure map `δp = P δx` per node, row-major (n_nodes × n), and `p₀`.
+    p_map: Vec<f64>,
+    p0: Vec<f64>,
+}
+
+impl DiscreteLinear {
+    fn new(model: &HalfCarModel, dt: f64) -> Self {
+        let lin = model.linear_model();
+        let n = lin.a.nrows();
+        let m = n + 6;
+        let mut f = DMatrix::<f64>::zeros(m, m);
+        f.view_mut((0, 0), (n, n)).copy_from(&lin.a);
+        f.view_mut((0, n), (n, 2)).copy_from(&lin.b_road.columns(0, 2));
+        f.view_mut((0, n + 2), (n, 2)).copy_from(&lin.b_u);
+        f.view_mut((0, n + 4), (n, 2)).copy_from(&lin.b_road.columns(2, 2));
+        f[(n, n + 4)] = 1.0;
+        f[(n + 1, n + 5)] = 1.0;
+        let ex = (f * dt).exp();
+        let mut e = Vec::with_capacity(n * m);
+        for r in 0..n {
+            for c in 0..m {
+                e.push(ex[(r, c)]);
+            }
+        }
+        let lay = model.layout();
+        let mut p_map = vec![0.0; lay.n_nodes * n];
+        let mut p0 = Vec::new();
+        if let Some(net) = &model.network {
+            for (j, node) in net.nodes.iter().enumerate() {
+                let c = node.law.tangent_compliance(node.p0);
+                p_map[j * n + lay.content() + j] = 1.0 / c;
+                p0.push(node.p0);
+            }
+            for &(node, k, g) in &model.area_matrix {
+                let c = net.nodes[node].law.tangent_compliance(net.nodes[node].p0);
+                p_map[node * n + k] -= g / c;
+            }
+        }
+        Self {
+            lin,
+            e,
+            n,
+            p_map,
+            p0,
+        }
+    }
+}
+
+/// Steps one half car through time.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    model: HalfCarModel,
+    mode: PhysicsMode,
+    settings: StepSettings,
+    x: Vec<f64>,
+    x_eq: Vec<f64>,
+    t: f64,
+    position: f64,
+    substeps: usize,
+    stiffness: f64,
+    k: [Vec<f64>; 4],
+    tmp: Vec<f64>,
+    backup: Vec<f64>,
+    dx: Vec<f64>,
+    scratch: Scratch,
+    signals: Signals,
+    linear: Option<DiscreteLinear>,
+}
+
+impl Simulator {
+    /// A simulator at static equilibrium, position 0.
+    pub fn new(
+        model: HalfCarModel,
+        mode: PhysicsMode,
+        settings: StepSettings,
+    ) -> Result<Self, ConfigError> {
+        settings.validate()?;
+        let n = model.layout().len();
+        let stiffness = model.stiffness_bound();
+        let h = settings
+            .max_substep
+            .min(settings.stability_budget / stiffness.max(1e-12));
+        let substeps = ((settings.control_dt / h).ceil() as usize).max(1);
+        let linear = (mode == PhysicsMode::Linear)
+            .then(|| DiscreteLinear::new(&model, settings.control_dt));
+        let x_eq = model.equilibrium();
+        let mut sim = Self {
+            scratch: model.scratch(),
+            x: x_eq.clone(),
+            x_eq,
+            model,
+            mode,
+            settings,
+            t: 0.0,
+            position: 0.0,
+            substeps,
+            stiffness,
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+            backup: vec![0.0; n],
+            dx: vec![0.0; n],
+            signals: Signals::default(),
+            linear,
+        };
+        sim.reset();
+        Ok(sim)
+    }
+
+    /// Back to static equilibrium at time 0, position 0.
+    pub fn reset(&mut self) {
+        self.x.copy_from_slice(&self.x_eq);
+        self.t = 0.0;
+        self.position = 0.0;
+        let road = RoadInput::default();
+        let inputs = Inputs::default();
+        self.refresh_signals(&inputs, &road);
+    }
+
+    /// The model being stepped.
+    pub fn model(&self) -> &HalfCarModel {
+        &self.model
+    }
+
+    /// Physics mode.
+    pub fn mode(&self) -> PhysicsMode {
+        self.mode
+    }
+
+    /// Step settings.
+    pub fn settings(&self) -> &StepSettings {
+        &self.settings
+    }
+
+    /// RK4 sub-steps per control interval (nonlinear mode).
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// The Jacobian spectral-radius bound that sized the sub-step [1/s].
+    pub fn stiffness_bound(&self) -> f64 {
+        self.stiffness
+    }
+
+    /// Simulation time [s].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Longitudinal position along the road [m].
+    pub fn position(&self) -> f64 {
+        self.position
+    }
+
+    /// The full state vector (layout in [`HalfCarModel::layout`]).
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Replaces the state (e.g. an initial displacement); the length must match.
+    pub fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
+        if x.len() != self.x.len() {
+            return Err(SimError::WrongLength {
+                field: "state",
+                got: x.len(),
+                expected: self.x.len(),
+            });
+        }
+        if let Some(&bad) = x.iter().find(|v| !v.is_finite()) {
+            return Err(SimError::NonFiniteInput {
+                field: "state",
+                value: bad,
+            });
+        }
+        self.x.copy_from_slice(x);
+        Ok(())
+    }
+
+    /// Signals at the current state (after the last step).
+    pub fn signals(&self) -> &Signals {
+        &self.signals
+    }
+
+    fn check_inputs(&self, inputs: &Inputs) -> Result<(), SimError> {
+        for &f in &inputs.force {
+            if !f.is_finite() {
+                return Err(SimError::NonFiniteInput {
+                    field: "force",
+                    value: f,
+                });
+            }
+        }
+        let nv = self.model.n_valves();
+        if !inputs.valve_opening.is_empty() && inputs.valve_opening.len() != nv {
+            return Err(SimError::WrongLength {
+                field: "valve_opening",
+                got: inputs.valve_opening.len(),
+                expected: nv,
+            });
+        }
+        for &o in &inputs.valve_opening {
+            if !o.is_finite() {
+                return Err(SimError::NonFiniteInput {
+                    field: "valve_opening",
+                    value: o,
+                });
+            }
+        }
+        if self.mode == PhysicsMode::Linear && inputs.valve_opening.iter().any(|&o| o != 1.0) {
+            return Err(SimError::ValvesInLinearMode);
+        }
+        Ok(())
+    }
+
+    fn road_input(road: &mut dyn Road, x: f64, speed: f64) -> RoadInput {
+        let s = road.sample(x);
+        RoadInput {
+            height: s.height,
+            rate: [s.slope[0] * speed, s.slope[1] * speed],
+        }
+    }
+
+    /// Advances one control interval at constant `speed` [m/s] with `inputs` held; on a
+    /// numerical failure the state stays at the last good step.
+    pub fn step(
+        &mut self,
+        inputs: &Inputs,
+        road: &mut dyn Road,
+        speed: f64,
+    ) -> Result<&Signals, SimError> {
+        self.check_inputs(inputs)?;
+        if !(speed.is_finite() && speed >= 0.0) {
+            return Err(SimError::NonFiniteInput {
+                field: "speed",
+                value: speed,
+            });
+        }
+        self.backup.copy_from_slice(&self.x);
+        let dt = self.settings.control_dt;
+        let end_road = match self.mode {
+            PhysicsMode::Nonlinear => self.step_nonlinear(inputs, road, speed),
+            PhysicsMode::Linear => self.step_linear(inputs, road, speed),
+        };
+        if self.x.iter().any(|v| !v.is_finite()) {
+            self.x.copy_from_slice(&self.backup);
+            return Err(SimError::NumericalFailure { t: self.t });
+        }
+        self.t += dt;
+        self.position += speed * dt;
+        self.refresh_signals(inputs, &end_road);
+        Ok(&self.signals)
+    }
+
+    fn step_nonlinear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
+        let n = self.x.len();
+        let h = self.settings.control_dt / self.substeps as f64;
+        let mut x0 = self.position;
+        let mut end = RoadInput::default();
+        for _ in 0..self.substeps {
+            let r0 = Self::road_input(road, x0, speed);
+            let rm = Self::road_input(road, x0 + 0.5 * h * speed, speed);
+            let r1 = Self::road_input(road, x0 + h * speed, speed);
+            let [k1, k2, k3, k4] = &mut self.k;
+            let m = &self.model;
+            m.derivative(&self.x, inputs, &r0, k1, &mut self.scratch);
+            for i in 0..n {
+                self.tmp[i] = self.x[i] + 0.5 * h * k1[i];
+            }
+            m.derivative(&self.tmp, inputs, &rm, k2, &mut self.scratch);
+            for i in 0..n {
+                self.tmp[i] = self.x[i] + 0.5 * h * k2[i];
+            }
+            m.derivative(&self.tmp, inputs, &rm, k3, &mut self.scratch);
+            for i in 0..n {
+                self.tmp[i] = self.x[i] + h * k3[i];
+            }
+            m.derivative(&self.tmp, inputs, &r1, k4, &mut self.scratch);
+            for i in 0..n {
+                self.x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+            }
+            x0 += h * speed;
+            end = r1;
+        }
+        end
+    }
+
+    fn step_linear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
+        let dt = self.settings.control_dt;
+        let lin = self.linear.as_ref().expect("linear mode has its discretisation");
+        let z0 = road.sample(self.position).height;
+        let z1 = road.sample(self.position + speed * dt).height;
+        let rate = [(z1[0] - z0[0]) / dt, (z1[1] - z0[1]) / dt];
+        let n = lin.n;
+        let ext = [z0[0], z0[1], inputs.force[0], inputs.force[1], rate[0], rate[1]];
+        for i in 0..n {
+            self.tmp[i] = self.x[i] - self.x_eq[i];
+        }
+        let m = n + 6;
+        for r in 0..n {
+            let row = &lin.e[r * m..(r + 1) * m];
+            let mut acc = 0.0;
+            for c in 0..n {
+                acc += row[c] * self.tmp[c];
+            }
+            for c in 0..6 {
+                acc += row[n + c] * ext[c];
+            }
+            self.dx[r] = acc;
+        }
+        for i in 0..n {
+            self.x[i] = self.x_eq[i] + self.dx[i];
+        }
+        RoadInput {
+            height: z1,
+            rate,
+        }
+    }
+
+    fn refresh_signals(&mut self, inputs: &Inputs, road: &RoadInput) {
+        match (&self.linear, self.mode) {
+            (Some(lin), PhysicsMode::Linear) => {
+                let n = lin.n;
+                let nq = self.model.layout().n_q;
+                for i in 0..n {
+                    self.tmp[i] = self.x[i] - self.x_eq[i];
+                }
+                let r = [road.height[0], road.height[1], road.rate[0], road.rate[1]];
+                let acc = |row: usize| {
+                    let mut a = 0.0;
+                    for c in 0..n {
+                        a += lin.lin.a[(row, c)] * self.tmp[c];
+                    }
+                    for c in 0..2 {
+                        a += lin.lin.b_u[(row, c)] * inputs.force[c];
+                    }
+                    for c in 0..4 {
+                        a += lin.lin.b_road[(row, c)] * r[c];
+                    }
+                    a
+                };
+                let s = &mut self.signals;
+                s.acc_body = acc(nq);
+                s.acc_roll = acc(nq + 1);
+                let model = &self.model;
+                let x = &self.x;
+                let j = &model.strut_jacobian;
+                for i in 0..2 {
+                    s.travel[i] = (0..4).map(|k| j[i][k] * x[k]).sum();
+                    s.travel_rate[i] = (0..4).map(|k| j[i][k] * x[nq + k]).sum();
+                    let tyre = &model.vehicle.tyre;
+                    s.tyre_load[i] = model.static_tyre[i]
+                        + tyre.stiffness * (road.height[i] - x[2 + i])
+                        + tyre.damping * (road.rate[i] - x[nq + 2 + i]);
+                }
+                s.road = road.height;
+                s.force = inputs.force;
+                s.actuator_power = -(inputs.force[0] * s.travel_rate[0]
+                    + inputs.force[1] * s.travel_rate[1]);
+                s.pressure.clear();
+                s.cavitated_nodes = 0;
+                let floor = model
+                    .network
+                    .as_ref()
+                    .map_or(0.0, |n| n.fluid.air_release_pressure);
+                for (jn, p0) in lin.p0.iter().enumerate() {
+                    let row = &lin.p_map[jn * n..(jn + 1) * n];
+                    let dp: f64 = row.iter().zip(&self.tmp).map(|(a, b)| a * b).sum();
+                    let p = p0 + dp;
+                    if p < floor {
+                        s.cavitated_nodes += 1;
+                    }
+                    s.pressure.push(p);
+                }
+            }
+            _ => {
+                self.model.signals(
+                    &self.x,
+                    inputs,
+                    road,
+                    &mut self.dx,
+                    &mut self.scratch,
+                    &mut self.signals,
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,187 @@
+//! Vehicle mechanics parameters: Table 1 of the paper (body, wheels, springs, dampers, tyres)
+//! plus the bump/rebound stops, each a preset field with its unit.
+use serde::{Deserialize, Serialize};
+
+use crate::error::{non_negative, positive, ConfigError};
+
+/// The roll-plane half car of Table 1 (`I_s` from a homogeneous rod across the track).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VehicleConfig {
+    /// Sprung (body) mass `m_s` [kg].
+    pub body_mass: f64,
+    /// Body roll inertia `I_s` [kg·m²]; m_s T²/12 for a 2 m rod.
+    pub roll_inertia: f64,
+    /// Unsprung mass per wheel `m_u` [kg].
+    pub wheel_mass: f64,
+    /// Lateral distance body centre → left attachment `l_l` [m].
+    pub half_track_left: f64,
+    /// Lateral distance body centre → right attachment `l_r` [m].
+    pub half_track_right: f64,
+    /// Wheel radius [m] (absolute heights in plots).
+    pub wheel_radius: f64,
+    /// Chassis (body centre) height above the road at equilibrium [m] (absolute heights).
+    pub chassis_height: f64,
+    /// Gravitational acceleration [m/s²] (static preloads only).
+    pub gravity: f64,
+    /// The tyres.
+    pub tyre: TyreConfig,
+}
+
+impl Default for VehicleConfig {
+    fn default() -> Self {
+        Self {
+            body_mass: 690.0,
+            roll_inertia: 230.0,
+            wheel_mass: 35.0,
+            half_track_left: 1.0,
+            half_track_right: 1.0,
+            wheel_radius: 0.2,
+            chassis_height: 0.64,
+            gravity: 9.81,
+            tyre: TyreConfig::default(),
+        }
+    }
+}
+
+impl VehicleConfig {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("vehicle.body_mass", self.body_mass)?;
+        positive("vehicle.roll_inertia", self.roll_inertia)?;
+        positive("vehicle.wheel_mass", self.wheel_mass)?;
+        positive("vehicle.half_track_left", self.half_track_left)?;
+        positive("vehicle.half_track_right", self.half_track_right)?;
+        positive("vehicle.wheel_radius", self.wheel_radius)?;
+        positive("vehicle.chassis_height", self.chassis_height)?;
+        non_negative("vehicle.gravity", self.gravity)?;
+        self.tyre.validate()
+    }
+
+    /// Static tyre loads `F_t0` [N] (left, right): body share by lever arms plus the wheel.
+    pub fn static_tyre_loads(&self) -> [f64; 2] {
+        let track = self.half_track_left + self.half_track_right;
+        let body = self.body_mass * self.gravity;
+        let wheel = self.wheel_mass * self.gravity;
+        [
+            body * self.half_track_right / track + wheel,
+            body * self.half_track_left / track + wheel,
+        ]
+    }
+}
+
+/// A radial tyre: spring and damper in contact, no force when lifted off.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TyreConfig {
+    /// Radial stiffness `k_t` [N/m].
+    pub stiffness: f64,
+    /// Radial damping `c_t` [N·s/m].
+    pub damping: f64,
+}
+
+impl Default for TyreConfig {
+    fn default() -> Self {
+        Self {
+            stiffness: 200_000.0,
+            damping: 400.0,
+        }
+    }
+}
+
+impl TyreConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("vehicle.tyre.stiffness", self.stiffness)?;
+        non_negative("vehicle.tyre.damping", self.damping)
+    }
+
+    /// Total tyre load [N], never tensile:
+    /// `max(0, F_t0 + k_t (x_g − x_u) + c_t (ẋ_g − ẋ_u))`.
+    #[inline]
+    pub fn load(&self, static_load: f64, deflection: f64, deflection_rate: f64) -> f64 {
+        (static_load + self.stiffness * deflection + self.damping * deflection_rate).max(0.0)
+    }
+}
+
+/// One strut (per side): the mechanical spring, an optional conventional damper and the
+/// bump/rebound stops. Hydraulic cylinders act in parallel (see the hydraulic network).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StrutConfig {
+    /// Spring stiffness `k_s` [N/m].
+    pub spring: f64,
+    /// Viscous damper `c_s` [N·s/m] (0 where the HIS replaces the dampers).
+    pub damper: f64,
+    /// Travel beyond which the stops engage, ± [m].
+    pub travel_limit: f64,
+    /// Stop stiffness beyond the travel limit [N/m].
+    pub stop_stiffness: f64,
+}
+
+impl Default for StrutConfig {
+    fn default() -> Self {
+        Self {
+            spring: 18_000.0,
+            damper: 1_500.0,
+            travel_limit: 0.10,
+            stop_stiffness: 1.0e6,
+        }
+    }
+}
+
+impl StrutConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("strut.spring", self.spring)?;
+        non_negative("strut.damper", self.damper)?;
+        positive("strut.travel_limit", self.travel_limit)?;
+        non_negative("strut.stop_stiffness", self.stop_stiffness)
+    }
+
+    /// Stop force on the body [N] (+ up) at compression `s` [m]: zero inside ± the travel
+    /// limit, `k_stop (|s| − s_lim)` with the sign of `s` beyond it.
+    #[inline]
+    pub fn stop_force(&self, s: f64) -> f64 {
+        let excess = s.abs() - self.travel_limit;
+        if excess > 0.0 {
+            self.stop_stiffness * excess * s.signum()
+        } else {
+            0.0
+        }
+    }
+
+    /// Elastic energy stored in the stops [J] at compression `s` [m].
+    pub fn stop_energy(&self, s: f64) -> f64 {
+        let excess = (s.abs() - self.travel_limit).max(0.0);
+        0.5 * self.stop_stiffness * excess * excess
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn static_tyre_load_matches_the_design_figure() {
+        let [l, r] = VehicleConfig::default().static_tyre_loads();
+        // physics.md quotes ≈ 3 728 N: 690·9.81/2 + 35·9.81.
+        assert!((l - 3728.0).abs() < 1.0, "{l}");
+        assert_eq!(l, r);
+    }
+
+    #[test]
+    fn tyre_force_is_never_tensile() {
+        let t = TyreConfig::default();
+        assert_eq!(t.load(3728.0, -0.5, -3.0), 0.0);
+        assert!(t.load(3728.0, 0.01, 0.0) > 3728.0);
+    }
+
+    #[test]
+    fn stops_act_only_beyond_the_travel_limit() {
+        let s = StrutConfig::default();
+        assert_eq!(s.stop_force(0.099), 0.0);
+        assert!((s.stop_force(0.11) - 1.0e4).abs() < 1e-6);
+        assert!((s.stop_force(-0.11) + 1.0e4).abs() < 1e-6);
+    }
+}
