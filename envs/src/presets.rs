@@ -6,13 +6,22 @@ use crate::physics::SuspensionConfig;
 
 /// Names and TOML sources of the built-in suspension presets.
 const SUSPENSIONS: &[(&str, &str)] = &[
-    ("passive", include_str!("../presets/suspensions/passive.toml")),
-    ("his-paper", include_str!("../presets/suspensions/his-paper.toml")),
+    (
+        "passive",
+        include_str!("../presets/suspensions/passive.toml"),
+    ),
+    (
+        "his-paper",
+        include_str!("../presets/suspensions/his-paper.toml"),
+    ),
     (
         "his-paper-precharged",
         include_str!("../presets/suspensions/his-paper-precharged.toml"),
     ),
-    ("his-classic", include_str!("../presets/suspensions/his-classic.toml")),
+    (
+        "his-classic",
+        include_str!("../presets/suspensions/his-classic.toml"),
+    ),
 ];
 
 /// Names of the built-in suspension presets.
@@ -34,7 +43,10 @@ pub fn suspension(name: &str) -> Result<SuspensionConfig, ConfigError> {
         None => Err(ConfigError::UnknownName {
             field: "suspension".into(),
             value: name.into(),
-            accepted: format!("{}, or a path to a .toml file", suspension_names().join(", ")),
+            accepted: format!(
+                "{}, or a path to a .toml file",
+                suspension_names().join(", ")
+            ),
         }),
     }
 }

@@ -59,7 +59,10 @@ impl FluidConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive("hydraulics.fluid.density", self.density)?;
-        non_negative("hydraulics.fluid.kinematic_viscosity", self.kinematic_viscosity)?;
+        non_negative(
+            "hydraulics.fluid.kinematic_viscosity",
+            self.kinematic_viscosity,
+        )?;
         positive("hydraulics.fluid.bulk_modulus", self.bulk_modulus)?;
         positive("hydraulics.fluid.wall_bulk_modulus", self.wall_bulk_modulus)?;
         if !(0.0..0.5).contains(&self.air_fraction) {
@@ -126,12 +129,7 @@ fn quadratic_root(c: f64, b: f64, k: f64) -> f64 {
 
 impl NodeLaw {
     /// Builds the law of a node of nominal volume `v_nom` [m³].
-    pub fn new(
-        fluid: &FluidConfig,
-        v_nom: f64,
-        acc_volume: f64,
-        acc_precharge: f64,
-    ) -> Self {
+    pub fn new(fluid: &FluidConfig, v_nom: f64, acc_volume: f64, acc_precharge: f64) -> Self {
         Self {
             compliance: v_nom * (1.0 / fluid.bulk_modulus + 1.0 / fluid.wall_bulk_modulus),
             air: fluid.air_fraction * v_nom * fluid.atmospheric_pressure,
@@ -254,11 +252,16 @@ mod tests {
         for acc in [false, true] {
             let l = law(acc);
             for p in [5.0e3, 5.0e4, 1.0e5, 1.0e6, 3.0e6] {
-                let phi = if p < l.floor { l.free_volume(l.floor) * 1.5 } else { l.free_volume(p) };
-                let h = 1e-12;
+                let phi = if p < l.floor {
+                    l.free_volume(l.floor) * 1.5
+                } else {
+                    l.free_volume(p)
+                };
+                // h: small against the curvature, large against the rounding of Ψ (~1e4 J)
+                let h = 1e-10;
                 let d = (l.energy(phi + h) - l.energy(phi - h)) / (2.0 * h);
                 let (pp, _) = l.pressure(phi);
-                // central difference of a smooth function; 1e-5 relative covers its rounding
+                // central difference: rounding 1e4 J · 1e-16 / 1e-10 ≈ 1e-2 Pa, well inside 1e-5
                 assert!(
                     ((d + (pp - l.p_atm)) / pp).abs() < 1e-5,
                     "acc={acc} p={pp}: dΨ/dφ={d}"

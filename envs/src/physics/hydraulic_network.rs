@@ -169,8 +169,6 @@ pub(crate) struct Node {
     pub law: NodeLaw,
     /// Geometric volume at equilibrium [m³].
     pub v0: f64,
-    /// Smallest geometric volume inside the travel limits [m³].
-    pub v_min: f64,
     /// Accumulator shell volume [m³] (0 if none).
     pub v_acc: f64,
     /// Content at equilibrium [m³].
@@ -269,7 +267,9 @@ impl HydraulicConfig {
         let fluid = &self.fluid;
         fluid.validate()?;
         if self.nodes.is_empty() {
-            return Err(ConfigError::Network("a hydraulic network needs nodes".into()));
+            return Err(ConfigError::Network(
+                "a hydraulic network needs nodes".into(),
+            ));
         }
         let node_idx = unique_names("hydraulics.nodes.name", self.nodes.iter().map(|n| &n.name))?;
         let piston_idx = unique_names(
@@ -319,7 +319,10 @@ impl HydraulicConfig {
                 });
             }
             if let Some(a) = &n.accumulator {
-                positive(format!("hydraulics.nodes[{i}].accumulator.volume"), a.volume)?;
+                positive(
+                    format!("hydraulics.nodes[{i}].accumulator.volume"),
+                    a.volume,
+                )?;
                 positive(
                     format!("hydraulics.nodes[{i}].accumulator.precharge"),
                     a.precharge,
@@ -327,7 +330,6 @@ impl HydraulicConfig {
             }
             v0.push(n.dead_volume);
         }
-        let mut v_min = v0.clone();
 
         let mut cylinders = Vec::new();
         let mut chambers = Vec::new();
@@ -388,8 +390,6 @@ impl HydraulicConfig {
             let half = 0.5 * c.stroke;
             v0[lower] += a1 * half;
             v0[upper] += a2 * half;
-            v_min[lower] += a1 * (half - travel);
-            v_min[upper] += a2 * (half - travel);
             chambers.push((lower, i, a1));
             chambers.push((upper, i, -a2));
             cylinders.push(Cylinder {
@@ -462,8 +462,6 @@ impl HydraulicConfig {
             let half = 0.5 * area * p.length;
             v0[from] += half;
             v0[to] += half;
-            v_min[from] += half;
-            v_min[to] += half;
             pipes.push(Pipe {
                 from,
                 to,
@@ -525,7 +523,6 @@ impl HydraulicConfig {
                 name: n.name.clone(),
                 law,
                 v0: v0[i],
-                v_min: v_min[i],
                 v_acc,
                 content0,
                 p0: n.initial_pressure,

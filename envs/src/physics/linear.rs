@@ -38,9 +38,9 @@ pub struct Mode {
 pub(crate) enum Linearisation {
     /// About equilibrium at the nominal compliance: the model users see.
     Nominal,
-    /// An upper bound on the nonlinear model's stiffness: liquid-only compliance at the
-    /// smallest node volumes, stops engaged, Coulomb friction at its steepest slope, valves at
-    /// the given opening.
+    /// An upper bound on the nonlinear model's stiffness at the equilibrium volumes:
+    /// liquid-only compliance (air and gas only soften), stops engaged, Coulomb friction at
+    /// its steepest slope, valves at the given opening.
     StiffBound { opening: f64 },
 }
 
@@ -59,7 +59,12 @@ impl HalfCarModel {
         let mut d = DMatrix::<f64>::zeros(nq, nq);
         let mut b_u = DMatrix::<f64>::zeros(n, 2);
         let mut b_road = DMatrix::<f64>::zeros(n, 4);
-        let k_spring = self.strut.spring + if stiff { self.strut.stop_stiffness } else { 0.0 };
+        let k_spring = self.strut.spring
+            + if stiff {
+                self.strut.stop_stiffness
+            } else {
+                0.0
+            };
         for i in 0..2 {
             let j = &self.strut_jacobian[i];
             for r in 0..4 {
@@ -82,7 +87,7 @@ impl HalfCarModel {
                 .iter()
                 .map(|node| {
                     if stiff {
-                        node.law.compliance * node.v_min / node.v0
+                        node.law.compliance
                     } else {
                         node.law.tangent_compliance(node.p0)
                     }
@@ -130,9 +135,10 @@ impl HalfCarModel {
             };
             let mut fi = 0;
             for pipe in &net.pipes {
-                let r_valve = pipe.valve.as_ref().map_or(0.0, |(_, v)| {
-                    v.linear / opening.clamp(v.min_opening, 1.0)
-                });
+                let r_valve = pipe
+                    .valve
+                    .as_ref()
+                    .map_or(0.0, |(_, v)| v.linear / opening.clamp(v.min_opening, 1.0));
                 let r = pipe.resistance + r_valve;
                 // Δp row over the state: (P_from − P_to)
                 let mut dp = DVector::<f64>::zeros(n);
@@ -176,9 +182,15 @@ impl HalfCarModel {
         }
     }
 
-    /// Spectral radius bound of the Jacobian over the operating range [1/s].
+    /// Spectral-radius bound of the Jacobian [1/s] at the equilibrium node volumes, for any
+    /// pressure. Hydraulic stiffness scales with `1/V`, so at volumes `V ≥ s V₀` the bound is
+    /// at most this value over `s`.
     pub(crate) fn stiffness_bound(&self) -> f64 {
-        let openings: &[f64] = if self.n_valves() > 0 { &[1.0, 0.0] } else { &[1.0] };
+        let openings: &[f64] = if self.n_valves() > 0 {
+            &[1.0, 0.0]
+        } else {
+            &[1.0]
+        };
         openings
             .iter()
             .map(|&o| {
@@ -217,8 +229,8 @@ impl HalfCarModel {
     fn mode_label(&self, lin: &LinearModel, l: Complex<f64>) -> String {
         let n = lin.a.nrows();
         let shift = l + Complex::new(1e-7 * l.norm().max(1.0), 0.0);
-        let m: DMatrix<Complex<f64>> = lin.a.map(|x| Complex::new(x, 0.0))
-            - DMatrix::<Complex<f64>>::identity(n, n) * shift;
+        let m: DMatrix<Complex<f64>> =
+            lin.a.map(|x| Complex::new(x, 0.0)) - DMatrix::<Complex<f64>>::identity(n, n) * shift;
         let lu = m.lu();
         let mut vec = DVector::<Complex<f64>>::from_element(n, Complex::new(1.0, 0.3));
         for _ in 0..3 {
@@ -232,7 +244,12 @@ impl HalfCarModel {
         }
         let lay = self.layout();
         let nq = lay.n_q;
-        let mut names = vec!["body bounce", "body roll", "wheel hop left", "wheel hop right"];
+        let mut names = vec![
+            "body bounce",
+            "body roll",
+            "wheel hop left",
+            "wheel hop right",
+        ];
         let mut energy: Vec<f64> = (0..nq)
             .map(|k| self.mass[k] * vec[nq + k].norm_sqr())
             .collect();
@@ -266,10 +283,11 @@ impl HalfCarModel {
         }
         let extra_refs: Vec<&str> = extra.iter().map(String::as_str).collect();
         names.extend(extra_refs);
-        let (best, _) = energy
-            .iter()
-            .enumerate()
-            .fold((0, -1.0), |acc, (i, &e)| if e > acc.1 { (i, e) } else { acc });
+        let (best, _) =
+            energy.iter().enumerate().fold(
+                (0, -1.0),
+                |acc, (i, &e)| if e > acc.1 { (i, e) } else { acc },
+            );
         let base = names[best];
         // symmetric cars: wheels move together or against each other
         if best == 2 || best == 3 {

@@ -2,8 +2,8 @@
 //! assembled model with its linearisation, and the integrators that step it.
 pub use fluid::FluidConfig;
 pub use hydraulic_network::{
-    AccumulatorConfig, CylinderConfig, FreePistonConfig, HydraulicConfig, NodeConfig,
-    PipeConfig, ValveConfig,
+    AccumulatorConfig, CylinderConfig, FreePistonConfig, HydraulicConfig, NodeConfig, PipeConfig,
+    ValveConfig,
 };
 pub use linear::{LinearModel, Mode};
 pub use model::{HalfCarModel, Inputs, Signals, StateLayout};

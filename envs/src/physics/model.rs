@@ -101,10 +101,14 @@ pub struct Signals {
     pub cavitated_nodes: usize,
 }
 
-/// A coordinate `d = Σ coef_k q_k` of one cylinder, with its friction and end stop.
+/// A coordinate `d = Σ coef_k q_k` of one cylinder, with its chambers, friction and end stop.
 #[derive(Clone, Debug)]
 pub(crate) struct CylinderCoordinate {
     pub coefs: Vec<(usize, f64)>,
+    /// `(node, dV/dd)` of its two chambers [m²].
+    pub chambers: Vec<(usize, f64)>,
+    /// Static force along `d` at the initial pressures, carried by the preloads [N].
+    pub static_force: f64,
     pub viscous: f64,
     pub coulomb: f64,
     pub friction_velocity: f64,
@@ -116,9 +120,13 @@ pub(crate) struct CylinderCoordinate {
 #[derive(Clone, Debug)]
 pub(crate) struct Scratch {
     force: Vec<f64>,
-    pressure: Vec<f64>,
+    pub(crate) pressure: Vec<f64>,
     cavitated: Vec<bool>,
     volume: Vec<f64>,
+    volume_rate: Vec<f64>,
+    /// Cylinder coordinates and rates [m, m/s].
+    d: Vec<f64>,
+    dd: Vec<f64>,
 }
 
 /// The half car with its suspension, ready to evaluate.
@@ -136,7 +144,7 @@ pub struct HalfCarModel {
     pub(crate) strut_jacobian: [[f64; 4]; 2],
     /// Area-matrix entries `(node, k, G_jk)` [m²] (or m³/rad for roll).
     pub(crate) area_matrix: Vec<(usize, usize, f64)>,
-    /// Static hydraulic force `Gᵀ (p₀ − p_atm)` absorbed by the spring preloads [N].
+    /// Static hydraulic force `Gᵀ (p₀ − p_atm)` absorbed by the preloads [N] (generalised).
     pub(crate) static_force: Vec<f64>,
     pub(crate) cylinders: Vec<CylinderCoordinate>,
 }
@@ -178,9 +186,9 @@ impl HalfCarModel {
         let layout = StateLayout {
             n_q,
             n_nodes: network.as_ref().map_or(0, |n| n.nodes.len()),
-            n_flows: network
-                .as_ref()
-                .map_or(0, |n| n.pipes.iter().filter(|p| p.inertance.is_some()).count()),
+            n_flows: network.as_ref().map_or(0, |n| {
+                n.pipes.iter().filter(|p| p.inertance.is_some()).count()
+            }),
         };
         let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
         let strut_jacobian = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
@@ -216,6 +224,8 @@ impl HalfCarModel {
                 };
                 cylinders.push(CylinderCoordinate {
                     coefs,
+                    chambers: Vec::new(),
+                    static_force: 0.0,
                     viscous: c.viscous,
                     coulomb: c.coulomb,
                     friction_velocity: c.friction_velocity,
@@ -223,12 +233,21 @@ impl HalfCarModel {
                 });
             }
             let pa = net.fluid.atmospheric_pressure;
+            // the static force from the pressure law at the equilibrium content, summed in the
+            // order `derivative` sums it, so equilibrium is exact to the last bit
             for &(node, cyl, area) in &net.chambers {
-                for &(k, coef) in &cylinders[cyl].coefs {
-                    if coef != 0.0 {
-                        area_matrix.push((node, k, area * coef));
-                        static_force[k] += area * coef * (net.nodes[node].p0 - pa);
-                    }
+                let n = &net.nodes[node];
+                let (p_eq, _) = n.law.pressure(n.v0 + n.v_acc - n.content0);
+                let c = &mut cylinders[cyl];
+                c.chambers.push((node, area));
+                c.static_force += area * (p_eq - pa);
+                for &(k, coef) in &c.coefs {
+                    area_matrix.push((node, k, area * coef));
+                }
+            }
+            for c in &cylinders {
+                for &(k, coef) in &c.coefs {
+                    static_force[k] += coef * c.static_force;
                 }
             }
         }
@@ -259,9 +278,9 @@ impl HalfCarModel {
 
     /// Node names in state order (empty for the passive car).
     pub fn node_names(&self) -> Vec<&str> {
-        self.network
-            .as_ref()
-            .map_or(Vec::new(), |n| n.nodes.iter().map(|n| n.name.as_str()).collect())
+        self.network.as_ref().map_or(Vec::new(), |n| {
+            n.nodes.iter().map(|n| n.name.as_str()).collect()
+        })
     }
 
     /// Number of drivable valves.
@@ -276,7 +295,12 @@ impl HalfCarModel {
 
     /// Human-readable names of the state entries, in state order.
     pub fn state_names(&self) -> Vec<String> {
-        let mut q = vec!["x_s".to_string(), "theta".into(), "x_ul".into(), "x_ur".into()];
+        let mut q = vec![
+            "x_s".to_string(),
+            "theta".into(),
+            "x_ul".into(),
+            "x_ur".into(),
+        ];
         let mut rest = Vec::new();
         if let Some(net) = &self.network {
             q.extend(net.pistons.iter().map(|p| format!("w_{}", p.name)));
@@ -286,7 +310,12 @@ impl HalfCarModel {
                     .iter()
                     .enumerate()
                     .filter(|(_, p)| p.inertance.is_some())
-                    .map(|(i, p)| format!("flow_{}_{}_{i}", net.nodes[p.from].name, net.nodes[p.to].name)),
+                    .map(|(i, p)| {
+                        format!(
+                            "flow_{}_{}_{i}",
+                            net.nodes[p.from].name, net.nodes[p.to].name
+                        )
+                    }),
             );
         }
         let v: Vec<String> = q.iter().map(|n| format!("d{n}")).collect();
@@ -319,11 +348,15 @@ impl HalfCarModel {
 
     pub(crate) fn scratch(&self) -> Scratch {
         let n = self.layout.n_nodes;
+        let nc = self.cylinders.len();
         Scratch {
             force: vec![0.0; self.layout.n_q],
             pressure: vec![0.0; n],
             cavitated: vec![false; n],
             volume: vec![0.0; n],
+            volume_rate: vec![0.0; n],
+            d: vec![0.0; nc],
+            dd: vec![0.0; nc],
         }
     }
 
@@ -340,15 +373,32 @@ impl HalfCarModel {
         (s, sd)
     }
 
-    /// Node pressures [Pa] and cavitation flags at state `x`, into the scratch buffers.
+    /// Cylinder coordinates `d = D q`, rates, node volumes `V = V₀ + Σ A d` and volume rates,
+    /// into the scratch buffers.
     #[inline]
-    fn pressures(&self, net: &HydraulicNetwork, q: &[f64], content: &[f64], sc: &mut Scratch) {
+    fn volumes(&self, net: &HydraulicNetwork, q: &[f64], v: &[f64], sc: &mut Scratch) {
         for (j, n) in net.nodes.iter().enumerate() {
             sc.volume[j] = n.v0;
+            sc.volume_rate[j] = 0.0;
         }
-        for &(node, k, g) in &self.area_matrix {
-            sc.volume[node] += g * q[k];
+        for (c, cyl) in self.cylinders.iter().enumerate() {
+            let (mut d, mut dd) = (0.0, 0.0);
+            for &(k, coef) in &cyl.coefs {
+                d += coef * q[k];
+                dd += coef * v[k];
+            }
+            sc.d[c] = d;
+            sc.dd[c] = dd;
+            for &(node, area) in &cyl.chambers {
+                sc.volume[node] += area * d;
+                sc.volume_rate[node] += area * dd;
+            }
         }
+    }
+
+    /// Node pressures [Pa] and cavitation flags from the volumes in the scratch buffers.
+    #[inline]
+    fn pressures(&self, net: &HydraulicNetwork, content: &[f64], sc: &mut Scratch) {
         for (j, n) in net.nodes.iter().enumerate() {
             let phi = sc.volume[j] + n.v_acc - content[j];
             let (p, cav) = n.law.pressure(phi);
@@ -357,13 +407,42 @@ impl HalfCarModel {
         }
     }
 
+    /// How stiff the hydraulics are now, relative to the bound at equilibrium: returns
+    /// `(s, r)` with `s` the smallest node-volume ratio `V/V₀` reachable within `horizon` [s]
+    /// (current rate, doubled as a margin) and `r = max_j C_liquid,j / C_tangent,j(p_j)` ∈ (0, 1]
+    /// (1 when a node is as stiff as its liquid; entrained air and gas soften it);
+    /// `(1, 1)` without hydraulics.
+    pub(crate) fn stiffness_state(&self, x: &[f64], horizon: f64, sc: &mut Scratch) -> (f64, f64) {
+        let Some(net) = &self.network else {
+            return (1.0, 1.0);
+        };
+        let lay = &self.layout;
+        let nq = lay.n_q;
+        self.volumes(net, &x[..nq], &x[nq..2 * nq], sc);
+        self.pressures(net, &x[lay.content()..lay.flow()], sc);
+        let mut s: f64 = 1.0;
+        let mut r: f64 = 0.0;
+        for (j, n) in net.nodes.iter().enumerate() {
+            s = s.min((sc.volume[j] - 2.0 * horizon * sc.volume_rate[j].abs()) / n.v0);
+            r = r.max(n.law.compliance / n.law.tangent_compliance(sc.pressure[j]));
+        }
+        (s, r)
+    }
+
     /// Valve coefficients `(r/o, c/o²)` of pipe `i` at the given openings.
     #[inline]
-    fn valve_coefficients(valve: &Option<(usize, super::ValveConfig)>, opening: &[f64]) -> (f64, f64) {
+    fn valve_coefficients(
+        valve: &Option<(usize, super::ValveConfig)>,
+        opening: &[f64],
+    ) -> (f64, f64) {
         match valve {
             None => (0.0, 0.0),
             Some((idx, v)) => {
-                let o = opening.get(*idx).copied().unwrap_or(1.0).clamp(v.min_opening, 1.0);
+                let o = opening
+                    .get(*idx)
+                    .copied()
+                    .unwrap_or(1.0)
+                    .clamp(v.min_opening, 1.0);
                 (v.linear / o, v.quadratic / (o * o))
             }
         }
@@ -409,30 +488,28 @@ impl HalfCarModel {
         }
 
         if let Some(net) = &self.network {
-            for c in &self.cylinders {
-                let (mut d, mut dd) = (0.0, 0.0);
-                for &(k, coef) in &c.coefs {
-                    d += coef * q[k];
-                    dd += coef * v[k];
+            self.volumes(net, q, v, sc);
+            self.pressures(net, content, sc);
+            let pa = net.fluid.atmospheric_pressure;
+            for (c, cyl) in self.cylinders.iter().enumerate() {
+                let (d, dd) = (sc.d[c], sc.dd[c]);
+                let mut hydraulic = 0.0;
+                for &(node, area) in &cyl.chambers {
+                    hydraulic += area * (sc.pressure[node] - pa);
                 }
-                let mut fc = -c.viscous * dd;
-                if c.coulomb > 0.0 {
-                    fc -= c.coulomb * (dd / c.friction_velocity).tanh();
+                let mut fc = (hydraulic - cyl.static_force) - cyl.viscous * dd;
+                if cyl.coulomb > 0.0 {
+                    fc -= cyl.coulomb * (dd / cyl.friction_velocity).clamp(-1.0, 1.0);
                 }
-                if let Some((limit, k_stop)) = c.stop {
+                if let Some((limit, k_stop)) = cyl.stop {
                     let excess = d.abs() - limit;
                     if excess > 0.0 {
                         fc -= k_stop * excess * d.signum();
                     }
                 }
-                for &(k, coef) in &c.coefs {
-                    f[k] += coef * fc;
+                for &(k, coef) in &cyl.coefs {
+                    sc.force[k] += coef * fc;
                 }
-            }
-            self.pressures(net, q, content, sc);
-            let pa = net.fluid.atmospheric_pressure;
-            for &(node, k, g) in &self.area_matrix {
-                sc.force[k] += g * (sc.pressure[node] - pa);
             }
             let (dcontent, dflows) = dx[lay.content()..].split_at_mut(lay.n_nodes);
             dcontent.fill(0.0);
@@ -443,8 +520,8 @@ impl HalfCarModel {
                 let flow = match p.inertance {
                     Some(inertance) => {
                         let qf = flows[fi];
-                        dflows[fi] = (dp - pipe_loss(p.resistance, p.re_per_flow, valve, qf))
-                            / inertance;
+                        dflows[fi] =
+                            (dp - pipe_loss(p.resistance, p.re_per_flow, valve, qf)) / inertance;
                         fi += 1;
                         qf
                     }
@@ -465,7 +542,7 @@ impl HalfCarModel {
         let f = &sc.force;
         for k in 0..nq {
             dx[k] = v[k];
-            dx[nq + k] = (f[k] - self.static_force[k]) / self.mass[k];
+            dx[nq + k] = f[k] / self.mass[k];
         }
         load
     }
@@ -529,12 +606,10 @@ impl HalfCarModel {
                     e += 0.5 * k_stop * excess * excess;
                 }
             }
-            let mut volume: Vec<f64> = net.nodes.iter().map(|n| n.v0).collect();
-            for &(node, k, g) in &self.area_matrix {
-                volume[node] += g * q[k];
-            }
+            let mut sc = self.scratch();
+            self.volumes(net, q, v, &mut sc);
             for (j, n) in net.nodes.iter().enumerate() {
-                let phi = volume[j] + n.v_acc - x[lay.content() + j];
+                let phi = sc.volume[j] + n.v_acc - x[lay.content() + j];
                 let phi0 = n.v0 + n.v_acc - n.content0;
                 e += n.law.energy(phi) - n.law.energy(phi0);
             }

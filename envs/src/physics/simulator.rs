@@ -1,6 +1,21 @@
 //! Time stepping of the half car over one control interval: the nonlinear model by classical
 //! RK4 on sub-steps sized from the model's stiffness bound, or the linear model by its exact
 //! discretisation (matrix exponential; inputs held, road heights linear over the interval).
+//!
+//! Sub-step rule (nonlinear): `ρ₀` bounds the Jacobian's spectral radius at the equilibrium
+//! volumes for any pressure (liquid-only compliance, stops engaged). Hydraulic stiffness grows
+//! as `1/V` and as `1/C(p)`, so each control step takes
+//!
+//! ```text
+//! h = min(max_substep, stability_budget · s / ρ₀, accuracy_budget · s / (ρ₀ √r))
+//! ```
+//!
+//! with `s` the smallest node-volume ratio `V/V₀` reachable within the step and `r` the
+//! largest ratio of liquid to current tangent compliance over the nodes (see
+//! `HalfCarModel::stiffness_state`). The first bound keeps RK4 stable whatever the pressure
+//! does within the step; the second resolves the fast hydraulic modes where the fluid is
+//! stiff now (high pressure, air compressed). The rule depends on the state only, so runs
+//! stay bit-reproducible.
 use nalgebra::DMatrix;
 
 use super::linear::LinearModel;
@@ -29,6 +44,9 @@ pub struct StepSettings {
     /// RK4 stability budget `|λ|_max · h` (the RK4 region reaches 2.78 on the real and 2.83
     /// on the imaginary axis; 2.5 keeps a margin) [–].
     pub stability_budget: f64,
+    /// Accuracy budget `ω_now · h` for the fastest mode at the current stiffness [–]
+    /// (chosen by the convergence test: bump peaks within 1 % of a 10× finer run).
+    pub accuracy_budget: f64,
 }
 
 impl Default for StepSettings {
@@ -37,6 +55,7 @@ impl Default for StepSettings {
             control_dt: 0.005,
             max_substep: 0.001,
             stability_budget: 2.5,
+            accuracy_budget: 0.6,
         }
     }
 }
@@ -53,6 +72,7 @@ impl StepSettings {
                 accepted: "(0, 2.78]",
             });
         }
+        positive("step.accuracy_budget", self.accuracy_budget)?;
         Ok(())
     }
 }
@@ -76,9 +96,11 @@ impl DiscreteLinear {
         let m = n + 6;
         let mut f = DMatrix::<f64>::zeros(m, m);
         f.view_mut((0, 0), (n, n)).copy_from(&lin.a);
-        f.view_mut((0, n), (n, 2)).copy_from(&lin.b_road.columns(0, 2));
+        f.view_mut((0, n), (n, 2))
+            .copy_from(&lin.b_road.columns(0, 2));
         f.view_mut((0, n + 2), (n, 2)).copy_from(&lin.b_u);
-        f.view_mut((0, n + 4), (n, 2)).copy_from(&lin.b_road.columns(2, 2));
+        f.view_mut((0, n + 4), (n, 2))
+            .copy_from(&lin.b_road.columns(2, 2));
         f[(n, n + 4)] = 1.0;
         f[(n + 1, n + 5)] = 1.0;
         let ex = (f * dt).exp();
@@ -123,6 +145,7 @@ pub struct Simulator {
     t: f64,
     position: f64,
     substeps: usize,
+    min_substeps: usize,
     stiffness: f64,
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
@@ -143,12 +166,9 @@ impl Simulator {
         settings.validate()?;
         let n = model.layout().len();
         let stiffness = model.stiffness_bound();
-        let h = settings
-            .max_substep
-            .min(settings.stability_budget / stiffness.max(1e-12));
-        let substeps = ((settings.control_dt / h).ceil() as usize).max(1);
-        let linear = (mode == PhysicsMode::Linear)
-            .then(|| DiscreteLinear::new(&model, settings.control_dt));
+        let min_substeps = ((settings.control_dt / settings.max_substep).ceil() as usize).max(1);
+        let linear =
+            (mode == PhysicsMode::Linear).then(|| DiscreteLinear::new(&model, settings.control_dt));
         let x_eq = model.equilibrium();
         let mut sim = Self {
             scratch: model.scratch(),
@@ -159,7 +179,8 @@ impl Simulator {
             settings,
             t: 0.0,
             position: 0.0,
-            substeps,
+            substeps: min_substeps,
+            min_substeps,
             stiffness,
             k: std::array::from_fn(|_| vec![0.0; n]),
             tmp: vec![0.0; n],
@@ -197,12 +218,12 @@ impl Simulator {
         &self.settings
     }
 
-    /// RK4 sub-steps per control interval (nonlinear mode).
+    /// RK4 sub-steps taken in the last control interval (nonlinear mode).
     pub fn substeps(&self) -> usize {
         self.substeps
     }
 
-    /// The Jacobian spectral-radius bound that sized the sub-step [1/s].
+    /// The Jacobian spectral-radius bound at equilibrium volumes that sizes sub-steps [1/s].
     pub fn stiffness_bound(&self) -> f64 {
         self.stiffness
     }
@@ -318,7 +339,14 @@ impl Simulator {
 
     fn step_nonlinear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
         let n = self.x.len();
-        let h = self.settings.control_dt / self.substeps as f64;
+        let dt = self.settings.control_dt;
+        let (s, r) = self.model.stiffness_state(&self.x, dt, &mut self.scratch);
+        let s = s.max(0.05);
+        let rho = self.stiffness / s;
+        let stable = dt * rho / self.settings.stability_budget;
+        let accurate = dt * rho * r.sqrt() / self.settings.accuracy_budget;
+        self.substeps = self.min_substeps.max(stable.max(accurate).ceil() as usize);
+        let h = dt / self.substeps as f64;
         let mut x0 = self.position;
         let mut end = RoadInput::default();
         for _ in 0..self.substeps {
@@ -351,12 +379,22 @@ impl Simulator {
 
     fn step_linear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
         let dt = self.settings.control_dt;
-        let lin = self.linear.as_ref().expect("linear mode has its discretisation");
+        let lin = self
+            .linear
+            .as_ref()
+            .expect("linear mode has its discretisation");
         let z0 = road.sample(self.position).height;
         let z1 = road.sample(self.position + speed * dt).height;
         let rate = [(z1[0] - z0[0]) / dt, (z1[1] - z0[1]) / dt];
         let n = lin.n;
-        let ext = [z0[0], z0[1], inputs.force[0], inputs.force[1], rate[0], rate[1]];
+        let ext = [
+            z0[0],
+            z0[1],
+            inputs.force[0],
+            inputs.force[1],
+            rate[0],
+            rate[1],
+        ];
         for i in 0..n {
             self.tmp[i] = self.x[i] - self.x_eq[i];
         }
@@ -375,10 +413,7 @@ impl Simulator {
         for i in 0..n {
             self.x[i] = self.x_eq[i] + self.dx[i];
         }
-        RoadInput {
-            height: z1,
-            rate,
-        }
+        RoadInput { height: z1, rate }
     }
 
     fn refresh_signals(&mut self, inputs: &Inputs, road: &RoadInput) {
@@ -419,8 +454,8 @@ impl Simulator {
                 }
                 s.road = road.height;
                 s.force = inputs.force;
-                s.actuator_power = -(inputs.force[0] * s.travel_rate[0]
-                    + inputs.force[1] * s.travel_rate[1]);
+                s.actuator_power =
+                    -(inputs.force[0] * s.travel_rate[0] + inputs.force[1] * s.travel_rate[1]);
                 s.pressure.clear();
                 s.cavitated_nodes = 0;
                 let floor = model

@@ -17,7 +17,10 @@ pub enum Track {
 
 impl Track {
     fn hits(self, side: usize) -> bool {
-        matches!((self, side), (Track::Both, _) | (Track::Left, 0) | (Track::Right, 1))
+        matches!(
+            (self, side),
+            (Track::Both, _) | (Track::Left, 0) | (Track::Right, 1)
+        )
     }
 }
 
@@ -52,7 +55,10 @@ impl RoadEvent {
                 let u = x - self.start;
                 if (0.0..=length).contains(&u) {
                     let w = 2.0 * PI / length;
-                    (0.5 * height * (1.0 - (w * u).cos()), 0.5 * height * w * (w * u).sin())
+                    (
+                        0.5 * height * (1.0 - (w * u).cos()),
+                        0.5 * height * w * (w * u).sin(),
+                    )
                 } else {
                     (0.0, 0.0)
                 }
@@ -93,7 +99,10 @@ mod tests {
         let mut road = EventRoad {
             events: vec![RoadEvent {
                 start: 10.0,
-                shape: EventShape::HalfSine { height: 0.1, length: 1.0 },
+                shape: EventShape::HalfSine {
+                    height: 0.1,
+                    length: 1.0,
+                },
                 track: Track::Right,
             }],
         };
@@ -109,7 +118,10 @@ mod tests {
         let mut road = EventRoad {
             events: vec![RoadEvent {
                 start: 0.0,
-                shape: EventShape::HalfSine { height: 0.1, length: 1.0 },
+                shape: EventShape::HalfSine {
+                    height: 0.1,
+                    length: 1.0,
+                },
                 track: Track::Both,
             }],
         };

@@ -1,0 +1,161 @@
+//! The paper's deterministic scenarios (half-sine bumps under both, the right or the left
+//! wheel) and a runner that records a trajectory and its summary metrics.
+use serde::{Deserialize, Serialize};
+
+use crate::error::{positive, ConfigError, SimError};
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::physics::{Inputs, Signals, Simulator};
+use crate::roads::{EventRoad, EventShape, RoadEvent, Track};
+
+/// Which wheel(s) cross the bump.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BumpScenario {
+    /// Both wheels (symmetric input).
+    BumpBoth,
+    /// Right wheel only.
+    BumpRight,
+    /// Left wheel only.
+    BumpLeft,
+}
+
+impl BumpScenario {
+    /// The scenario's CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::BumpBoth => "bump-both",
+            Self::BumpRight => "bump-right",
+            Self::BumpLeft => "bump-left",
+        }
+    }
+
+    fn track(self) -> Track {
+        match self {
+            Self::BumpBoth => Track::Both,
+            Self::BumpRight => Track::Right,
+            Self::BumpLeft => Track::Left,
+        }
+    }
+}
+
+/// A bump run: the paper's 10 cm obstacle at 15 m/s (54 km/h) by default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BumpRun {
+    /// Bump height [m].
+    pub height: f64,
+    /// Bump length along the road [m] (not in the paper).
+    pub length: f64,
+    /// Vehicle speed [m/s].
+    pub speed: f64,
+    /// Time at which the wheels reach the bump [s] (steady state before it).
+    pub start_time: f64,
+    /// Run duration [s].
+    pub duration: f64,
+}
+
+impl Default for BumpRun {
+    fn default() -> Self {
+        Self {
+            height: 0.10,
+            length: 1.0,
+            speed: 15.0,
+            start_time: 0.5,
+            duration: 3.0,
+        }
+    }
+}
+
+impl BumpRun {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !self.height.is_finite() {
+            return Err(ConfigError::OutOfRange {
+                field: "bump_height".into(),
+                value: self.height,
+                accepted: "a finite height in m (negative for a dip)",
+            });
+        }
+        positive("bump_length", self.length)?;
+        positive("speed", self.speed)?;
+        crate::error::non_negative("start_time", self.start_time)?;
+        positive("duration", self.duration)
+    }
+
+    /// The road of this run for `scenario`.
+    pub fn road(&self, scenario: BumpScenario) -> EventRoad {
+        EventRoad {
+            events: vec![RoadEvent {
+                start: self.speed * self.start_time,
+                shape: EventShape::HalfSine {
+                    height: self.height,
+                    length: self.length,
+                },
+                track: scenario.track(),
+            }],
+        }
+    }
+}
+
+/// One recorded control step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrajectoryRow {
+    /// Time [s].
+    pub t: f64,
+    /// `[x_s, θ, x_ul, x_ur]` [m, rad, m, m].
+    pub heave: [f64; 4],
+    /// The step's signals.
+    pub signals: Signals,
+}
+
+/// A recorded run: rows from t = 0 (equilibrium) and the summary metrics.
+#[derive(Clone, Debug)]
+pub struct Trajectory {
+    /// Rows at every control step, t = 0 first.
+    pub rows: Vec<TrajectoryRow>,
+    /// Summary metrics over the run.
+    pub metrics: Metrics,
+    /// Fluid content per closed circuit at start and end [m³].
+    pub circuit_contents: (Vec<f64>, Vec<f64>),
+}
+
+/// Runs `sim` from its current state for `run.duration` over `scenario` with zero control
+/// input, recording every control step.
+pub fn run_bump(
+    sim: &mut Simulator,
+    scenario: BumpScenario,
+    run: &BumpRun,
+) -> Result<Trajectory, SimError> {
+    let mut road = run.road(scenario);
+    let dt = sim.settings().control_dt;
+    let steps = (run.duration / dt).round() as usize;
+    let inputs = Inputs::default();
+    let mut acc = MetricsAccumulator::default();
+    let heave = |sim: &Simulator| {
+        let x = sim.state();
+        [x[0], x[1], x[2], x[3]]
+    };
+    let start = sim.model().circuit_contents(sim.state());
+    let mut rows = Vec::with_capacity(steps + 1);
+    rows.push(TrajectoryRow {
+        t: sim.time(),
+        heave: heave(sim),
+        signals: sim.signals().clone(),
+    });
+    for _ in 0..steps {
+        let signals = sim.step(&inputs, &mut road, run.speed)?.clone();
+        let h = heave(sim);
+        acc.push(h, &signals, dt);
+        rows.push(TrajectoryRow {
+            t: sim.time(),
+            heave: h,
+            signals,
+        });
+    }
+    let end = sim.model().circuit_contents(sim.state());
+    Ok(Trajectory {
+        rows,
+        metrics: acc.finish(),
+        circuit_contents: (start, end),
+    })
+}
