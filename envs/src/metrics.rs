@@ -20,6 +20,7 @@ pub struct MetricsAccumulator {
     cavitated: usize,
     peak_pressure: f64,
     min_pressure: f64,
+    has_pressure: bool,
     energy: f64,
 }
 
@@ -50,10 +51,10 @@ pub struct Metrics {
     pub contact_loss_frac: f64,
     /// Share of steps with any node cavitated [–].
     pub cavitation_frac: f64,
-    /// Highest node pressure [Pa absolute] (0 without hydraulics).
-    pub peak_pressure: f64,
-    /// Lowest node pressure [Pa absolute] (0 without hydraulics).
-    pub min_pressure: f64,
+    /// Highest node pressure [Pa absolute] (`None` without hydraulics).
+    pub peak_pressure: Option<f64>,
+    /// Lowest node pressure [Pa absolute] (`None` without hydraulics).
+    pub min_pressure: Option<f64>,
     /// Actuator energy `∫ |P_actuator| dt` [J].
     pub energy_j: f64,
 }
@@ -83,6 +84,7 @@ impl MetricsAccumulator {
             self.cavitated += 1;
         }
         for &p in &s.pressure {
+            self.has_pressure = true;
             self.peak_pressure = self.peak_pressure.max(p);
             self.min_pressure = self.min_pressure.min(p);
         }
@@ -92,11 +94,6 @@ impl MetricsAccumulator {
     /// The metrics so far (zeros before the first step).
     pub fn finish(&self) -> Metrics {
         let n = self.n.max(1) as f64;
-        let min_pressure = if self.min_pressure.is_finite() {
-            self.min_pressure
-        } else {
-            0.0
-        };
         Metrics {
             peak_body: self.peak_body,
             peak_wheel_l: self.peak_wheel[0],
@@ -110,8 +107,8 @@ impl MetricsAccumulator {
             rms_travel_r: (self.sum_travel2[1] / n).sqrt(),
             contact_loss_frac: self.contact_lost as f64 / n,
             cavitation_frac: self.cavitated as f64 / n,
-            peak_pressure: self.peak_pressure,
-            min_pressure,
+            peak_pressure: self.has_pressure.then_some(self.peak_pressure),
+            min_pressure: self.has_pressure.then_some(self.min_pressure),
             energy_j: self.energy,
         }
     }

@@ -13,8 +13,8 @@ fn peaks(m: &Metrics) -> [(&'static str, f64); 8] {
         ("peak_acc", m.peak_acc),
         ("peak_roll", m.peak_roll),
         ("max_travel", m.max_travel),
-        ("peak_pressure", m.peak_pressure),
-        ("min_pressure", m.min_pressure),
+        ("peak_pressure", m.peak_pressure.unwrap_or(0.0)),
+        ("min_pressure", m.min_pressure.unwrap_or(0.0)),
     ]
 }
 

@@ -44,6 +44,35 @@ pub(crate) enum Linearisation {
     StiffBound { opening: f64 },
 }
 
+impl LinearModel {
+    /// Frequency responses of `[x_s, θ, x_ul, x_ur]` [m/m, rad/m, m/m, m/m] to the road input
+    /// `x_g = excitation · e^{jωt}` ([1, 1] in phase, [1, −1] anti-phase), at each frequency
+    /// [Hz]; `None` where `jω` is a root of the model.
+    pub fn frequency_response(
+        &self,
+        freqs_hz: &[f64],
+        excitation: [f64; 2],
+    ) -> Vec<Option<[Complex<f64>; 4]>> {
+        let n = self.a.nrows();
+        let a = self.a.map(|x| Complex::new(x, 0.0));
+        freqs_hz
+            .iter()
+            .map(|&f| {
+                let jw = Complex::new(0.0, 2.0 * std::f64::consts::PI * f);
+                let m = DMatrix::<Complex<f64>>::identity(n, n) * jw - &a;
+                let mut b = DVector::<Complex<f64>>::zeros(n);
+                for r in 0..n {
+                    for (i, e) in excitation.iter().enumerate() {
+                        b[r] += (self.b_road[(r, i)] + jw * self.b_road[(r, 2 + i)]) * *e;
+                    }
+                }
+                let x = m.lu().solve(&b)?;
+                Some([x[0], x[1], x[2], x[3]])
+            })
+            .collect()
+    }
+}
+
 impl HalfCarModel {
     /// The linear state-space model about static equilibrium.
     pub fn linear_model(&self) -> LinearModel {
@@ -204,13 +233,16 @@ impl HalfCarModel {
             .fold(0.0, f64::max)
     }
 
-    /// Modes of the linear model, sorted by frequency; complex pairs counted once.
+    /// Modes of the linear model, sorted by frequency; complex pairs counted once, and the
+    /// zero roots of conserved circuit contents left out.
     pub fn modes(&self) -> Vec<Mode> {
         let lin = self.linear_model();
         let eig = lin.a.complex_eigenvalues();
+        let radius = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
         let mut modes = Vec::new();
         for l in eig.iter() {
-            if l.im < 0.0 || l.norm() < 1e-9 {
+            // zero roots: one per closed fluid circuit (its content is conserved), not modes
+            if l.im < 0.0 || l.norm() < 1e-9 * radius {
                 continue;
             }
             let damping = if l.im == 0.0 { 1.0 } else { -l.re / l.norm() };

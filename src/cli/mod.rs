@@ -1,0 +1,90 @@
+//! Command-line interface: argument parsing (clap) and dispatch to one module per subcommand.
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use hisrl::envs::{ConfigError, SimError};
+use hisrl::plot::PlotError;
+
+mod frf;
+mod modes;
+mod output;
+mod simulate;
+
+/// hisrl: roll-plane half car with a hydraulically interconnected suspension (HIS).
+#[derive(Debug, Parser)]
+#[command(name = "hisrl", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// One run of a suspension over a road scenario: trajectory.csv, summary.json, PNG plots.
+    Simulate(simulate::SimulateArgs),
+    /// Modes of the linear model: natural frequency, damping ratio, dominant DOF.
+    Modes(modes::ModesArgs),
+    /// Frequency responses of body heave, roll and wheel heave to road input: frf.csv, PNGs.
+    Frf(frf::FrfArgs),
+}
+
+/// Dispatches the parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Frf(a) => frf::run(a),
+    }
+}
+
+/// Everything a subcommand can fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// An invalid preset, config or argument value (exit code 2).
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The simulation failed.
+    #[error("simulation failed")]
+    Sim(#[from] SimError),
+    /// A file or directory could not be written.
+    #[error("cannot write {path:?}")]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The I/O cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A CSV file could not be written.
+    #[error("cannot write {path:?}")]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// The CSV cause.
+        #[source]
+        source: csv::Error,
+    },
+    /// A plot could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// JSON could not be produced.
+    #[error("cannot serialise {what} as JSON")]
+    Json {
+        /// What was being written.
+        what: &'static str,
+        /// The serde cause.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+impl CliError {
+    /// Process exit code: 2 for bad input, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Config(_) => 2,
+            Self::Sim(SimError::NonFiniteInput { .. } | SimError::WrongLength { .. }) => 2,
+            _ => 1,
+        }
+    }
+}

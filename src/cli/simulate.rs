@@ -1,0 +1,323 @@
+//! `hisrl simulate`: one run of a suspension over a bump scenario, written as
+//! `trajectory.csv`, `summary.json` and PNG plots.
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use hisrl::envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
+use hisrl::envs::presets;
+use hisrl::envs::scenario::{run_bump, BumpRun, BumpScenario, Trajectory};
+use hisrl::plot::{line_chart, Chart, Series};
+
+use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
+use super::CliError;
+
+/// Road scenarios of `hisrl simulate`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ScenarioArg {
+    /// 10 cm half-sine bump under both wheels.
+    BumpBoth,
+    /// The bump under the right wheel only.
+    BumpRight,
+    /// The bump under the left wheel only.
+    BumpLeft,
+}
+
+/// Physics models of `hisrl simulate`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum PhysicsArg {
+    /// Full model: lift-off, stops, cavitation, pressure-dependent compliance, friction.
+    Nonlinear,
+    /// Linear model about equilibrium, stepped exactly.
+    Linear,
+}
+
+/// Arguments of `hisrl simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Suspension preset (passive, his-paper, his-paper-precharged, his-classic) or a .toml file.
+    #[arg(long, default_value = "his-paper")]
+    suspension: String,
+    /// Road scenario.
+    #[arg(long, value_enum)]
+    scenario: ScenarioArg,
+    /// Bump height [m] (negative for a dip).
+    #[arg(long, default_value_t = BumpRun::default().height, allow_negative_numbers = true)]
+    bump_height: f64,
+    /// Bump length along the road [m].
+    #[arg(long, default_value_t = BumpRun::default().length)]
+    bump_length: f64,
+    /// Vehicle speed [m/s].
+    #[arg(long, default_value_t = BumpRun::default().speed)]
+    speed: f64,
+    /// Time at which the wheels reach the bump [s].
+    #[arg(long, default_value_t = BumpRun::default().start_time)]
+    start_time: f64,
+    /// Run duration [s].
+    #[arg(long, default_value_t = BumpRun::default().duration)]
+    duration: f64,
+    /// Physics model.
+    #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
+    physics: PhysicsArg,
+    /// Output directory (created); default `out/simulate/<suspension>-<scenario>`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print summary.json's object on stdout (nothing else).
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `hisrl simulate`.
+pub fn run(args: SimulateArgs) -> Result<(), CliError> {
+    let scenario = match args.scenario {
+        ScenarioArg::BumpBoth => BumpScenario::BumpBoth,
+        ScenarioArg::BumpRight => BumpScenario::BumpRight,
+        ScenarioArg::BumpLeft => BumpScenario::BumpLeft,
+    };
+    let (mode, mode_name) = match args.physics {
+        PhysicsArg::Nonlinear => (PhysicsMode::Nonlinear, "nonlinear"),
+        PhysicsArg::Linear => (PhysicsMode::Linear, "linear"),
+    };
+    let run = BumpRun {
+        height: args.bump_height,
+        length: args.bump_length,
+        speed: args.speed,
+        start_time: args.start_time,
+        duration: args.duration,
+    };
+    run.validate()?;
+    let cfg = presets::suspension(&args.suspension)?;
+    let model = HalfCarModel::new(&cfg)?;
+    let node_names: Vec<String> = model.node_names().iter().map(|s| s.to_string()).collect();
+    let mut sim = Simulator::new(model, mode, StepSettings::default())?;
+    let traj = run_bump(&mut sim, scenario, &run)?;
+
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("out/simulate/{}-{}", cfg.name, scenario.name())));
+    create_dir(&out)?;
+    let mut written = Written::default();
+    written.push(write_trajectory(&out, &traj, &node_names)?);
+
+    let mut summary = serde_json::Map::new();
+    summary.insert("suspension".into(), cfg.name.clone().into());
+    summary.insert("scenario".into(), scenario.name().into());
+    summary.insert("controller".into(), "passive".into());
+    summary.insert("physics".into(), mode_name.into());
+    if let serde_json::Value::Object(m) =
+        serde_json::to_value(&traj.metrics).map_err(|source| CliError::Json {
+            what: "metrics",
+            source,
+        })?
+    {
+        summary.extend(m);
+    }
+    let summary = serde_json::Value::Object(summary);
+    let summary_path = out.join("summary.json");
+    write_json(&summary_path, &summary, "summary")?;
+    written.push(summary_path);
+
+    let travel_limit = cfg.strut.travel_limit;
+    let static_load = cfg.vehicle.static_tyre_loads();
+    let floor = cfg
+        .hydraulics
+        .as_ref()
+        .map(|h| h.fluid.air_release_pressure);
+    let title = |what: &str| format!("{} — {} — {what}", cfg.name, scenario.name());
+    for (file, chart) in charts(&traj, &node_names, travel_limit, static_load, floor, &title) {
+        let path = out.join(file);
+        line_chart(&path, &chart)?;
+        written.push(path);
+    }
+
+    if args.json {
+        println!("{}", to_json(&summary, "summary")?);
+    } else {
+        let m = &traj.metrics;
+        println!(
+            "{} over {} at {} m/s ({mode_name} physics, {} s):",
+            cfg.name,
+            scenario.name(),
+            run.speed,
+            run.duration
+        );
+        println!(
+            "  peak body heave  {:8.4} m     peak roll   {:8.5} rad",
+            m.peak_body, m.peak_roll
+        );
+        println!(
+            "  peak wheel l / r {:8.4} / {:.4} m   max travel {:.4} m",
+            m.peak_wheel_l, m.peak_wheel_r, m.max_travel
+        );
+        println!(
+            "  peak / rms acc   {:8.3} / {:.3} m/s²",
+            m.peak_acc, m.rms_acc
+        );
+        println!(
+            "  contact loss     {:8.3}        cavitation  {:8.3} (share of time)",
+            m.contact_loss_frac, m.cavitation_frac
+        );
+        if let (Some(hi), Some(lo)) = (m.peak_pressure, m.min_pressure) {
+            println!("  pressure range   {:8.0} .. {:.0} Pa abs", lo, hi);
+        }
+    }
+    written.report();
+    Ok(())
+}
+
+/// Writes `trajectory.csv`: one row per control step, SI units, pressures in Pa absolute.
+fn write_trajectory(out: &Path, traj: &Trajectory, nodes: &[String]) -> Result<PathBuf, CliError> {
+    let path = out.join("trajectory.csv");
+    let mut w = csv_writer(&path)?;
+    let mut header: Vec<String> = [
+        "t",
+        "x_s",
+        "theta",
+        "x_ul",
+        "x_ur",
+        "x_gl",
+        "x_gr",
+        "acc_s",
+        "acc_theta",
+        "s_l",
+        "s_r",
+        "tyre_l",
+        "tyre_r",
+        "u_l",
+        "u_r",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend(nodes.iter().map(|n| format!("p_{n}")));
+    w.write_record(&header).map_err(csv_error(&path))?;
+    for r in &traj.rows {
+        let s = &r.signals;
+        let mut rec = vec![
+            r.t,
+            r.heave[0],
+            r.heave[1],
+            r.heave[2],
+            r.heave[3],
+            s.road[0],
+            s.road[1],
+            s.acc_body,
+            s.acc_roll,
+            s.travel[0],
+            s.travel[1],
+            s.tyre_load[0],
+            s.tyre_load[1],
+            s.force[0],
+            s.force[1],
+        ];
+        rec.extend(&s.pressure);
+        w.write_record(rec.iter().map(|v| v.to_string()))
+            .map_err(csv_error(&path))?;
+    }
+    w.flush().map_err(|source| CliError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
+
+/// The PNG charts of one run: body, roll, wheels, travel, tyre loads, pressures.
+fn charts(
+    traj: &Trajectory,
+    nodes: &[String],
+    travel_limit: f64,
+    static_load: [f64; 2],
+    floor: Option<f64>,
+    title: &dyn Fn(&str) -> String,
+) -> Vec<(&'static str, Chart)> {
+    let series = |f: &dyn Fn(&hisrl::envs::scenario::TrajectoryRow) -> f64| -> Vec<(f64, f64)> {
+        traj.rows.iter().map(|r| (r.t, f(r))).collect()
+    };
+    let flat = |v: f64| {
+        let (t0, t1) = (traj.rows[0].t, traj.rows[traj.rows.len() - 1].t);
+        vec![(t0, v), (t1, v)]
+    };
+    let chart = |what: &str, y: &str, series: Vec<Series>| Chart {
+        title: title(what),
+        x_label: "time [s]".into(),
+        y_label: y.into(),
+        series,
+        log_x: false,
+    };
+    let mut out = vec![
+        (
+            "body_heave.png",
+            chart(
+                "body heave",
+                "body heave x_s from equilibrium [mm]",
+                vec![Series::solid("x_s", series(&|r| 1e3 * r.heave[0]))],
+            ),
+        ),
+        (
+            "roll.png",
+            chart(
+                "body roll",
+                "roll θ (+ right side up) [deg]",
+                vec![Series::solid("θ", series(&|r| r.heave[1].to_degrees()))],
+            ),
+        ),
+        (
+            "body_acceleration.png",
+            chart(
+                "body heave acceleration",
+                "ẍ_s [m/s²]",
+                vec![Series::solid("ẍ_s", series(&|r| r.signals.acc_body))],
+            ),
+        ),
+        (
+            "wheels.png",
+            chart(
+                "wheel heave and road input",
+                "heave from equilibrium [mm]",
+                vec![
+                    Series::solid("left wheel x_ul", series(&|r| 1e3 * r.heave[2])),
+                    Series::solid("right wheel x_ur", series(&|r| 1e3 * r.heave[3])),
+                    Series::dashed("road left x_gl", series(&|r| 1e3 * r.signals.road[0])),
+                    Series::dashed("road right x_gr", series(&|r| 1e3 * r.signals.road[1])),
+                ],
+            ),
+        ),
+        (
+            "travel.png",
+            chart(
+                "suspension travel (+ = compression)",
+                "strut compression [mm]",
+                vec![
+                    Series::solid("left s_l", series(&|r| 1e3 * r.signals.travel[0])),
+                    Series::solid("right s_r", series(&|r| 1e3 * r.signals.travel[1])),
+                    Series::dashed("stop (bump)", flat(1e3 * travel_limit)),
+                    Series::dashed("stop (rebound)", flat(-1e3 * travel_limit)),
+                ],
+            ),
+        ),
+        (
+            "tyre_loads.png",
+            chart(
+                "tyre loads (0 = wheel off the road)",
+                "tyre load [kN]",
+                vec![
+                    Series::solid("left", series(&|r| 1e-3 * r.signals.tyre_load[0])),
+                    Series::solid("right", series(&|r| 1e-3 * r.signals.tyre_load[1])),
+                    Series::dashed("static load", flat(1e-3 * static_load[0])),
+                ],
+            ),
+        ),
+    ];
+    if let Some(floor) = floor {
+        let mut s: Vec<Series> = nodes
+            .iter()
+            .enumerate()
+            .map(|(j, n)| Series::solid(n.clone(), series(&|r| 1e-5 * r.signals.pressure[j])))
+            .collect();
+        s.push(Series::dashed("cavitation floor", flat(1e-5 * floor)));
+        out.push((
+            "pressures.png",
+            chart("node pressures", "absolute pressure [bar]", s),
+        ));
+    }
+    out
+}

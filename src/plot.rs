@@ -1,0 +1,203 @@
+//! PNG line charts (plotters, bitmap backend) with titled axes, units and a legend. The font
+//! is embedded (DejaVu Sans, `assets/fonts`), so plots render the same on every machine.
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
+use plotters::prelude::*;
+
+/// One line of a chart.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// `(x, y)` points in plot units.
+    pub points: Vec<(f64, f64)>,
+    /// Dashed (references: road input, limits, static loads) instead of solid.
+    pub dashed: bool,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn solid(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            dashed: false,
+        }
+    }
+
+    /// A dashed reference line.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            dashed: true,
+        }
+    }
+}
+
+/// A chart: title, axis labels with units, its lines, and the x axis scale.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis label with unit, e.g. `time [s]`.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Logarithmic x axis (frequency responses).
+    pub log_x: bool,
+}
+
+/// A plot that could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The chart has no finite point to draw.
+    #[error("chart {title:?} has no finite data")]
+    Empty {
+        /// Chart title.
+        title: String,
+    },
+    /// The embedded font could not be loaded.
+    #[error("the embedded DejaVu Sans font cannot be loaded")]
+    Font,
+    /// The backend failed (e.g. the file cannot be written).
+    #[error("cannot draw {path:?}: {message}")]
+    Draw {
+        /// Target file.
+        path: PathBuf,
+        /// The backend's message.
+        message: String,
+    },
+}
+
+const WIDTH: u32 = 1200;
+const HEIGHT: u32 = 700;
+const FONT: &str = "sans-serif";
+/// Okabe–Ito colour-blind-safe colours, then darker variants for charts with many lines.
+const PALETTE: [RGBColor; 12] = [
+    RGBColor(0, 0, 0),
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(120, 120, 120),
+    RGBColor(140, 60, 20),
+    RGBColor(90, 40, 140),
+    RGBColor(20, 90, 60),
+    RGBColor(200, 30, 60),
+];
+
+fn register_font() -> Result<(), PlotError> {
+    static ONCE: OnceLock<bool> = OnceLock::new();
+    let ok = *ONCE.get_or_init(|| {
+        let bytes: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+        plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok()
+    });
+    ok.then_some(()).ok_or(PlotError::Font)
+}
+
+/// Finite bounds of all points, padded by 5 % (and widened when flat).
+fn bounds(chart: &Chart) -> Option<((f64, f64), (f64, f64))> {
+    let pts = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0));
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    let mut any = false;
+    for &(x, y) in pts {
+        any = true;
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !any {
+        return None;
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let pad = if y1 > y0 {
+        0.05 * (y1 - y0)
+    } else {
+        y0.abs().max(1.0) * 0.1
+    };
+    Some(((x0, x1), (y0 - pad, y1 + pad)))
+}
+
+/// Writes `chart` as a PNG at `path`.
+pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), PlotError> {
+    register_font()?;
+    let ((x0, x1), (y0, y1)) = bounds(chart).ok_or_else(|| PlotError::Empty {
+        title: chart.title.clone(),
+    })?;
+    let err = |e: &dyn std::fmt::Display| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    if chart.log_x {
+        draw(path, chart, (x0..x1).log_scale(), y0..y1).map_err(|e| err(&e))
+    } else {
+        draw(path, chart, x0..x1, y0..y1).map_err(|e| err(&e))
+    }
+}
+
+fn draw<X>(
+    path: &Path,
+    chart: &Chart,
+    x_range: X,
+    y_range: std::ops::Range<f64>,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    X: AsRangedCoord<Value = f64>,
+    X::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut ctx = ChartBuilder::on(&root)
+        .caption(&chart.title, (FONT, 30))
+        .margin(20)
+        .x_label_area_size(60)
+        .y_label_area_size(100)
+        .build_cartesian_2d(x_range, y_range)?;
+    ctx.configure_mesh()
+        .x_desc(chart.x_label.as_str())
+        .y_desc(chart.y_label.as_str())
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 22))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, s) in chart.series.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let style = ShapeStyle::from(&color).stroke_width(2);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let anno = if s.dashed {
+            ctx.draw_series(DashedLineSeries::new(pts, 10, 6, style))?
+        } else {
+            ctx.draw_series(LineSeries::new(pts, style))?
+        };
+        anno.label(s.name.as_str()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3))
+        });
+    }
+    ctx.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((FONT, 20))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
