@@ -14,12 +14,15 @@ use super::CliError;
 /// Road scenarios of `hisrl simulate`.
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum ScenarioArg {
-    /// 10 cm half-sine bump under both wheels.
-    BumpBoth,
+    /// Half-sine bump under both wheels.
+    #[value(name = "bump-both")]
+    Both,
     /// The bump under the right wheel only.
-    BumpRight,
+    #[value(name = "bump-right")]
+    Right,
     /// The bump under the left wheel only.
-    BumpLeft,
+    #[value(name = "bump-left")]
+    Left,
 }
 
 /// Physics models of `hisrl simulate`.
@@ -69,9 +72,9 @@ pub struct SimulateArgs {
 /// Runs `hisrl simulate`.
 pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     let scenario = match args.scenario {
-        ScenarioArg::BumpBoth => BumpScenario::BumpBoth,
-        ScenarioArg::BumpRight => BumpScenario::BumpRight,
-        ScenarioArg::BumpLeft => BumpScenario::BumpLeft,
+        ScenarioArg::Both => BumpScenario::BumpBoth,
+        ScenarioArg::Right => BumpScenario::BumpRight,
+        ScenarioArg::Left => BumpScenario::BumpLeft,
     };
     let (mode, mode_name) = match args.physics {
         PhysicsArg::Nonlinear => (PhysicsMode::Nonlinear, "nonlinear"),
