@@ -1,1 +1,59 @@
-fn main() {}
+//! One 5 ms control step of each suspension preset in both physics modes, on a continuous
+//! two-track wavy road (exercises every state, never settles).
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use hisrl_envs::physics::{HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings};
+use hisrl_envs::presets;
+use hisrl_envs::roads::{Road, TrackSample};
+
+/// Two sines per track, out of phase left/right: ±2 cm of mixed bounce and roll input.
+struct WavyRoad;
+
+impl Road for WavyRoad {
+    fn sample(&mut self, x: f64) -> TrackSample {
+        let w = |x: f64, phase: f64| {
+            let (a, b) = (
+                2.0 * std::f64::consts::PI / 7.0,
+                2.0 * std::f64::consts::PI / 1.3,
+            );
+            (
+                0.01 * (a * x + phase).sin() + 0.005 * (b * x).sin(),
+                0.01 * a * (a * x + phase).cos() + 0.005 * b * (b * x).cos(),
+            )
+        };
+        let (l, dl) = w(x, 0.0);
+        let (r, dr) = w(x, 1.0);
+        TrackSample {
+            height: [l, r],
+            slope: [dl, dr],
+        }
+    }
+}
+
+fn control_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("control_step_5ms");
+    group.throughput(Throughput::Elements(1));
+    for name in presets::suspension_names() {
+        let model = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+        for (mode, label) in [
+            (PhysicsMode::Nonlinear, "nonlinear"),
+            (PhysicsMode::Linear, "linear"),
+        ] {
+            let mut sim = Simulator::new(model.clone(), mode, StepSettings::default()).unwrap();
+            let mut road = WavyRoad;
+            let inputs = Inputs::default();
+            // leave the equilibrium first
+            for _ in 0..400 {
+                sim.step(&inputs, &mut road, 15.0).unwrap();
+            }
+            group.bench_function(BenchmarkId::new(label, name), |b| {
+                b.iter(|| {
+                    sim.step(&inputs, &mut road, 15.0).unwrap();
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, control_step);
+criterion_main!(benches);

@@ -145,10 +145,10 @@ fn lossless(name: &str) -> SuspensionConfig {
 
 /// Worst |E(t) − E(0)| [J] and E(0) over 2 s from a displaced, moving start on a flat road.
 fn energy_drift(m: &HalfCarModel, refine: f64) -> (f64, f64) {
+    // fixed steps at 1e-4 s / refine (a loose tolerance accepts every step at the cap)
     let settings = StepSettings {
         max_substep: 1e-4 / refine,
-        stability_budget: 1.0 / refine,
-        accuracy_budget: 0.6 / refine,
+        tolerance: 1e3,
         ..StepSettings::default()
     };
     let mut s = Simulator::new(m.clone(), PhysicsMode::Nonlinear, settings).unwrap();
@@ -172,11 +172,12 @@ fn energy_drift(m: &HalfCarModel, refine: f64) -> (f64, f64) {
 fn energy_is_conserved_with_all_resistances_zero() {
     for name in all() {
         let m = HalfCarModel::new(&lossless(name)).unwrap();
-        let (coarse, _) = energy_drift(&m, 4.0);
-        let (fine, e0) = energy_drift(&m, 16.0);
+        let (coarse, _) = energy_drift(&m, 16.0);
+        let (fine, e0) = energy_drift(&m, 64.0);
         // what drift remains is the integrator's: it shrinks with the step (a modelling error
-        // would not), and at the fine step it is below 2e-5 of the energy
-        assert!(fine < 2e-5 * e0, "{name}: energy drift {fine} J of {e0} J");
+        // would not; his-paper measured 4e-5 → 2e-8 of E₀ from 6.25 to 1.6 µs), and at the fine
+        // step it is below 2e-6 of the energy
+        assert!(fine < 2e-6 * e0, "{name}: energy drift {fine} J of {e0} J");
         assert!(
             fine < 0.5 * coarse || fine < 1e-9 * e0,
             "{name}: drift {fine} J does not shrink with the step (coarse {coarse} J)"

@@ -407,26 +407,33 @@ impl HalfCarModel {
         }
     }
 
-    /// How stiff the hydraulics are now, relative to the bound at equilibrium: returns
-    /// `(s, r)` with `s` the smallest node-volume ratio `V/V₀` reachable within `horizon` [s]
-    /// (current rate, doubled as a margin) and `r = max_j C_liquid,j / C_tangent,j(p_j)` ∈ (0, 1]
-    /// (1 when a node is as stiff as its liquid; entrained air and gas soften it);
-    /// `(1, 1)` without hydraulics.
-    pub(crate) fn stiffness_state(&self, x: &[f64], horizon: f64, sc: &mut Scratch) -> (f64, f64) {
+    /// Smallest ratio over nodes of the geometric volume `V_j` a short time `horizon` [s]
+    /// ahead (at the current rate, doubled as a margin) to its equilibrium volume `V₀_j`;
+    /// 1 without hydraulics.
+    pub(crate) fn min_volume_ratio(&self, x: &[f64], horizon: f64, sc: &mut Scratch) -> f64 {
         let Some(net) = &self.network else {
-            return (1.0, 1.0);
+            return 1.0;
         };
-        let lay = &self.layout;
-        let nq = lay.n_q;
+        let nq = self.layout.n_q;
         self.volumes(net, &x[..nq], &x[nq..2 * nq], sc);
-        self.pressures(net, &x[lay.content()..lay.flow()], sc);
-        let mut s: f64 = 1.0;
-        let mut r: f64 = 0.0;
-        for (j, n) in net.nodes.iter().enumerate() {
-            s = s.min((sc.volume[j] - 2.0 * horizon * sc.volume_rate[j].abs()) / n.v0);
-            r = r.max(n.law.compliance / n.law.tangent_compliance(sc.pressure[j]));
+        net.nodes
+            .iter()
+            .enumerate()
+            .map(|(j, n)| (sc.volume[j] - 2.0 * horizon * sc.volume_rate[j].abs()) / n.v0)
+            .fold(1.0, f64::min)
+    }
+
+    /// Per-state error scales of the integrator: 1 mm (or mrad), 1 cm/s, the content that moves
+    /// a liquid-stiff node by 1 bar, 10 cm³/s of pipe flow.
+    pub(crate) fn error_scales(&self) -> Vec<f64> {
+        let lay = &self.layout;
+        let mut s = vec![1e-3; lay.n_q];
+        s.extend(std::iter::repeat_n(1e-2, lay.n_q));
+        if let Some(net) = &self.network {
+            s.extend(net.nodes.iter().map(|n| 1e5 * n.law.compliance));
         }
-        (s, r)
+        s.extend(std::iter::repeat_n(1e-5, lay.n_flows));
+        s
     }
 
     /// Valve coefficients `(r/o, c/o²)` of pipe `i` at the given openings.

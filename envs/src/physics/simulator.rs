@@ -2,20 +2,17 @@
 //! RK4 on sub-steps sized from the model's stiffness bound, or the linear model by its exact
 //! discretisation (matrix exponential; inputs held, road heights linear over the interval).
 //!
-//! Sub-step rule (nonlinear): `ρ₀` bounds the Jacobian's spectral radius at the equilibrium
-//! volumes for any pressure (liquid-only compliance, stops engaged). Hydraulic stiffness grows
-//! as `1/V` and as `1/C(p)`, so each control step takes
-//!
-//! ```text
-//! h = min(max_substep, stability_budget · s / ρ₀, accuracy_budget · s / (ρ₀ √r))
-//! ```
-//!
-//! with `s` the smallest node-volume ratio `V/V₀` reachable within the step and `r` the
-//! largest ratio of liquid to current tangent compliance over the nodes (see
-//! `HalfCarModel::stiffness_state`). The first bound keeps RK4 stable whatever the pressure
-//! does within the step; the second resolves the fast hydraulic modes where the fluid is
-//! stiff now (high pressure, air compressed). The rule depends on the state only, so runs
-//! stay bit-reproducible.
+//! Sub-steps (nonlinear): classical RK4 with an embedded error estimate and a hard stability
+//! cap. `ρ₀` bounds the Jacobian's spectral radius at the equilibrium volumes for any pressure
+//! (liquid-only compliance, stops engaged); hydraulic stiffness grows as `1/V`, so no sub-step
+//! exceeds `h_cap = min(max_substep, stability_budget · s / ρ₀)`, with `s` the smallest
+//! node-volume ratio `V/V₀` reachable within the control step. Below the cap the step follows
+//! the local error: with `k₅ = f(x_{n+1})` (reused as the next `k₁`, so free),
+//! `e = h/6 |k₄ − k₅|` is an O(h³) estimate, normalised per state by
+//! `tolerance · scale_i` (1 mm, 1 cm/s, the content that moves a liquid-stiff node by 1 bar,
+//! 10 cm³/s). Steps with a norm above 1 are retried smaller; `h ← h · clamp(0.9 e^(−1/3),
+//! 0.2, 2)`. Everything depends on the state and the settings only, so runs stay
+//! bit-reproducible.
 use nalgebra::DMatrix;
 
 use super::linear::LinearModel;
@@ -44,9 +41,9 @@ pub struct StepSettings {
     /// RK4 stability budget `|λ|_max · h` (the RK4 region reaches 2.78 on the real and 2.83
     /// on the imaginary axis; 2.5 keeps a margin) [–].
     pub stability_budget: f64,
-    /// Accuracy budget `ω_now · h` for the fastest mode at the current stiffness [–]
-    /// (chosen by the convergence test: bump peaks within 1 % of a 10× finer run).
-    pub accuracy_budget: f64,
+    /// Local error tolerance, relative to the per-state scales [–] (chosen by the
+    /// convergence test: bump peaks within 1 % of a fixed-step RK4 reference at 1e-5 s).
+    pub tolerance: f64,
 }
 
 impl Default for StepSettings {
@@ -55,7 +52,7 @@ impl Default for StepSettings {
             control_dt: 0.005,
             max_substep: 0.001,
             stability_budget: 2.5,
-            accuracy_budget: 0.6,
+            tolerance: 1e-2,
         }
     }
 }
@@ -72,7 +69,7 @@ impl StepSettings {
                 accepted: "(0, 2.78]",
             });
         }
-        positive("step.accuracy_budget", self.accuracy_budget)?;
+        positive("step.tolerance", self.tolerance)?;
         Ok(())
     }
 }
@@ -145,10 +142,13 @@ pub struct Simulator {
     t: f64,
     position: f64,
     substeps: usize,
-    min_substeps: usize,
+    rejected: usize,
+    h_last: f64,
     stiffness: f64,
-    k: [Vec<f64>; 4],
+    error_scale: Vec<f64>,
+    k: [Vec<f64>; 5],
     tmp: Vec<f64>,
+    x_new: Vec<f64>,
     backup: Vec<f64>,
     dx: Vec<f64>,
     scratch: Scratch,
@@ -166,10 +166,10 @@ impl Simulator {
         settings.validate()?;
         let n = model.layout().len();
         let stiffness = model.stiffness_bound();
-        let min_substeps = ((settings.control_dt / settings.max_substep).ceil() as usize).max(1);
         let linear =
             (mode == PhysicsMode::Linear).then(|| DiscreteLinear::new(&model, settings.control_dt));
         let x_eq = model.equilibrium();
+        let error_scale = model.error_scales();
         let mut sim = Self {
             scratch: model.scratch(),
             x: x_eq.clone(),
@@ -179,11 +179,14 @@ impl Simulator {
             settings,
             t: 0.0,
             position: 0.0,
-            substeps: min_substeps,
-            min_substeps,
+            substeps: 0,
+            rejected: 0,
+            h_last: f64::INFINITY,
             stiffness,
+            error_scale,
             k: std::array::from_fn(|_| vec![0.0; n]),
             tmp: vec![0.0; n],
+            x_new: vec![0.0; n],
             backup: vec![0.0; n],
             dx: vec![0.0; n],
             signals: Signals::default(),
@@ -196,6 +199,7 @@ impl Simulator {
     /// Back to static equilibrium at time 0, position 0.
     pub fn reset(&mut self) {
         self.x.copy_from_slice(&self.x_eq);
+        self.h_last = f64::INFINITY;
         self.t = 0.0;
         self.position = 0.0;
         let road = RoadInput::default();
@@ -218,9 +222,14 @@ impl Simulator {
         &self.settings
     }
 
-    /// RK4 sub-steps taken in the last control interval (nonlinear mode).
+    /// RK4 sub-steps accepted in the last control interval (nonlinear mode).
     pub fn substeps(&self) -> usize {
         self.substeps
+    }
+
+    /// RK4 sub-steps rejected (retried smaller) in the last control interval.
+    pub fn rejected_substeps(&self) -> usize {
+        self.rejected
     }
 
     /// The Jacobian spectral-radius bound at equilibrium volumes that sizes sub-steps [1/s].
@@ -340,41 +349,69 @@ impl Simulator {
     fn step_nonlinear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
         let n = self.x.len();
         let dt = self.settings.control_dt;
-        let (s, r) = self.model.stiffness_state(&self.x, dt, &mut self.scratch);
-        let s = s.max(0.05);
-        let rho = self.stiffness / s;
-        let stable = dt * rho / self.settings.stability_budget;
-        let accurate = dt * rho * r.sqrt() / self.settings.accuracy_budget;
-        self.substeps = self.min_substeps.max(stable.max(accurate).ceil() as usize);
-        let h = dt / self.substeps as f64;
-        let mut x0 = self.position;
-        let mut end = RoadInput::default();
-        for _ in 0..self.substeps {
-            let r0 = Self::road_input(road, x0, speed);
-            let rm = Self::road_input(road, x0 + 0.5 * h * speed, speed);
-            let r1 = Self::road_input(road, x0 + h * speed, speed);
-            let [k1, k2, k3, k4] = &mut self.k;
-            let m = &self.model;
-            m.derivative(&self.x, inputs, &r0, k1, &mut self.scratch);
+        let ratio = self
+            .model
+            .min_volume_ratio(&self.x, dt, &mut self.scratch)
+            .max(0.05);
+        let cap = self
+            .settings
+            .max_substep
+            .min(self.settings.stability_budget * ratio / self.stiffness);
+        let h_min = 1e-3 * cap;
+        let tol = self.settings.tolerance;
+        let mut h = self.h_last.min(cap);
+        let mut t = 0.0;
+        self.substeps = 0;
+        self.rejected = 0;
+        let mut r0 = Self::road_input(road, self.position, speed);
+        let m = &self.model;
+        let [k1, k2, k3, k4, k5] = &mut self.k;
+        m.derivative(&self.x, inputs, &r0, k1, &mut self.scratch);
+        while t < dt {
+            // land exactly on the interval end; never leave a sliver behind
+            let h_try = if t + 1.01 * h >= dt { dt - t } else { h };
+            let x0 = self.position + t * speed;
+            let rm = Self::road_input(road, x0 + 0.5 * h_try * speed, speed);
+            let r1 = Self::road_input(road, x0 + h_try * speed, speed);
             for i in 0..n {
-                self.tmp[i] = self.x[i] + 0.5 * h * k1[i];
+                self.tmp[i] = self.x[i] + 0.5 * h_try * k1[i];
             }
             m.derivative(&self.tmp, inputs, &rm, k2, &mut self.scratch);
             for i in 0..n {
-                self.tmp[i] = self.x[i] + 0.5 * h * k2[i];
+                self.tmp[i] = self.x[i] + 0.5 * h_try * k2[i];
             }
             m.derivative(&self.tmp, inputs, &rm, k3, &mut self.scratch);
             for i in 0..n {
-                self.tmp[i] = self.x[i] + h * k3[i];
+                self.tmp[i] = self.x[i] + h_try * k3[i];
             }
             m.derivative(&self.tmp, inputs, &r1, k4, &mut self.scratch);
             for i in 0..n {
-                self.x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+                self.x_new[i] = self.x[i] + h_try / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
             }
-            x0 += h * speed;
-            end = r1;
+            m.derivative(&self.x_new, inputs, &r1, k5, &mut self.scratch);
+            let mut err: f64 = 0.0;
+            for i in 0..n {
+                err = err.max((h_try / 6.0 * (k4[i] - k5[i])).abs() / self.error_scale[i]);
+            }
+            err /= tol;
+            if err <= 1.0 || h_try <= h_min || !err.is_finite() {
+                std::mem::swap(&mut self.x, &mut self.x_new);
+                std::mem::swap(k1, k5);
+                t += h_try;
+                r0 = r1;
+                self.substeps += 1;
+            } else {
+                self.rejected += 1;
+            }
+            let grow = if err > 0.0 {
+                0.9 * err.powf(-1.0 / 3.0)
+            } else {
+                2.0
+            };
+            h = (h_try * grow.clamp(0.2, 2.0)).clamp(h_min, cap);
         }
-        end
+        self.h_last = h;
+        r0
     }
 
     fn step_linear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
