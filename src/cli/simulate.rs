@@ -47,16 +47,16 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = BumpRun::default().height, allow_negative_numbers = true)]
     bump_height: f64,
     /// Bump length along the road [m].
-    #[arg(long, default_value_t = BumpRun::default().length)]
+    #[arg(long, default_value_t = BumpRun::default().length, allow_negative_numbers = true)]
     bump_length: f64,
     /// Vehicle speed [m/s].
-    #[arg(long, default_value_t = BumpRun::default().speed)]
+    #[arg(long, default_value_t = BumpRun::default().speed, allow_negative_numbers = true)]
     speed: f64,
     /// Time at which the wheels reach the bump [s].
-    #[arg(long, default_value_t = BumpRun::default().start_time)]
+    #[arg(long, default_value_t = BumpRun::default().start_time, allow_negative_numbers = true)]
     start_time: f64,
     /// Run duration [s].
-    #[arg(long, default_value_t = BumpRun::default().duration)]
+    #[arg(long, default_value_t = BumpRun::default().duration, allow_negative_numbers = true)]
     duration: f64,
     /// Physics model.
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]

@@ -1,0 +1,64 @@
+//! The paper's bump scenarios on the HIS layouts: what the physics gives, as tests.
+use hisrl_envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
+use hisrl_envs::presets;
+use hisrl_envs::scenario::{run_bump, BumpRun, BumpScenario, Trajectory};
+
+fn run(name: &str, scenario: BumpScenario) -> Trajectory {
+    let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+    run_bump(&mut s, scenario, &BumpRun::default()).unwrap()
+}
+
+#[test]
+fn his_paper_bump_both_gives_zero_roll() {
+    let t = run("his-paper", BumpScenario::BumpBoth);
+    assert_eq!(t.metrics.peak_roll, 0.0);
+    assert!(t.metrics.peak_body > 0.02);
+}
+
+#[test]
+fn his_paper_bump_right_cavitates_at_one_atmosphere_and_precharge_cures_it() {
+    let atm = run("his-paper", BumpScenario::BumpRight);
+    let pre = run("his-paper-precharged", BumpScenario::BumpRight);
+    assert!(
+        atm.metrics.cavitation_frac > 0.0,
+        "1 atm must cavitate under a 10 cm bump"
+    );
+    assert!(pre.metrics.cavitation_frac < atm.metrics.cavitation_frac);
+    let floor = presets::suspension("his-paper")
+        .unwrap()
+        .hydraulics
+        .unwrap()
+        .fluid
+        .air_release_pressure;
+    assert_eq!(
+        atm.metrics.min_pressure,
+        Some(floor),
+        "held at the floor, never below"
+    );
+    for t in [&atm, &pre] {
+        for (a, b) in t.circuit_contents.0.iter().zip(&t.circuit_contents.1) {
+            assert!(
+                ((a - b) / a).abs() < 1e-13,
+                "fluid mass conserved: {a} -> {b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn his_paper_roll_is_locked_so_one_wheel_bump_compresses_both_struts() {
+    // the circuits make s_l = s_r up to fluid compressibility: the right bump lifts the body
+    let t = run("his-paper", BumpScenario::BumpRight);
+    let passive = run("passive", BumpScenario::BumpRight);
+    let max_diff = t
+        .rows
+        .iter()
+        .map(|r| (r.signals.travel[0] - r.signals.travel[1]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        max_diff < 0.25 * t.metrics.max_travel,
+        "travel difference {max_diff}"
+    );
+    assert!(t.metrics.peak_body > passive.metrics.peak_body);
+}

@@ -1,0 +1,181 @@
+//! The command line as a user sees it: files written, JSON shapes, exit codes and messages.
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn hisrl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hisrl"))
+        .args(args)
+        .output()
+        .expect("the hisrl binary runs")
+}
+
+fn is_png(path: &Path) -> bool {
+    let bytes = std::fs::read(path).unwrap_or_default();
+    bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG\r\n\x1a\n")
+}
+
+const SUMMARY_KEYS: [&str; 14] = [
+    "peak_body",
+    "peak_wheel_l",
+    "peak_wheel_r",
+    "peak_acc",
+    "rms_acc",
+    "peak_roll",
+    "rms_roll",
+    "max_travel",
+    "rms_travel_l",
+    "rms_travel_r",
+    "contact_loss_frac",
+    "cavitation_frac",
+    "peak_pressure",
+    "min_pressure",
+];
+
+#[test]
+fn simulate_writes_trajectory_summary_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = hisrl(&[
+        "simulate",
+        "--suspension",
+        "his-paper",
+        "--scenario",
+        "bump-right",
+        "--duration",
+        "1.5",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON only");
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(stdout, file);
+    for key in SUMMARY_KEYS {
+        assert!(file[key].is_number(), "summary.json lacks {key}: {file}");
+    }
+    assert_eq!(file["suspension"], "his-paper");
+    assert_eq!(file["scenario"], "bump-right");
+    assert_eq!(file["controller"], "passive");
+
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let expected = [
+        "t",
+        "x_s",
+        "theta",
+        "x_ul",
+        "x_ur",
+        "x_gl",
+        "x_gr",
+        "acc_s",
+        "acc_theta",
+        "s_l",
+        "s_r",
+        "tyre_l",
+        "tyre_r",
+        "u_l",
+        "u_r",
+        "p_ml_lower",
+    ];
+    assert_eq!(&header[..expected.len()], &expected);
+    assert_eq!(header.len(), 15 + 8, "one pressure column per node");
+    assert_eq!(
+        csv.lines().count(),
+        1 + 301,
+        "header + t = 0 .. 1.5 s at 5 ms"
+    );
+    for png in [
+        "body_heave.png",
+        "roll.png",
+        "wheels.png",
+        "travel.png",
+        "tyre_loads.png",
+        "pressures.png",
+    ] {
+        assert!(is_png(&out.join(png)), "{png} is not a drawn PNG");
+    }
+}
+
+#[test]
+fn passive_summary_has_no_pressures() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hisrl(&[
+        "simulate",
+        "--suspension",
+        "passive",
+        "--scenario",
+        "bump-both",
+        "--duration",
+        "1",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["peak_pressure"].is_null());
+    assert_eq!(v["peak_roll"], 0.0, "symmetric input, no roll");
+    assert!(!dir.path().join("pressures.png").exists());
+}
+
+#[test]
+fn an_unknown_suspension_is_exit_code_2_naming_the_field_and_choices() {
+    let o = hisrl(&[
+        "simulate",
+        "--suspension",
+        "his-papr",
+        "--scenario",
+        "bump-right",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("`suspension`") && err.contains("his-paper-precharged"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn a_bad_value_is_exit_code_2_naming_the_flag() {
+    let o = hisrl(&["simulate", "--scenario", "bump-right", "--speed", "-3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("speed"), "{err}");
+    let o = hisrl(&["simulate", "--scenario", "bump-sideways"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bump-right"));
+}
+
+#[test]
+fn modes_json_lists_the_four_passive_modes() {
+    let o = hisrl(&["modes", "--suspension", "passive", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 4);
+    for m in modes {
+        assert!(m["freq_hz"].is_number() && m["damping_ratio"].is_number());
+        assert!(m["label"].is_string());
+    }
+}
+
+#[test]
+fn frf_writes_csv_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hisrl(&[
+        "frf",
+        "--suspension",
+        "passive",
+        "--points",
+        "50",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.path().join("frf.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 51);
+    assert!(is_png(&dir.path().join("frf_body_heave.png")));
+}
