@@ -237,12 +237,13 @@ impl HalfCarModel {
     /// zero roots of conserved circuit contents left out.
     pub fn modes(&self) -> Vec<Mode> {
         let lin = self.linear_model();
-        let eig = lin.a.complex_eigenvalues();
-        let radius = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let mut eig: Vec<Complex<f64>> = lin.a.complex_eigenvalues().iter().copied().collect();
+        // each closed fluid circuit conserves its content: exactly one zero root per circuit
+        // (computed as ~1e-6 next to entries of ~1e13), which is not a mode
+        eig.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
         let mut modes = Vec::new();
-        for l in eig.iter() {
-            // zero roots: one per closed fluid circuit (its content is conserved), not modes
-            if l.im < 0.0 || l.norm() < 1e-9 * radius {
+        for l in eig.iter().skip(self.n_circuits()) {
+            if l.im < 0.0 {
                 continue;
             }
             let damping = if l.im == 0.0 { 1.0 } else { -l.re / l.norm() };
