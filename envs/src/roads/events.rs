@@ -1,5 +1,7 @@
-//! Deterministic road events: half-sine (half-cosine) bumps `h(x) = H/2 (1 − cos(2π (x − x₀)/L))`
-//! for `x₀ ≤ x ≤ x₀ + L` on the left, right or both tracks of an otherwise flat road.
+//! Deterministic road events on the left, right or both tracks, on a flat road or on top of a
+//! random profile: half-sine (half-cosine) bump `h(u) = H/2 (1 − cos(2π u/L))` for
+//! `0 ≤ u = x − x₀ ≤ L`, pothole (the same with depth D, `h = −D/2 (1 − cos(2π u/L))`),
+//! smoothed step `h = H/2 (1 − cos(π u/L))` then `H`, and ramp `h = H u/L` then `H`.
 use std::f64::consts::PI;
 
 use super::{Road, TrackSample};
@@ -34,6 +36,27 @@ pub enum EventShape {
         /// Length along the road [m].
         length: f64,
     },
+    /// Pothole: a half-cosine dip of `depth` [m] (positive) over `length` [m].
+    Pothole {
+        /// Depth [m].
+        depth: f64,
+        /// Length along the road [m].
+        length: f64,
+    },
+    /// Smoothed step of `height` [m] over `length` [m] (half-cosine), then level.
+    Step {
+        /// Final height [m].
+        height: f64,
+        /// Transition length [m].
+        length: f64,
+    },
+    /// Linear ramp to `height` [m] over `length` [m], then level.
+    Ramp {
+        /// Final height [m].
+        height: f64,
+        /// Ramp length [m].
+        length: f64,
+    },
 }
 
 /// One event at a longitudinal position.
@@ -50,17 +73,35 @@ pub struct RoadEvent {
 impl RoadEvent {
     /// Height [m] and slope [m/m] of the event at `x`.
     fn at(&self, x: f64) -> (f64, f64) {
+        let u = x - self.start;
+        let bump = |height: f64, length: f64| {
+            if (0.0..=length).contains(&u) {
+                let w = 2.0 * PI / length;
+                (0.5 * height * (1.0 - (w * u).cos()), 0.5 * height * w * (w * u).sin())
+            } else {
+                (0.0, 0.0)
+            }
+        };
         match self.shape {
-            EventShape::HalfSine { height, length } => {
-                let u = x - self.start;
-                if (0.0..=length).contains(&u) {
-                    let w = 2.0 * PI / length;
-                    (
-                        0.5 * height * (1.0 - (w * u).cos()),
-                        0.5 * height * w * (w * u).sin(),
-                    )
-                } else {
+            EventShape::HalfSine { height, length } => bump(height, length),
+            EventShape::Pothole { depth, length } => bump(-depth, length),
+            EventShape::Step { height, length } => {
+                if u < 0.0 {
                     (0.0, 0.0)
+                } else if u <= length {
+                    let w = PI / length;
+                    (0.5 * height * (1.0 - (w * u).cos()), 0.5 * height * w * (w * u).sin())
+                } else {
+                    (height, 0.0)
+                }
+            }
+            EventShape::Ramp { height, length } => {
+                if u < 0.0 {
+                    (0.0, 0.0)
+                } else if u <= length {
+                    (height * u / length, height / length)
+                } else {
+                    (height, 0.0)
                 }
             }
         }
@@ -111,6 +152,26 @@ mod tests {
         assert_eq!(mid.height[0], 0.0);
         assert_eq!(road.sample(9.99).height, [0.0, 0.0]);
         assert_eq!(road.sample(11.01).height, [0.0, 0.0]);
+    }
+
+    #[test]
+    fn step_ramp_and_pothole_reach_their_levels() {
+        let ev = |shape| EventRoad {
+            events: vec![RoadEvent {
+                start: 1.0,
+                shape,
+                track: Track::Left,
+            }],
+        };
+        let mut step = ev(EventShape::Step { height: 0.05, length: 0.5 });
+        assert_eq!(step.sample(0.9).height[0], 0.0);
+        assert!((step.sample(1.25).height[0] - 0.025).abs() < 1e-12);
+        assert_eq!(step.sample(7.0).height, [0.05, 0.0]);
+        let mut ramp = ev(EventShape::Ramp { height: 0.1, length: 2.0 });
+        assert!((ramp.sample(2.0).height[0] - 0.05).abs() < 1e-12);
+        assert_eq!(ramp.sample(2.0).slope[0], 0.05);
+        let mut hole = ev(EventShape::Pothole { depth: 0.04, length: 0.6 });
+        assert!((hole.sample(1.3).height[0] + 0.04).abs() < 1e-12);
     }
 
     #[test]

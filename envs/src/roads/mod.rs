@@ -1,8 +1,12 @@
-//! Road excitation seen by the two contact points: the [`Road`] interface and deterministic
-//! event roads (flat, half-sine bumps on the left, right or both tracks).
+//! Road excitation seen by the two contact points: the [`Road`] interface, streaming ISO 8608
+//! random profiles, deterministic events, their sum, and the spectral estimates that verify
+//! generated profiles.
 pub use events::{EventRoad, EventShape, RoadEvent, Track};
+pub use iso8608::{Coherence, Iso8608Class, Iso8608Config, Iso8608Road, N0};
 
 mod events;
+mod iso8608;
+pub mod spectrum;
 
 /// Heights and slopes of both tracks at one longitudinal position.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -21,4 +25,27 @@ pub trait Road {
     /// Heights and slopes of both tracks at position `x` [m] (`x` ≥ 0, non-decreasing in
     /// normal use).
     fn sample(&mut self, x: f64) -> TrackSample;
+}
+
+/// A random profile (optional) with events added on top.
+#[derive(Clone, Debug)]
+pub struct CombinedRoad {
+    /// The random part, `None` for a flat road.
+    pub random: Option<Iso8608Road>,
+    /// The events.
+    pub events: EventRoad,
+}
+
+impl Road for CombinedRoad {
+    fn sample(&mut self, x: f64) -> TrackSample {
+        let mut s = self.events.sample(x);
+        if let Some(r) = &mut self.random {
+            let t = r.sample(x);
+            for i in 0..2 {
+                s.height[i] += t.height[i];
+                s.slope[i] += t.slope[i];
+            }
+        }
+        s
+    }
 }
