@@ -9,12 +9,14 @@ use plotters::prelude::*;
 /// One line of a chart.
 #[derive(Clone, Debug)]
 pub struct Series {
-    /// Legend entry.
+    /// Legend entry (empty: no entry, e.g. repeated reference lines).
     pub name: String,
     /// `(x, y)` points in plot units.
     pub points: Vec<(f64, f64)>,
     /// Dashed (references: road input, limits, static loads) instead of solid.
     pub dashed: bool,
+    /// Thin grey reference line (class limits) instead of a palette colour.
+    pub grey: bool,
 }
 
 impl Series {
@@ -24,6 +26,7 @@ impl Series {
             name: name.into(),
             points,
             dashed: false,
+            grey: false,
         }
     }
 
@@ -33,6 +36,17 @@ impl Series {
             name: name.into(),
             points,
             dashed: true,
+            grey: false,
+        }
+    }
+
+    /// A thin grey dashed reference line.
+    pub fn grey(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            dashed: true,
+            grey: true,
         }
     }
 }
@@ -48,8 +62,21 @@ pub struct Chart {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
-    /// Logarithmic x axis (frequency responses).
+    /// Logarithmic x axis (frequency responses, spectra).
     pub log_x: bool,
+    /// Logarithmic y axis (spectra).
+    pub log_y: bool,
+}
+
+impl Chart {
+    /// Where the legend goes: upper right, or lower left for falling spectra.
+    fn legend_position(&self) -> SeriesLabelPosition {
+        if self.log_y {
+            SeriesLabelPosition::LowerLeft
+        } else {
+            SeriesLabelPosition::UpperRight
+        }
+    }
 }
 
 /// A plot that could not be written.
@@ -108,7 +135,12 @@ fn bounds(chart: &Chart) -> Option<((f64, f64), (f64, f64))> {
         .series
         .iter()
         .flat_map(|s| s.points.iter())
-        .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0));
+        .filter(|(x, y)| {
+            x.is_finite()
+                && y.is_finite()
+                && (!chart.log_x || *x > 0.0)
+                && (!chart.log_y || *y > 0.0)
+        });
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     let mut any = false;
     for &(x, y) in pts {
@@ -123,6 +155,9 @@ fn bounds(chart: &Chart) -> Option<((f64, f64), (f64, f64))> {
     }
     if x1 <= x0 {
         x1 = x0 + 1.0;
+    }
+    if chart.log_y {
+        return Some(((x0, x1), (y0 / 1.5, y1 * 1.5)));
     }
     let pad = if y1 > y0 {
         0.05 * (y1 - y0)
@@ -142,22 +177,26 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<(), PlotError> {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    if chart.log_x {
-        draw(path, chart, (x0..x1).log_scale(), y0..y1).map_err(|e| err(&e))
-    } else {
-        draw(path, chart, x0..x1, y0..y1).map_err(|e| err(&e))
+    match (chart.log_x, chart.log_y) {
+        (false, false) => draw(path, chart, x0..x1, y0..y1),
+        (true, false) => draw(path, chart, (x0..x1).log_scale(), y0..y1),
+        (false, true) => draw(path, chart, x0..x1, (y0..y1).log_scale()),
+        (true, true) => draw(path, chart, (x0..x1).log_scale(), (y0..y1).log_scale()),
     }
+    .map_err(|e| err(&e))
 }
 
-fn draw<X>(
+fn draw<X, Y>(
     path: &Path,
     chart: &Chart,
     x_range: X,
-    y_range: std::ops::Range<f64>,
+    y_range: Y,
 ) -> Result<(), Box<dyn std::error::Error>>
 where
     X: AsRangedCoord<Value = f64>,
     X::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -167,33 +206,60 @@ where
         .x_label_area_size(60)
         .y_label_area_size(100)
         .build_cartesian_2d(x_range, y_range)?;
-    ctx.configure_mesh()
-        .x_desc(chart.x_label.as_str())
+    let sci = |v: &f64| format!("{v:.0e}");
+    let plain = |v: &f64| {
+        let a = v.abs();
+        if a != 0.0 && !(1e-3..1e5).contains(&a) {
+            format!("{v:.1e}")
+        } else {
+            let s = format!("{v:.3}");
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        }
+    };
+    let mut mesh = ctx.configure_mesh();
+    if chart.log_y {
+        mesh.y_label_formatter(&sci);
+    } else {
+        mesh.y_label_formatter(&plain);
+    }
+    mesh.x_label_formatter(&plain);
+    mesh.x_desc(chart.x_label.as_str())
         .y_desc(chart.y_label.as_str())
         .label_style((FONT, 20))
         .axis_desc_style((FONT, 22))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     for (i, s) in chart.series.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
-        let style = ShapeStyle::from(&color).stroke_width(2);
+        let color = if s.grey {
+            RGBColor(150, 150, 150)
+        } else {
+            PALETTE[i % PALETTE.len()]
+        };
+        let style = ShapeStyle::from(&color).stroke_width(if s.grey { 1 } else { 2 });
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
             .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .filter(|(x, y)| {
+                x.is_finite()
+                    && y.is_finite()
+                    && (!chart.log_x || *x > 0.0)
+                    && (!chart.log_y || *y > 0.0)
+            })
             .collect();
         let anno = if s.dashed {
             ctx.draw_series(DashedLineSeries::new(pts, 10, 6, style))?
         } else {
             ctx.draw_series(LineSeries::new(pts, style))?
         };
-        anno.label(s.name.as_str()).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3))
-        });
+        if !s.name.is_empty() {
+            anno.label(s.name.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3))
+            });
+        }
     }
     ctx.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(chart.legend_position())
         .label_font((FONT, 20))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)

@@ -179,3 +179,84 @@ fn frf_writes_csv_and_plots() {
     assert_eq!(csv.lines().count(), 51);
     assert!(is_png(&dir.path().join("frf_body_heave.png")));
 }
+
+#[test]
+fn road_writes_profile_psd_plots_and_recovers_the_class() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hisrl(&[
+        "road",
+        "--class",
+        "E",
+        "--seed",
+        "3",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for track in ["left", "right"] {
+        assert_eq!(v["tracks"][track]["fitted_class"], "E", "{v}");
+        let g = v["tracks"][track]["g_d_n0"].as_f64().unwrap();
+        assert!((10.0 * (g / 4096e-6).log10()).abs() < 1.0);
+    }
+    let profile = std::fs::read_to_string(dir.path().join("profile.csv")).unwrap();
+    assert_eq!(profile.lines().next(), Some("x,z_l,z_r"));
+    assert_eq!(profile.lines().count(), 1 + 250_001, "5 km at 2 cm");
+    let psd = std::fs::read_to_string(dir.path().join("psd.csv")).unwrap();
+    assert_eq!(
+        psd.lines().count(),
+        1 + 7,
+        "seven octave bands 0.02-2 cycles/m"
+    );
+    assert!(is_png(&dir.path().join("profile.png")) && is_png(&dir.path().join("psd.png")));
+}
+
+#[test]
+fn simulate_on_a_random_road_reports_the_iso_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |seed: &str| {
+        let o = hisrl(&[
+            "simulate",
+            "--suspension",
+            "passive",
+            "--scenario",
+            "road",
+            "--class",
+            "C",
+            "--speed",
+            "15",
+            "--duration",
+            "4",
+            "--seed",
+            seed,
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let v = run("1");
+    for key in [
+        "rms_acc_w",
+        "rms_roll_acc_w",
+        "vdv_w",
+        "rms_tyre_dyn",
+        "energy_j",
+    ] {
+        assert!(v[key].is_number(), "{key} missing: {v}");
+    }
+    assert!(v["rms_acc_w"].as_f64().unwrap() > 0.1);
+    assert_eq!(v["class"], "C");
+    assert_eq!(run("1"), v, "same seed, same numbers");
+    assert_ne!(run("2")["rms_acc_w"], v["rms_acc_w"]);
+}
+
+#[test]
+fn a_bad_road_class_names_the_field_and_the_classes() {
+    let o = hisrl(&["road", "--class", "Z"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("`class`") && err.contains("A, B, C"), "{err}");
+}

@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod error;
+pub mod iso2631;
 pub mod metrics;
 pub mod physics;
 pub mod presets;

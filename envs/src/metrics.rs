@@ -1,12 +1,21 @@
-//! Episode metrics of `road.md` that need no ISO filter: peaks, RMS values, contact loss and
-//! cavitation shares, pressure extremes, accumulated step by step from [`Signals`].
+//! The metrics of `road.md`, accumulated step by step from [`Signals`]: ISO 2631-1 weighted
+//! comfort figures (Wk, We, VDV), peaks and RMS values, dynamic tyre load, contact loss and
+//! cavitation shares, pressure extremes and actuator energy.
 use serde::Serialize;
 
+use crate::iso2631::{Weighting, WeightingFilter};
 use crate::physics::Signals;
 
 /// Running accumulator of one run's metrics.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct MetricsAccumulator {
+    wk: WeightingFilter,
+    we: WeightingFilter,
+    static_load: [f64; 2],
+    sum_acc_w2: f64,
+    sum_roll_acc_w2: f64,
+    sum_acc_w4: f64,
+    sum_tyre_dyn2: f64,
     n: usize,
     peak_body: f64,
     peak_wheel: [f64; 2],
@@ -22,11 +31,20 @@ pub struct MetricsAccumulator {
     min_pressure: f64,
     has_pressure: bool,
     energy: f64,
+    dt: f64,
 }
 
 /// The summary metrics of one run (JSON keys of `road.md`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Metrics {
+    /// RMS of the Wk-weighted body heave acceleration [m/s²].
+    pub rms_acc_w: f64,
+    /// RMS of the We-weighted roll acceleration [rad/s²].
+    pub rms_roll_acc_w: f64,
+    /// Vibration dose value of the Wk-weighted heave acceleration `(∫ a_w⁴ dt)^¼` [m/s^1.75].
+    pub vdv_w: f64,
+    /// RMS over both tyres of the dynamic tyre load over the static load [–].
+    pub rms_tyre_dyn: f64,
     /// Peak |body heave| from equilibrium [m].
     pub peak_body: f64,
     /// Peak |left wheel heave| [m].
@@ -60,13 +78,49 @@ pub struct Metrics {
 }
 
 impl MetricsAccumulator {
-    /// Adds the signals of one control step of length `dt` [s]; `heave` holds
-    /// `[x_s, θ, x_ul, x_ur]` at that step.
-    pub fn push(&mut self, heave: [f64; 4], s: &Signals, dt: f64) {
-        if self.n == 0 {
-            self.min_pressure = f64::INFINITY;
+    /// An empty accumulator for steps of `dt` [s] (the ISO filters run at 1/dt) on a car with
+    /// static tyre loads `static_load` [N].
+    pub fn new(dt: f64, static_load: [f64; 2]) -> Self {
+        Self {
+            wk: WeightingFilter::new(Weighting::Wk, 1.0 / dt),
+            we: WeightingFilter::new(Weighting::We, 1.0 / dt),
+            static_load,
+            sum_acc_w2: 0.0,
+            sum_roll_acc_w2: 0.0,
+            sum_acc_w4: 0.0,
+            sum_tyre_dyn2: 0.0,
+            n: 0,
+            peak_body: 0.0,
+            peak_wheel: [0.0; 2],
+            peak_acc: 0.0,
+            sum_acc2: 0.0,
+            peak_roll: 0.0,
+            sum_roll2: 0.0,
+            max_travel: 0.0,
+            sum_travel2: [0.0; 2],
+            contact_lost: 0,
+            cavitated: 0,
+            peak_pressure: 0.0,
+            min_pressure: f64::INFINITY,
+            has_pressure: false,
+            energy: 0.0,
+            dt,
         }
+    }
+
+    /// Adds the signals of one control step; `heave` holds
+    /// `[x_s, θ, x_ul, x_ur]` at that step.
+    pub fn push(&mut self, heave: [f64; 4], s: &Signals) {
         self.n += 1;
+        let a_w = self.wk.process(s.acc_body);
+        let r_w = self.we.process(s.acc_roll);
+        self.sum_acc_w2 += a_w * a_w;
+        self.sum_acc_w4 += a_w.powi(4);
+        self.sum_roll_acc_w2 += r_w * r_w;
+        for i in 0..2 {
+            let d = (s.tyre_load[i] - self.static_load[i]) / self.static_load[i];
+            self.sum_tyre_dyn2 += d * d;
+        }
         self.peak_body = self.peak_body.max(heave[0].abs());
         self.peak_roll = self.peak_roll.max(heave[1].abs());
         self.sum_roll2 += heave[1] * heave[1];
@@ -88,13 +142,17 @@ impl MetricsAccumulator {
             self.peak_pressure = self.peak_pressure.max(p);
             self.min_pressure = self.min_pressure.min(p);
         }
-        self.energy += s.actuator_power.abs() * dt;
+        self.energy += s.actuator_power.abs() * self.dt;
     }
 
     /// The metrics so far (zeros before the first step).
     pub fn finish(&self) -> Metrics {
         let n = self.n.max(1) as f64;
         Metrics {
+            rms_acc_w: (self.sum_acc_w2 / n).sqrt(),
+            rms_roll_acc_w: (self.sum_roll_acc_w2 / n).sqrt(),
+            vdv_w: (self.sum_acc_w4 * self.dt).powf(0.25),
+            rms_tyre_dyn: (self.sum_tyre_dyn2 / (2.0 * n)).sqrt(),
             peak_body: self.peak_body,
             peak_wheel_l: self.peak_wheel[0],
             peak_wheel_r: self.peak_wheel[1],

@@ -1,11 +1,13 @@
-//! The paper's deterministic scenarios (half-sine bumps under both, the right or the left
-//! wheel) and a runner that records a trajectory and its summary metrics.
+//! Road scenarios — the paper's half-sine bumps under both, the right or the left wheel, and
+//! ISO 8608 random roads — and a runner that records a trajectory and its summary metrics.
 use serde::{Deserialize, Serialize};
 
 use crate::error::{positive, ConfigError, SimError};
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::physics::{Inputs, Signals, Simulator};
-use crate::roads::{EventRoad, EventShape, RoadEvent, Track};
+use crate::roads::{
+    CombinedRoad, EventRoad, EventShape, Iso8608Config, Iso8608Road, RoadEvent, Track,
+};
 
 /// Which wheel(s) cross the bump.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -119,18 +121,112 @@ pub struct Trajectory {
     pub circuit_contents: (Vec<f64>, Vec<f64>),
 }
 
-/// Runs `sim` from its current state for `run.duration` over `scenario` with zero control
-/// input, recording every control step.
+/// A random-road run: an ISO 8608 profile at constant speed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RandomRoadRun {
+    /// The profile.
+    pub road: Iso8608Config,
+    /// Vehicle speed [m/s].
+    pub speed: f64,
+    /// Run duration [s].
+    pub duration: f64,
+}
+
+impl Default for RandomRoadRun {
+    fn default() -> Self {
+        Self {
+            road: Iso8608Config::default(),
+            speed: 15.0,
+            duration: 10.0,
+        }
+    }
+}
+
+/// One scenario: what road, how fast, how long.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Scenario {
+    /// A half-sine bump on a flat road.
+    Bump(BumpScenario, BumpRun),
+    /// An ISO 8608 random road.
+    Road(RandomRoadRun),
+}
+
+impl Scenario {
+    /// The scenario's CLI name (`bump-both`, `bump-right`, `bump-left`, `road`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Bump(kind, _) => kind.name(),
+            Self::Road(_) => "road",
+        }
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        match self {
+            Self::Bump(_, run) => run.validate(),
+            Self::Road(run) => {
+                run.road.validate()?;
+                crate::error::non_negative("speed", run.speed)?;
+                positive("duration", run.duration)
+            }
+        }
+    }
+
+    /// Vehicle speed [m/s].
+    pub fn speed(&self) -> f64 {
+        match self {
+            Self::Bump(_, run) => run.speed,
+            Self::Road(run) => run.speed,
+        }
+    }
+
+    /// Run duration [s].
+    pub fn duration(&self) -> f64 {
+        match self {
+            Self::Bump(_, run) => run.duration,
+            Self::Road(run) => run.duration,
+        }
+    }
+
+    /// The road of the scenario.
+    pub fn road(&self) -> Result<CombinedRoad, ConfigError> {
+        Ok(match self {
+            Self::Bump(kind, run) => CombinedRoad {
+                random: None,
+                events: run.road(*kind),
+            },
+            Self::Road(run) => CombinedRoad {
+                random: Some(Iso8608Road::new(run.road.clone())?),
+                events: EventRoad::default(),
+            },
+        })
+    }
+}
+
+/// Runs `sim` from its current state for `run.duration` over the bump `scenario` with zero
+/// control input, recording every control step.
 pub fn run_bump(
     sim: &mut Simulator,
     scenario: BumpScenario,
     run: &BumpRun,
 ) -> Result<Trajectory, SimError> {
     let mut road = run.road(scenario);
+    record(sim, &mut road, run.speed, run.duration)
+}
+
+/// Runs `sim` from its current state over `road` at `speed` [m/s] for `duration` [s] with zero
+/// control input, recording every control step.
+pub fn record(
+    sim: &mut Simulator,
+    road: &mut dyn crate::roads::Road,
+    speed: f64,
+    duration: f64,
+) -> Result<Trajectory, SimError> {
     let dt = sim.settings().control_dt;
-    let steps = (run.duration / dt).round() as usize;
+    let steps = (duration / dt).round() as usize;
     let inputs = Inputs::default();
-    let mut acc = MetricsAccumulator::default();
+    let mut acc = MetricsAccumulator::new(dt, sim.model().config().vehicle.static_tyre_loads());
     let heave = |sim: &Simulator| {
         let x = sim.state();
         [x[0], x[1], x[2], x[3]]
@@ -143,9 +239,9 @@ pub fn run_bump(
         signals: sim.signals().clone(),
     });
     for _ in 0..steps {
-        let signals = sim.step(&inputs, &mut road, run.speed)?.clone();
+        let signals = sim.step(&inputs, road, speed)?.clone();
         let h = heave(sim);
-        acc.push(h, &signals, dt);
+        acc.push(h, &signals);
         rows.push(TrajectoryRow {
             t: sim.time(),
             heave: h,

@@ -61,7 +61,12 @@ fn every_class_is_within_one_db_per_band_recovered_and_of_waviness_two() {
         }
         for fit in fit_tracks(&bands) {
             assert_eq!(fit.class, class, "fitted {:?}", fit);
-            assert!((fit.waviness - 2.0).abs() < 0.1, "class {}: w = {}", class.letter(), fit.waviness);
+            assert!(
+                (fit.waviness - 2.0).abs() < 0.1,
+                "class {}: w = {}",
+                class.letter(),
+                fit.waviness
+            );
         }
     }
 }
@@ -85,7 +90,11 @@ fn band_variance_matches_the_analytic_integral() {
         }
         for e in est {
             // ~60 Welch segments: the band variance estimate scatters by a few per cent
-            assert!((e / model - 1.0).abs() < 0.1, "class {}: {e} vs {model}", class.letter());
+            assert!(
+                (e / model - 1.0).abs() < 0.1,
+                "class {}: {e} vs {model}",
+                class.letter()
+            );
         }
         // and the analytic band integral of the ISO law itself, G₀ n₀² (1/lo − 1/hi)
         let law = class.g_d_n0() * 0.01 * (1.0 / lo - 1.0 / hi);
@@ -109,7 +118,10 @@ fn coherency_per_band_follows_the_model() {
         let model = num / den;
         let est = band_estimates(&s, &[(lo, hi)])[0].coherency;
         // Welch coherency of ~60 segments: ±0.08 holds in every band with this seed
-        assert!((est - model).abs() < 0.08, "band {lo}-{hi}: {est:.3} vs {model:.3}");
+        assert!(
+            (est - model).abs() < 0.08,
+            "band {lo}-{hi}: {est:.3} vs {model:.3}"
+        );
     }
     // the model really falls with frequency: strongly coherent long waves, weak short ones
     assert!(cfg.coherency(0.02) > 0.9 && cfg.coherency(1.0) < 0.02);
@@ -160,8 +172,13 @@ fn the_same_seed_gives_the_same_road_at_any_speed_and_step() {
             assert_eq!(a.height[t].to_bits(), c.height[t].to_bits(), "point {i}");
         }
     }
-    let other = Iso8608Road::new(config(Iso8608Class::E, 43)).unwrap().sample(100.0);
-    assert_ne!(other.height, direct[137].height, "another seed, another road");
+    let other = Iso8608Road::new(config(Iso8608Class::E, 43))
+        .unwrap()
+        .sample(100.0);
+    assert_ne!(
+        other.height, direct[137].height,
+        "another seed, another road"
+    );
 }
 
 #[test]
@@ -180,7 +197,11 @@ fn no_aliasing_above_the_low_pass() {
                 law += cfg.track_psd(n);
             }
         }
-        assert!(db(est / model).abs() < tol, "band {lo}-{hi}: {:+.2} dB", db(est / model));
+        assert!(
+            db(est / model).abs() < tol,
+            "band {lo}-{hi}: {:+.2} dB",
+            db(est / model)
+        );
         assert!(est < law, "band {lo}-{hi}: the low-pass must attenuate");
     }
 }

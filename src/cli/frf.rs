@@ -141,6 +141,7 @@ pub fn run(args: FrfArgs) -> Result<(), CliError> {
                 y_label: unit.to_string(),
                 series,
                 log_x: true,
+                log_y: false,
             },
         )?;
         written.push(path);

@@ -8,6 +8,7 @@ use hisrl::plot::PlotError;
 mod frf;
 mod modes;
 mod output;
+mod road;
 mod simulate;
 
 /// hisrl: roll-plane half car with a hydraulically interconnected suspension (HIS).
@@ -26,6 +27,8 @@ enum Command {
     Modes(modes::ModesArgs),
     /// Frequency responses of body heave, roll and wheel heave to road input: frf.csv, PNGs.
     Frf(frf::FrfArgs),
+    /// Generate and verify a two-track ISO 8608 road: profile.csv, psd.csv, PNGs.
+    Road(road::RoadArgs),
 }
 
 /// Dispatches the parsed command line.
@@ -34,6 +37,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
+        Command::Road(a) => road::run(a),
     }
 }
 

@@ -1,11 +1,12 @@
-//! `hisrl simulate`: one run of a suspension over a bump scenario, written as
-//! `trajectory.csv`, `summary.json` and PNG plots.
+//! `hisrl simulate`: one run of a suspension over a bump scenario or an ISO 8608 random road,
+//! written as `trajectory.csv`, `summary.json` and PNG plots.
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
 use hisrl::envs::presets;
-use hisrl::envs::scenario::{run_bump, BumpRun, BumpScenario, Trajectory};
+use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
+use hisrl::envs::scenario::{record, BumpRun, BumpScenario, RandomRoadRun, Scenario, Trajectory};
 use hisrl::plot::{line_chart, Chart, Series};
 
 use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
@@ -23,6 +24,9 @@ enum ScenarioArg {
     /// The bump under the left wheel only.
     #[value(name = "bump-left")]
     Left,
+    /// An ISO 8608 random road (see --class, --seed, --coherence).
+    #[value(name = "road")]
+    Road,
 }
 
 /// Physics models of `hisrl simulate`.
@@ -49,15 +53,24 @@ pub struct SimulateArgs {
     /// Bump length along the road [m].
     #[arg(long, default_value_t = BumpRun::default().length, allow_negative_numbers = true)]
     bump_length: f64,
-    /// Vehicle speed [m/s].
-    #[arg(long, default_value_t = BumpRun::default().speed, allow_negative_numbers = true)]
-    speed: f64,
+    /// Vehicle speed [m/s] (default 15).
+    #[arg(long, allow_negative_numbers = true)]
+    speed: Option<f64>,
     /// Time at which the wheels reach the bump [s].
     #[arg(long, default_value_t = BumpRun::default().start_time, allow_negative_numbers = true)]
     start_time: f64,
-    /// Run duration [s].
-    #[arg(long, default_value_t = BumpRun::default().duration, allow_negative_numbers = true)]
-    duration: f64,
+    /// Run duration [s] (default 3 for bumps, 10 for roads).
+    #[arg(long, allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// ISO 8608 road class A..H (scenario `road`).
+    #[arg(long, default_value = "C")]
+    class: String,
+    /// Road seed (scenario `road`).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Left/right track correlation: model, identical, independent (scenario `road`).
+    #[arg(long, default_value = "model")]
+    coherence: String,
     /// Physics model.
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
     physics: PhysicsArg,
@@ -71,28 +84,48 @@ pub struct SimulateArgs {
 
 /// Runs `hisrl simulate`.
 pub fn run(args: SimulateArgs) -> Result<(), CliError> {
-    let scenario = match args.scenario {
-        ScenarioArg::Both => BumpScenario::BumpBoth,
-        ScenarioArg::Right => BumpScenario::BumpRight,
-        ScenarioArg::Left => BumpScenario::BumpLeft,
-    };
     let (mode, mode_name) = match args.physics {
         PhysicsArg::Nonlinear => (PhysicsMode::Nonlinear, "nonlinear"),
         PhysicsArg::Linear => (PhysicsMode::Linear, "linear"),
     };
-    let run = BumpRun {
-        height: args.bump_height,
-        length: args.bump_length,
-        speed: args.speed,
-        start_time: args.start_time,
-        duration: args.duration,
+    let bump = |kind| {
+        let d = BumpRun::default();
+        Scenario::Bump(
+            kind,
+            BumpRun {
+                height: args.bump_height,
+                length: args.bump_length,
+                speed: args.speed.unwrap_or(d.speed),
+                start_time: args.start_time,
+                duration: args.duration.unwrap_or(d.duration),
+            },
+        )
     };
-    run.validate()?;
+    let scenario = match args.scenario {
+        ScenarioArg::Both => bump(BumpScenario::BumpBoth),
+        ScenarioArg::Right => bump(BumpScenario::BumpRight),
+        ScenarioArg::Left => bump(BumpScenario::BumpLeft),
+        ScenarioArg::Road => {
+            let d = RandomRoadRun::default();
+            Scenario::Road(RandomRoadRun {
+                road: Iso8608Config {
+                    class: args.class.parse::<Iso8608Class>()?,
+                    seed: args.seed,
+                    coherence: args.coherence.parse::<Coherence>()?,
+                    ..Iso8608Config::default()
+                },
+                speed: args.speed.unwrap_or(d.speed),
+                duration: args.duration.unwrap_or(d.duration),
+            })
+        }
+    };
+    scenario.validate()?;
     let cfg = presets::suspension(&args.suspension)?;
     let model = HalfCarModel::new(&cfg)?;
     let node_names: Vec<String> = model.node_names().iter().map(|s| s.to_string()).collect();
     let mut sim = Simulator::new(model, mode, StepSettings::default())?;
-    let traj = run_bump(&mut sim, scenario, &run)?;
+    let mut road = scenario.road()?;
+    let traj = record(&mut sim, &mut road, scenario.speed(), scenario.duration())?;
 
     let out = args
         .out
@@ -106,6 +139,12 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     summary.insert("scenario".into(), scenario.name().into());
     summary.insert("controller".into(), "passive".into());
     summary.insert("physics".into(), mode_name.into());
+    summary.insert("speed".into(), scenario.speed().into());
+    summary.insert("duration".into(), scenario.duration().into());
+    if let Scenario::Road(run) = &scenario {
+        summary.insert("class".into(), run.road.class.letter().to_string().into());
+        summary.insert("seed".into(), run.road.seed.into());
+    }
     if let serde_json::Value::Object(m) =
         serde_json::to_value(&traj.metrics).map_err(|source| CliError::Json {
             what: "metrics",
@@ -140,8 +179,8 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             "{} over {} at {} m/s ({mode_name} physics, {} s):",
             cfg.name,
             scenario.name(),
-            run.speed,
-            run.duration
+            scenario.speed(),
+            scenario.duration()
         );
         println!(
             "  peak body heave  {:8.4} m     peak roll   {:8.5} rad",
@@ -245,6 +284,7 @@ fn charts(
         y_label: y.into(),
         series,
         log_x: false,
+        log_y: false,
     };
     let mut out = vec![
         (

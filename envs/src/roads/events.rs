@@ -77,7 +77,10 @@ impl RoadEvent {
         let bump = |height: f64, length: f64| {
             if (0.0..=length).contains(&u) {
                 let w = 2.0 * PI / length;
-                (0.5 * height * (1.0 - (w * u).cos()), 0.5 * height * w * (w * u).sin())
+                (
+                    0.5 * height * (1.0 - (w * u).cos()),
+                    0.5 * height * w * (w * u).sin(),
+                )
             } else {
                 (0.0, 0.0)
             }
@@ -90,7 +93,10 @@ impl RoadEvent {
                     (0.0, 0.0)
                 } else if u <= length {
                     let w = PI / length;
-                    (0.5 * height * (1.0 - (w * u).cos()), 0.5 * height * w * (w * u).sin())
+                    (
+                        0.5 * height * (1.0 - (w * u).cos()),
+                        0.5 * height * w * (w * u).sin(),
+                    )
                 } else {
                     (height, 0.0)
                 }
@@ -163,14 +169,23 @@ mod tests {
                 track: Track::Left,
             }],
         };
-        let mut step = ev(EventShape::Step { height: 0.05, length: 0.5 });
+        let mut step = ev(EventShape::Step {
+            height: 0.05,
+            length: 0.5,
+        });
         assert_eq!(step.sample(0.9).height[0], 0.0);
         assert!((step.sample(1.25).height[0] - 0.025).abs() < 1e-12);
         assert_eq!(step.sample(7.0).height, [0.05, 0.0]);
-        let mut ramp = ev(EventShape::Ramp { height: 0.1, length: 2.0 });
+        let mut ramp = ev(EventShape::Ramp {
+            height: 0.1,
+            length: 2.0,
+        });
         assert!((ramp.sample(2.0).height[0] - 0.05).abs() < 1e-12);
         assert_eq!(ramp.sample(2.0).slope[0], 0.05);
-        let mut hole = ev(EventShape::Pothole { depth: 0.04, length: 0.6 });
+        let mut hole = ev(EventShape::Pothole {
+            depth: 0.04,
+            length: 0.6,
+        });
         assert!((hole.sample(1.3).height[0] + 0.04).abs() < 1e-12);
     }
 

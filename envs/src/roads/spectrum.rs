@@ -42,7 +42,10 @@ pub fn welch(x: &[f64], y: &[f64], dx: f64, segment: usize) -> Spectrum {
     let mut start = 0;
     while start + segment <= x.len() {
         let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-        let (mx, my) = (mean(&x[start..start + segment]), mean(&y[start..start + segment]));
+        let (mx, my) = (
+            mean(&x[start..start + segment]),
+            mean(&y[start..start + segment]),
+        );
         for i in 0..segment {
             bx[i] = Complex::new((x[start + i] - mx) * window[i], 0.0);
             by[i] = Complex::new((y[start + i] - my) * window[i], 0.0);
@@ -160,8 +163,14 @@ pub fn fit_class(bands: &[(f64, f64, f64)]) -> ClassFit {
 
 /// Fits of the left and right tracks from band estimates.
 pub fn fit_tracks(bands: &[BandEstimate]) -> [ClassFit; 2] {
-    let l: Vec<_> = bands.iter().map(|b| (b.n_eff, b.g_left, b.g_d_n0_left)).collect();
-    let r: Vec<_> = bands.iter().map(|b| (b.n_eff, b.g_right, b.g_d_n0_right)).collect();
+    let l: Vec<_> = bands
+        .iter()
+        .map(|b| (b.n_eff, b.g_left, b.g_d_n0_left))
+        .collect();
+    let r: Vec<_> = bands
+        .iter()
+        .map(|b| (b.n_eff, b.g_right, b.g_d_n0_right))
+        .collect();
     [fit_class(&l), fit_class(&r)]
 }
 

@@ -1,0 +1,253 @@
+//! `hisrl road`: generate a two-track ISO 8608 profile and verify it: `profile.csv`,
+//! `psd.csv` (octave bands against the class), PNGs of the profile and its PSD against the
+//! class limits, and (`--json`) the fitted class and `G_d(n₀)` per track.
+use std::path::PathBuf;
+
+use clap::Args;
+use hisrl::envs::roads::spectrum::{band_estimates, fit_tracks, validation_bands, welch};
+use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config, Iso8608Road, Road, N0};
+use hisrl::envs::ConfigError;
+use hisrl::plot::{line_chart, Chart, Series};
+
+use super::output::{create_dir, csv_error, csv_writer, to_json, Written};
+use super::CliError;
+
+/// Arguments of `hisrl road`.
+#[derive(Debug, Args)]
+pub struct RoadArgs {
+    /// ISO 8608 class A..H.
+    #[arg(long, default_value = "C")]
+    class: String,
+    /// Profile length [m] (at least 2 000 m so the fit has segments of ≥ 200 m to average).
+    #[arg(long, default_value_t = 5000.0, allow_negative_numbers = true)]
+    length: f64,
+    /// Sample spacing [m] (the generator grid).
+    #[arg(long, default_value_t = Iso8608Config::default().dx, allow_negative_numbers = true)]
+    dx: f64,
+    /// Seed of the profile.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Left/right correlation: model, identical, independent.
+    #[arg(long, default_value = "model")]
+    coherence: String,
+    /// Output directory (created).
+    #[arg(long, default_value = "out/road")]
+    out: PathBuf,
+    /// Print the fit as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `hisrl road`.
+pub fn run(args: RoadArgs) -> Result<(), CliError> {
+    let cfg = Iso8608Config {
+        class: args.class.parse::<Iso8608Class>()?,
+        seed: args.seed,
+        dx: args.dx,
+        coherence: args.coherence.parse::<Coherence>()?,
+        ..Iso8608Config::default()
+    };
+    if !(args.length >= 2000.0 && args.length.is_finite()) {
+        return Err(ConfigError::OutOfRange {
+            field: "--length".into(),
+            value: args.length,
+            accepted: "at least 2000 m",
+        }
+        .into());
+    }
+    let mut road = Iso8608Road::new(cfg.clone())?;
+    let n = (args.length / cfg.dx).round() as usize + 1;
+    let (mut zl, mut zr) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for k in 0..n {
+        let s = road.sample(k as f64 * cfg.dx);
+        zl.push(s.height[0]);
+        zr.push(s.height[1]);
+    }
+    // segments of 2^m samples, at least 4 / 0.02 = 200 m long, at least 8 of them
+    let mut segment = 1usize << 10;
+    while (segment as f64) * cfg.dx < 200.0 || segment * 8 <= n / 2 {
+        segment *= 2;
+    }
+    let spectrum = welch(&zl, &zr, cfg.dx, segment.min(n));
+    let bands = band_estimates(&spectrum, &validation_bands());
+    let fits = fit_tracks(&bands);
+
+    create_dir(&args.out)?;
+    let mut written = Written::default();
+    let profile_path = args.out.join("profile.csv");
+    let mut w = csv_writer(&profile_path)?;
+    w.write_record(["x", "z_l", "z_r"])
+        .map_err(csv_error(&profile_path))?;
+    for k in 0..n {
+        w.write_record([
+            format!("{}", k as f64 * cfg.dx),
+            format!("{}", zl[k]),
+            format!("{}", zr[k]),
+        ])
+        .map_err(csv_error(&profile_path))?;
+    }
+    w.flush().map_err(|source| CliError::Io {
+        path: profile_path.clone(),
+        source,
+    })?;
+    written.push(profile_path);
+
+    let psd_path = args.out.join("psd.csv");
+    let mut w = csv_writer(&psd_path)?;
+    w.write_record([
+        "band_lo",
+        "band_hi",
+        "n_eff",
+        "g_left",
+        "g_right",
+        "g_class_mean",
+        "g_d_n0_left",
+        "g_d_n0_right",
+        "coherency",
+        "coherency_model",
+    ])
+    .map_err(csv_error(&psd_path))?;
+    let g0 = cfg.class.g_d_n0();
+    for b in &bands {
+        let rec = [
+            b.lo,
+            b.hi,
+            b.n_eff,
+            b.g_left,
+            b.g_right,
+            g0 * (N0 / b.n_eff).powi(2),
+            b.g_d_n0_left,
+            b.g_d_n0_right,
+            b.coherency,
+            cfg.coherency(b.n_eff),
+        ];
+        w.write_record(rec.iter().map(|v| v.to_string()))
+            .map_err(csv_error(&psd_path))?;
+    }
+    w.flush().map_err(|source| CliError::Io {
+        path: psd_path.clone(),
+        source,
+    })?;
+    written.push(psd_path);
+
+    let shown = ((200.0 / cfg.dx) as usize).min(n);
+    let profile_chart = Chart {
+        title: format!(
+            "ISO 8608 class {} profile (seed {}, {} coherence), first {:.0} m",
+            cfg.class.letter(),
+            cfg.seed,
+            args.coherence,
+            (shown - 1) as f64 * cfg.dx
+        ),
+        x_label: "distance x [m]".into(),
+        y_label: "height [mm]".into(),
+        series: vec![
+            Series::solid(
+                "left track z_l",
+                (0..shown)
+                    .map(|k| (k as f64 * cfg.dx, 1e3 * zl[k]))
+                    .collect(),
+            ),
+            Series::solid(
+                "right track z_r",
+                (0..shown)
+                    .map(|k| (k as f64 * cfg.dx, 1e3 * zr[k]))
+                    .collect(),
+            ),
+        ],
+        log_x: false,
+        log_y: false,
+    };
+    let path = args.out.join("profile.png");
+    line_chart(&path, &profile_chart)?;
+    written.push(path);
+
+    let lines = |v: &[f64]| -> Vec<(f64, f64)> {
+        spectrum
+            .freq
+            .iter()
+            .zip(v)
+            .filter(|(f, _)| **f >= 0.01 && **f <= 10.0)
+            .map(|(f, g)| (*f, *g))
+            .collect()
+    };
+    let law = |g: f64| -> Vec<(f64, f64)> {
+        [0.01, 10.0]
+            .iter()
+            .map(|&n| (n, g * (N0 / n).powi(2)))
+            .collect()
+    };
+    let mut series = vec![
+        Series::solid("left track (Welch)", lines(&spectrum.pxx)),
+        Series::solid("right track (Welch)", lines(&spectrum.pyy)),
+        Series::solid(
+            "left, octave-band means",
+            bands.iter().map(|b| (b.n_eff, b.g_left)).collect(),
+        ),
+        Series::dashed(format!("class {} mean", cfg.class.letter()), law(g0)),
+    ];
+    // the class limits (geometric midpoints between class means, 2 × mean): A|B … G|H
+    for (i, c) in Iso8608Class::ALL[..7].iter().enumerate() {
+        let name = if i == 0 {
+            "class limits A|B … G|H"
+        } else {
+            ""
+        };
+        series.push(Series::grey(name, law(2.0 * c.g_d_n0())));
+    }
+    let psd_chart = Chart {
+        title: format!(
+            "displacement PSD: fitted class {} / {} (left / right)",
+            fits[0].class.letter(),
+            fits[1].class.letter()
+        ),
+        x_label: "spatial frequency n [cycles/m]".into(),
+        y_label: "G_d(n) [m³]".into(),
+        series,
+        log_x: true,
+        log_y: true,
+    };
+    let path = args.out.join("psd.png");
+    line_chart(&path, &psd_chart)?;
+    written.push(path);
+
+    let track = |i: usize| {
+        serde_json::json!({
+            "fitted_class": fits[i].class.letter().to_string(),
+            "g_d_n0": fits[i].g_d_n0,
+            "waviness": fits[i].waviness,
+        })
+    };
+    let report = serde_json::json!({
+        "class": cfg.class.letter().to_string(),
+        "g_d_n0_class_mean": g0,
+        "seed": cfg.seed,
+        "length_m": (n - 1) as f64 * cfg.dx,
+        "dx_m": cfg.dx,
+        "coherence": args.coherence,
+        "tracks": { "left": track(0), "right": track(1) },
+        "bands": bands,
+    });
+    if args.json {
+        println!("{}", to_json(&report, "road fit")?);
+    } else {
+        println!(
+            "ISO 8608 class {} ({:.0} m, seed {}): class mean G_d(n0) = {:.3e} m³",
+            cfg.class.letter(),
+            (n - 1) as f64 * cfg.dx,
+            cfg.seed,
+            g0
+        );
+        for (name, f) in ["left", "right"].iter().zip(&fits) {
+            println!(
+                "  {name:<5} fitted class {}  G_d(n0) = {:.3e} m³ ({:+.2} dB)  w = {:.3}",
+                f.class.letter(),
+                f.g_d_n0,
+                10.0 * (f.g_d_n0 / g0).log10(),
+                f.waviness
+            );
+        }
+    }
+    written.report();
+    Ok(())
+}
