@@ -62,3 +62,30 @@ fn his_paper_roll_is_locked_so_one_wheel_bump_compresses_both_struts() {
     );
     assert!(t.metrics.peak_body > passive.metrics.peak_body);
 }
+
+#[test]
+fn a_car_standing_on_a_random_road_stays_at_equilibrium_and_can_drive_off() {
+    use hisrl_envs::physics::Inputs;
+    use hisrl_envs::roads::{Iso8608Config, Iso8608Road, Road};
+    let m = HalfCarModel::new(&presets::suspension("his-paper").unwrap()).unwrap();
+    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+    let mut road = Iso8608Road::new(Iso8608Config::default()).unwrap();
+    assert_eq!(
+        road.sample(0.0).height,
+        [0.0, 0.0],
+        "the profile starts level"
+    );
+    let eq = s.state().to_vec();
+    for _ in 0..200 {
+        s.step(&Inputs::default(), &mut road, 0.0).unwrap();
+    }
+    assert_eq!(s.state(), &eq[..], "speed 0: nothing moves");
+    // then accelerate from 0 to 30 m/s over 4 s (speed held per step): finite responses, and
+    // the car covers Σ v_k dt = 59.925 m
+    for k in 0..800 {
+        let v = 30.0 * k as f64 / 800.0;
+        let sig = s.step(&Inputs::default(), &mut road, v).unwrap();
+        assert!(sig.acc_body.is_finite());
+    }
+    assert!((s.position() - 59.925).abs() < 1e-9, "{}", s.position());
+}

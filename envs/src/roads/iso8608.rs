@@ -8,6 +8,7 @@
 //! (AR(1): `z_{k+1} = φ z_k + √(σ² (1 − φ²) / 2a) ξ_k`, `φ = e^{−a dx}`) on a fixed grid `dx`
 //! into a ring buffer, smoothed by a one-pole spatial low-pass (anti-alias, tyre enveloping)
 //! and interpolated linearly at the contact points: the road is a function of (seed, x) only.
+//! Heights are relative to the profile at x = 0, so a car at equilibrium starts on it level.
 //!
 //! Left/right: `z_i = c + e_i`. The independent parts `e_i` are OU processes with corner
 //! `n_c`; the common part `c = γ (u − v)`, with `u`, `v` OU processes of corners `n₀₀`, `n_c`
@@ -323,6 +324,8 @@ pub struct Iso8608Road {
     ring: Vec<[f64; 2]>,
     /// Grid points generated so far (indices `0..generated`).
     generated: usize,
+    /// Profile heights at x = 0, subtracted from every sample [m].
+    origin: [f64; 2],
 }
 
 impl Iso8608Road {
@@ -340,6 +343,7 @@ impl Iso8608Road {
             beta: (-2.0 * PI * cfg.lowpass_cutoff * cfg.dx).exp(),
             ring: vec![[0.0; 2]; CAPACITY],
             generated: 0,
+            origin: [0.0; 2],
             cfg,
         };
         road.restart();
@@ -374,7 +378,8 @@ impl Iso8608Road {
         self.generated = 0;
         let z = self.raw();
         self.lowpass = z;
-        self.ring[0] = z;
+        self.origin = z;
+        self.ring[0] = [0.0; 2];
         self.generated = 1;
     }
 
@@ -421,7 +426,10 @@ impl Iso8608Road {
         for i in 0..2 {
             self.lowpass[i] = self.beta * self.lowpass[i] + (1.0 - self.beta) * z[i];
         }
-        self.ring[self.generated % CAPACITY] = self.lowpass;
+        self.ring[self.generated % CAPACITY] = [
+            self.lowpass[0] - self.origin[0],
+            self.lowpass[1] - self.origin[1],
+        ];
         self.generated += 1;
     }
 
@@ -439,7 +447,7 @@ impl Iso8608Road {
 }
 
 impl Road for Iso8608Road {
-    /// Linear interpolation of the grid at `x` [m] (x < 0 reads x = 0).
+    /// Linear interpolation of the grid at `x` [m] (x < 0 reads x = 0); 0 at x = 0.
     fn sample(&mut self, x: f64) -> TrackSample {
         let u = (x.max(0.0)) / self.cfg.dx;
         let k = u.floor() as usize;
