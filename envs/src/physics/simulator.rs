@@ -361,6 +361,7 @@ impl Simulator {
         let tol = self.settings.tolerance;
         let mut h = self.h_last.min(cap);
         let mut t = 0.0;
+        let mut just_rejected = false;
         self.substeps = 0;
         self.rejected = 0;
         let mut r0 = Self::road_input(road, self.position, speed);
@@ -394,21 +395,28 @@ impl Simulator {
                 err = err.max((h_try / 6.0 * (k4[i] - k5[i])).abs() / self.error_scale[i]);
             }
             err /= tol;
-            if err <= 1.0 || h_try <= h_min || !err.is_finite() {
-                std::mem::swap(&mut self.x, &mut self.x_new);
-                std::mem::swap(k1, k5);
-                t += h_try;
-                r0 = r1;
-                self.substeps += 1;
-            } else {
-                self.rejected += 1;
-            }
+            let accepted = err <= 1.0 || h_try <= h_min || !err.is_finite();
             let grow = if err > 0.0 {
                 0.9 * err.powf(-1.0 / 3.0)
             } else {
                 2.0
             };
-            h = (h_try * grow.clamp(0.2, 2.0)).clamp(h_min, cap);
+            // no growth right after a rejection; a step cut short at the interval end keeps
+            // the step size it was cut from
+            let next =
+                (h_try * grow.clamp(0.2, if just_rejected { 1.0 } else { 2.0 })).clamp(h_min, cap);
+            if accepted {
+                std::mem::swap(&mut self.x, &mut self.x_new);
+                std::mem::swap(k1, k5);
+                t += h_try;
+                r0 = r1;
+                self.substeps += 1;
+                h = if h_try < h { h.max(next) } else { next };
+            } else {
+                self.rejected += 1;
+                h = next;
+            }
+            just_rejected = !accepted;
         }
         self.h_last = h;
         r0
