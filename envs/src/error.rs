@@ -48,6 +48,14 @@ pub enum ConfigError {
         /// The duplicated name.
         value: String,
     },
+    /// An override `key=value` that cannot be applied.
+    #[error("override {entry:?}: {reason}")]
+    Override {
+        /// The override as given.
+        entry: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A structural inconsistency of the hydraulic network.
     #[error("hydraulic network: {0}")]
     Network(String),

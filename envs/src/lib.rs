@@ -4,6 +4,8 @@
 // numeric kernels index several arrays in lockstep; iterator zips would obscure them
 #![allow(clippy::needless_range_loop)]
 
+pub mod controllers;
+pub mod env;
 pub mod error;
 pub mod iso2631;
 pub mod metrics;

@@ -1,6 +1,6 @@
 //! Built-in presets, embedded at compile time from `envs/presets/` so the binary works from any
 //! directory: the suspension layouts `passive`, `his-paper`, `his-paper-precharged`,
-//! `his-classic`.
+//! `his-classic`, `his-paper-valves` (environments have their own registry, `env::make`).
 use crate::error::ConfigError;
 use crate::physics::SuspensionConfig;
 
@@ -21,6 +21,10 @@ const SUSPENSIONS: &[(&str, &str)] = &[
     (
         "his-classic",
         include_str!("../presets/suspensions/his-classic.toml"),
+    ),
+    (
+        "his-paper-valves",
+        include_str!("../presets/suspensions/his-paper-valves.toml"),
     ),
 ];
 

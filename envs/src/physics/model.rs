@@ -288,6 +288,42 @@ impl HalfCarModel {
         self.network.as_ref().map_or(0, |n| n.n_valves)
     }
 
+    /// Chamber nodes of the strut cylinders `[left lower, left upper, right lower, right
+    /// upper]`, if both struts carry a cylinder.
+    pub fn strut_chamber_nodes(&self) -> Option<[usize; 4]> {
+        let net = self.network.as_ref()?;
+        let mut nodes = [None; 4];
+        for (c, cyl) in net.cylinders.iter().enumerate() {
+            if let super::hydraulic_network::Mount::Strut(side) = cyl.mount {
+                for &(node, cc, area) in &net.chambers {
+                    if cc == c {
+                        nodes[2 * side + usize::from(area < 0.0)] = Some(node);
+                    }
+                }
+            }
+        }
+        Some([nodes[0]?, nodes[1]?, nodes[2]?, nodes[3]?])
+    }
+
+    /// Initial (equilibrium) pressure of node `j` [Pa].
+    pub fn initial_pressure(&self, j: usize) -> f64 {
+        self.network.as_ref().map_or(0.0, |n| n.nodes[j].p0)
+    }
+
+    /// Smallest opening of each drivable valve, in valve order [–].
+    pub fn valve_min_openings(&self) -> Vec<f64> {
+        let Some(net) = &self.network else {
+            return Vec::new();
+        };
+        let mut out = vec![1.0; net.n_valves];
+        for p in &net.pipes {
+            if let Some((i, v)) = &p.valve {
+                out[*i] = v.min_opening;
+            }
+        }
+        out
+    }
+
     /// Number of closed fluid circuits.
     pub fn n_circuits(&self) -> usize {
         self.network.as_ref().map_or(0, |n| n.n_circuits)
@@ -332,6 +368,18 @@ impl HalfCarModel {
             }
         }
         x
+    }
+
+    /// Node indices of each closed circuit.
+    pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
+        let Some(net) = &self.network else {
+            return Vec::new();
+        };
+        let mut out = vec![Vec::new(); net.n_circuits];
+        for (j, n) in net.nodes.iter().enumerate() {
+            out[n.circuit].push(j);
+        }
+        out
     }
 
     /// Total fluid content of each closed circuit [m³].
@@ -423,9 +471,9 @@ impl HalfCarModel {
             .fold(1.0, f64::min)
     }
 
-    /// Per-state error scales of the integrator: 1 mm (or mrad), 1 cm/s, the content that moves
+    /// Per-state scales (integrator error norm, LQR design scaling): 1 mm (or mrad), 1 cm/s, the content that moves
     /// a liquid-stiff node by 1 bar, 10 cm³/s of pipe flow.
-    pub(crate) fn error_scales(&self) -> Vec<f64> {
+    pub fn error_scales(&self) -> Vec<f64> {
         let lay = &self.layout;
         let mut s = vec![1e-3; lay.n_q];
         s.extend(std::iter::repeat_n(1e-2, lay.n_q));

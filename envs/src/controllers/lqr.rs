@@ -1,0 +1,212 @@
+//! LQR: full-state feedback from the linear model and the reward's quadratic weights, by the
+//! discrete algebraic Riccati equation (structure-preserving doubling), saturated to the action
+//! bounds. It reads the true state: an oracle, the model-based reference.
+//!
+//! Design model, about equilibrium at the control interval `dt` (zero-order hold):
+//! `ξ = [δx; x_g]` with the road heights as slowly decaying states (`ẋ_g = −ε x_g`,
+//! ε = 2π·0.05 rad/s: unknown, measured disturbances), and each closed circuit's total content
+//! leaking at ε (it is conserved in the plant, so its zero root is left undriven). Cost per step
+//! `Σ_k w_acc ẍ_s² + w_roll (k_rx θ̈)² + w_travel Σ s_i² + w_tyre Σ (k_t (x_gi − x_ui)/F_t0)² +
+//! w_force Σ (u_i/F_max)²` — the reward without its ISO weighting filters and tyre damping.
+use nalgebra::{DMatrix, DVector};
+
+use super::{Controller, PlantView};
+use crate::env::{ActionMode, HisEnv};
+
+/// Why an LQR could not be designed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LqrError {
+    /// Only active forces can be state feedback.
+    #[error("lqr needs an active-force environment (action.mode = active)")]
+    NotActive,
+    /// The Riccati iteration did not converge.
+    #[error("the Riccati iteration did not converge (residual {residual:e})")]
+    NoConvergence {
+        /// Relative change at the last iteration.
+        residual: f64,
+    },
+    /// The closed loop of the design model is not stable.
+    #[error("the LQR closed loop is unstable (spectral radius {radius})")]
+    Unstable {
+        /// Largest closed-loop eigenvalue modulus.
+        radius: f64,
+    },
+}
+
+/// The saturated state-feedback law `u = −K ξ`.
+#[derive(Clone, Debug)]
+pub struct Lqr {
+    /// Gain on the scaled design state, `2 × (n + 2)`.
+    gain: DMatrix<f64>,
+    scale: Vec<f64>,
+    x_eq: Vec<f64>,
+    max_force: f64,
+    xi: DVector<f64>,
+}
+
+const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
+
+impl Lqr {
+    /// Designs the LQR for `env` (its suspension, reward weights and control interval).
+    pub fn new(env: &HisEnv) -> Result<Self, LqrError> {
+        let cfg = env.config();
+        if cfg.action.mode != ActionMode::Active {
+            return Err(LqrError::NotActive);
+        }
+        let sim = env.simulator();
+        let model = sim.model();
+        let lin = model.linear_model();
+        let lay = model.layout().clone();
+        let n = lin.a.nrows();
+        let m = n + 2;
+        let nq = lay.n_q;
+        // continuous design model ξ̇ = F ξ + G u
+        let mut f = DMatrix::<f64>::zeros(m, m);
+        f.view_mut((0, 0), (n, n)).copy_from(&lin.a);
+        f.view_mut((0, n), (n, 2))
+            .copy_from(&lin.b_road.columns(0, 2));
+        f[(n, n)] = -ROAD_DECAY;
+        f[(n + 1, n + 1)] = -ROAD_DECAY;
+        for circuit in model.circuit_nodes() {
+            let k = circuit.len() as f64;
+            for &i in &circuit {
+                for &j in &circuit {
+                    f[(lay.content() + i, lay.content() + j)] -= ROAD_DECAY / k;
+                }
+            }
+        }
+        let mut g = DMatrix::<f64>::zeros(m, 2);
+        g.view_mut((0, 0), (n, 2)).copy_from(&lin.b_u);
+        // scaling ξ = T ξ̃ for conditioning: the model's natural state scales, road 1 cm
+        let mut scale = model.error_scales();
+        scale.extend([1e-2, 1e-2]);
+        let t = DVector::from_vec(scale.clone());
+        let f = DMatrix::from_fn(m, m, |r, c| f[(r, c)] * t[c] / t[r]);
+        let g = DMatrix::from_fn(m, 2, |r, c| g[(r, c)] / t[r]);
+        // zero-order hold over dt
+        let dt = cfg.episode.control_dt;
+        let mut aug = DMatrix::<f64>::zeros(m + 2, m + 2);
+        aug.view_mut((0, 0), (m, m)).copy_from(&f);
+        aug.view_mut((0, m), (m, 2)).copy_from(&g);
+        let e = (aug * dt).exp();
+        let a = e.view((0, 0), (m, m)).into_owned();
+        let b = e.view((0, m), (m, 2)).into_owned();
+        // cost outputs y = C ξ̃ + D u with weights W
+        let w = &cfg.reward;
+        let vehicle = &model.config().vehicle;
+        let f0 = vehicle.static_tyre_loads();
+        let kt = vehicle.tyre.stiffness;
+        let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
+        let fmax = cfg.action.max_force;
+        let mut c = DMatrix::<f64>::zeros(6, m);
+        let mut d = DMatrix::<f64>::zeros(6, 2);
+        let mut weights = vec![w.w_acc, w.w_roll * w.k_rx * w.k_rx, w.w_travel, w.w_travel];
+        weights.extend([w.w_tyre, w.w_tyre]);
+        // accelerations: physical rows nq, nq+1 of F and G (undo the row scaling)
+        for col in 0..m {
+            c[(0, col)] = f[(nq, col)] * t[nq];
+            c[(1, col)] = f[(nq + 1, col)] * t[nq + 1];
+        }
+        for u in 0..2 {
+            d[(0, u)] = g[(nq, u)] * t[nq];
+            d[(1, u)] = g[(nq + 1, u)] * t[nq + 1];
+        }
+        // travels s = J q (scaled), tyre deflections k_t (x_g − x_u)/F0
+        let j = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
+        for i in 0..2 {
+            for k in 0..4 {
+                c[(2 + i, k)] = j[i][k] * t[k];
+            }
+            c[(4 + i, n + i)] = kt / f0[i] * t[n + i];
+            c[(4 + i, 2 + i)] = -kt / f0[i] * t[2 + i];
+        }
+        let wm = DMatrix::from_diagonal(&DVector::from_vec(weights));
+        let q = c.transpose() * &wm * &c;
+        let r = d.transpose() * &wm * &d
+            + DMatrix::<f64>::identity(2, 2) * (w.w_force.max(1e-6) / (fmax * fmax));
+        let nn = c.transpose() * &wm * &d;
+        let p = dare(&a, &b, &q, &r, &nn)?;
+        let btpb = &r + b.transpose() * &p * &b;
+        let rhs = b.transpose() * &p * &a + nn.transpose();
+        let gain = btpb
+            .lu()
+            .solve(&rhs)
+            .ok_or(LqrError::NoConvergence { residual: f64::NAN })?;
+        let closed = &a - &b * &gain;
+        let radius = closed
+            .complex_eigenvalues()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max);
+        if radius >= 1.0 {
+            return Err(LqrError::Unstable { radius });
+        }
+        Ok(Self {
+            gain,
+            scale,
+            x_eq: model.equilibrium(),
+            max_force: fmax,
+            xi: DVector::zeros(m),
+        })
+    }
+}
+
+/// Solves `P = Q + AᵀPA − (AᵀPB + N)(R + BᵀPB)⁻¹(BᵀPA + Nᵀ)` by structure-preserving doubling.
+fn dare(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    n: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, LqrError> {
+    let m = a.nrows();
+    let rinv = r
+        .clone()
+        .try_inverse()
+        .ok_or(LqrError::NoConvergence { residual: f64::NAN })?;
+    let mut ak = a - b * &rinv * n.transpose();
+    let mut gk = b * &rinv * b.transpose();
+    let mut hk = q - n * &rinv * n.transpose();
+    let eye = DMatrix::<f64>::identity(m, m);
+    let mut residual = f64::INFINITY;
+    for _ in 0..200 {
+        let w = &eye + &gk * &hk;
+        let lu = w.lu();
+        let (Some(wa), Some(wg)) = (lu.solve(&ak), lu.solve(&gk)) else {
+            break;
+        };
+        let h_next = &hk + ak.transpose() * &hk * &wa;
+        let g_next = &gk + &ak * wg * ak.transpose();
+        let a_next = &ak * wa;
+        residual = (&h_next - &hk).norm() / h_next.norm().max(1e-300);
+        hk = (&h_next + h_next.transpose()) * 0.5;
+        gk = g_next;
+        ak = a_next;
+        if residual < 1e-12 {
+            return Ok(hk);
+        }
+    }
+    Err(LqrError::NoConvergence { residual })
+}
+
+impl Controller for Lqr {
+    fn name(&self) -> String {
+        "lqr".into()
+    }
+    fn reset(&mut self) {}
+    fn act(&mut self, _obs: &[f32], plant: &PlantView, action: &mut [f32]) {
+        let n = self.x_eq.len();
+        for i in 0..n {
+            self.xi[i] = (plant.state[i] - self.x_eq[i]) / self.scale[i];
+        }
+        self.xi[n] = plant.road[0] / self.scale[n];
+        self.xi[n + 1] = plant.road[1] / self.scale[n + 1];
+        let u = -(&self.gain * &self.xi);
+        for i in 0..2 {
+            action[i] = (u[i] / self.max_force).clamp(-1.0, 1.0) as f32;
+        }
+    }
+    fn is_oracle(&self) -> bool {
+        true
+    }
+}

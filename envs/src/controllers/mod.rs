@@ -1,0 +1,63 @@
+//! Controllers: classical baselines (passive, skyhook, groundhook), the LQR oracle, and the
+//! trait every controller, learned or not, implements.
+pub use baselines::{Groundhook, Passive, Skyhook};
+pub use lqr::{Lqr, LqrError};
+
+mod baselines;
+mod lqr;
+
+use crate::env::{HisEnv, ObservationMode};
+
+/// What a controller may read besides the observation: the true plant (oracles only).
+#[derive(Clone, Copy, Debug)]
+pub struct PlantView<'a> {
+    /// The simulator state (layout of `HalfCarModel::layout`).
+    pub state: &'a [f64],
+    /// Road heights under the wheels [m].
+    pub road: [f64; 2],
+}
+
+/// A controller: observation (and, for oracles, the plant) in, action in `[-1, 1]^n` out.
+pub trait Controller: Send {
+    /// Name in reports (`passive`, `skyhook`, …).
+    fn name(&self) -> String;
+    /// Clears internal state at the start of an episode.
+    fn reset(&mut self);
+    /// Writes the action for observation `obs`.
+    fn act(&mut self, obs: &[f32], plant: &PlantView, action: &mut [f32]);
+    /// Whether it reads the true state (reports label oracles).
+    fn is_oracle(&self) -> bool {
+        false
+    }
+}
+
+/// Body-corner and wheel absolute vertical velocities `(ż_i, ẋ_ui)` [m/s] from an
+/// observation of `env`'s layout.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CornerVelocities {
+    mode: ObservationMode,
+    half_track: [f64; 2],
+}
+
+impl CornerVelocities {
+    pub fn new(env: &HisEnv) -> Self {
+        let v = &env.simulator().model().config().vehicle;
+        Self {
+            mode: env.config().observation.mode,
+            half_track: [v.half_track_left, v.half_track_right],
+        }
+    }
+
+    /// `([ż_l, ż_r], [ẋ_ul, ẋ_ur])`.
+    pub fn read(&self, obs: &[f32]) -> ([f64; 2], [f64; 2]) {
+        let o = |i: usize| f64::from(obs[i]);
+        let [ll, lr] = self.half_track;
+        match self.mode {
+            ObservationMode::Sensors => {
+                let body = [o(2) - ll * o(3), o(2) + lr * o(3)];
+                (body, [body[0] + o(5), body[1] + o(9)])
+            }
+            ObservationMode::FullState => ([o(4) - ll * o(5), o(4) + lr * o(5)], [o(6), o(7)]),
+        }
+    }
+}

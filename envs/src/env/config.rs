@@ -1,0 +1,297 @@
+//! The environment's configuration, as stored in `envs/presets/envs/<id>.toml`: suspension,
+//! road and its per-episode randomisation, observations, actions, reward weights, episode end.
+use serde::{Deserialize, Serialize};
+
+use crate::error::{non_negative, positive, ConfigError};
+use crate::roads::{Coherence, Iso8608Class};
+use crate::scenario::BumpScenario;
+
+/// One registered environment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvConfig {
+    /// The id, e.g. `HisPaper-Active-v0`.
+    pub id: String,
+    /// One sentence on the task.
+    #[serde(default)]
+    pub description: String,
+    /// Suspension preset name.
+    pub suspension: String,
+    /// Physics model: `nonlinear` (default) or `linear`.
+    #[serde(default = "nonlinear")]
+    pub physics: crate::physics::PhysicsMode,
+    /// The road of every episode.
+    #[serde(default)]
+    pub road: RoadSpec,
+    /// Observations.
+    #[serde(default)]
+    pub observation: ObservationConfig,
+    /// Actions.
+    #[serde(default)]
+    pub action: ActionConfig,
+    /// Reward weights.
+    #[serde(default)]
+    pub reward: RewardConfig,
+    /// Episode length and termination.
+    #[serde(default)]
+    pub episode: EpisodeConfig,
+}
+
+fn nonlinear() -> crate::physics::PhysicsMode {
+    crate::physics::PhysicsMode::Nonlinear
+}
+
+/// The road: a random ISO 8608 profile (class and speed drawn per episode) or a bump.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RoadSpec {
+    /// `road` (random) or `bump-both` / `bump-right` / `bump-left`.
+    pub kind: RoadKind,
+    /// Classes to draw from, uniformly, per episode (random roads).
+    pub classes: Vec<Iso8608Class>,
+    /// Speed range `[min, max]` drawn uniformly per episode [m/s] (equal: fixed speed).
+    pub speed: [f64; 2],
+    /// Track coherence (random roads).
+    pub coherence: Coherence,
+    /// Bump height [m] (bump scenarios).
+    pub bump_height: f64,
+    /// Bump length [m] (bump scenarios).
+    pub bump_length: f64,
+    /// Time at which the wheels reach the bump [s].
+    pub bump_time: f64,
+}
+
+/// What road an episode runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RoadKind {
+    /// ISO 8608 random road.
+    Road,
+    /// Half-sine bump under both wheels.
+    BumpBoth,
+    /// Under the right wheel.
+    BumpRight,
+    /// Under the left wheel.
+    BumpLeft,
+}
+
+impl RoadKind {
+    /// The bump scenario, if this is one.
+    pub fn bump(self) -> Option<BumpScenario> {
+        match self {
+            Self::Road => None,
+            Self::BumpBoth => Some(BumpScenario::BumpBoth),
+            Self::BumpRight => Some(BumpScenario::BumpRight),
+            Self::BumpLeft => Some(BumpScenario::BumpLeft),
+        }
+    }
+}
+
+impl Default for RoadSpec {
+    fn default() -> Self {
+        Self {
+            kind: RoadKind::Road,
+            classes: vec![Iso8608Class::C],
+            speed: [15.0, 15.0],
+            coherence: Coherence::Model,
+            bump_height: 0.10,
+            bump_length: 1.0,
+            bump_time: 0.5,
+        }
+    }
+}
+
+/// Which signals the agent sees.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObservationMode {
+    /// What a car can measure: accelerations, rates, travel, chamber pressures.
+    Sensors,
+    /// The mechanical state, the road under the wheels and the chamber pressures.
+    FullState,
+}
+
+/// Observation settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ObservationConfig {
+    /// Mode.
+    pub mode: ObservationMode,
+    /// Road preview distances ahead of the axle [m], an even number of them (two per
+    /// quaternion group: left and right heights at two distances).
+    pub preview: Vec<f64>,
+}
+
+impl Default for ObservationConfig {
+    fn default() -> Self {
+        Self {
+            mode: ObservationMode::Sensors,
+            preview: Vec::new(),
+        }
+    }
+}
+
+/// What the actions drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionMode {
+    /// One force per strut, ±`max_force`, in parallel with spring and HIS.
+    Active,
+    /// The valve openings of the suspension's drivable valves (dissipative only).
+    SemiActive,
+}
+
+/// Action settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ActionConfig {
+    /// Mode.
+    pub mode: ActionMode,
+    /// Largest active force per strut [N].
+    pub max_force: f64,
+    /// First-order actuator lag time constant [s] (`None`: instantaneous).
+    pub lag: Option<f64>,
+}
+
+impl Default for ActionConfig {
+    fn default() -> Self {
+        Self {
+            mode: ActionMode::Active,
+            max_force: 2000.0,
+            lag: None,
+        }
+    }
+}
+
+/// Reward `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_travel Σ s_i² + w_tyre Σ (F_dyn,i/F_t0)²
+/// + w_force Σ (u_i/F_max)²)`, ISO-weighted signals from the metrics' filters.
+///
+/// Defaults put each term of the passive car on a class-C road at 15 m/s near 0.05–0.4 per
+/// step, comfort first: `a_w` ≈ 0.6 m/s² → 0.36; roll `k_rx θ̈_w` ≈ 0.25 → 0.06; travel
+/// ≈ 11 mm per strut → 0.24; dynamic tyre load ≈ 0.17 → 0.06.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RewardConfig {
+    /// Weight of the Wk-weighted heave acceleration squared [1/(m/s²)²].
+    pub w_acc: f64,
+    /// Weight of the We-weighted roll acceleration (times `k_rx`) squared [1/(m/s²)²].
+    pub w_roll: f64,
+    /// ISO 2631-1 roll multiplying factor `k_rx` [m/rad].
+    pub k_rx: f64,
+    /// Weight of the squared strut travels [1/m²].
+    pub w_travel: f64,
+    /// Weight of the squared relative dynamic tyre loads [–].
+    pub w_tyre: f64,
+    /// Weight of the squared relative actuator forces [–].
+    pub w_force: f64,
+    /// Overall scale [–].
+    pub scale: f64,
+}
+
+impl Default for RewardConfig {
+    fn default() -> Self {
+        Self {
+            w_acc: 1.0,
+            w_roll: 1.0,
+            k_rx: 0.63,
+            w_travel: 1000.0,
+            w_tyre: 1.0,
+            w_force: 0.1,
+            scale: 1.0,
+        }
+    }
+}
+
+/// Episode length and termination.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EpisodeConfig {
+    /// Episode length [s] (truncation).
+    pub seconds: f64,
+    /// Control interval [s].
+    pub control_dt: f64,
+    /// Strut travel beyond which the episode terminates [m] (beyond the stops).
+    pub travel_limit: f64,
+    /// Standard deviation of the initial body heave and wheel displacements [m] (roll: this
+    /// over the half track), drawn from the episode's road seed: a car never starts exactly at
+    /// rest, and bump episodes differ by seed.
+    pub initial_noise: f64,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        Self {
+            seconds: 10.0,
+            control_dt: 0.005,
+            travel_limit: 0.15,
+            initial_noise: 0.002,
+        }
+    }
+}
+
+impl EnvConfig {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let r = &self.road;
+        if r.kind == RoadKind::Road && r.classes.is_empty() {
+            return Err(ConfigError::OutOfRange {
+                field: "road.classes".into(),
+                value: 0.0,
+                accepted: "at least one class",
+            });
+        }
+        non_negative("road.speed[0]", r.speed[0])?;
+        if !(r.speed[1] >= r.speed[0] && r.speed[1] <= 60.0) {
+            return Err(ConfigError::OutOfRange {
+                field: "road.speed[1]".into(),
+                value: r.speed[1],
+                accepted: "between road.speed[0] and 60 m/s",
+            });
+        }
+        positive("road.bump_length", r.bump_length)?;
+        non_negative("road.bump_time", r.bump_time)?;
+        if self.observation.preview.len() % 2 != 0 {
+            return Err(ConfigError::OutOfRange {
+                field: "observation.preview".into(),
+                value: self.observation.preview.len() as f64,
+                accepted: "an even number of distances (two per quaternion group)",
+            });
+        }
+        for (i, d) in self.observation.preview.iter().enumerate() {
+            if !(0.0..=50.0).contains(d) {
+                return Err(ConfigError::OutOfRange {
+                    field: format!("observation.preview[{i}]"),
+                    value: *d,
+                    accepted: "0 to 50 m ahead",
+                });
+            }
+        }
+        positive("action.max_force", self.action.max_force)?;
+        if let Some(lag) = self.action.lag {
+            positive("action.lag", lag)?;
+        }
+        let w = &self.reward;
+        for (f, v) in [
+            ("reward.w_acc", w.w_acc),
+            ("reward.w_roll", w.w_roll),
+            ("reward.k_rx", w.k_rx),
+            ("reward.w_travel", w.w_travel),
+            ("reward.w_tyre", w.w_tyre),
+            ("reward.w_force", w.w_force),
+        ] {
+            non_negative(f, v)?;
+        }
+        positive("reward.scale", w.scale)?;
+        positive("episode.seconds", self.episode.seconds)?;
+        positive("episode.control_dt", self.episode.control_dt)?;
+        positive("episode.travel_limit", self.episode.travel_limit)?;
+        if !(0.0..=0.02).contains(&self.episode.initial_noise) {
+            return Err(ConfigError::OutOfRange {
+                field: "episode.initial_noise".into(),
+                value: self.episode.initial_noise,
+                accepted: "0 to 0.02 m",
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,526 @@
+//! The HIS suspension-control environment.
+//!
+//! # Description
+//! A roll-plane half car (passive or HIS suspension, `physics.md`) drives over an ISO 8608
+//! road or the paper's bump at 200 Hz control; the agent adds strut forces (active) or sets
+//! valve openings (semi-active) to improve ride comfort without using up the suspension travel.
+//!
+//! # Action space
+//! `[-1, 1]^n`: active, n = 2, force `u_i = a_i · max_force` on the body (+ up) at each strut;
+//! semi-active, n = valves, opening `o = o_min + (a + 1)/2 (1 − o_min)`. Values outside are
+//! clipped (`info.action_clipped`); NaN/inf or a wrong length is an error, state untouched.
+//!
+//! # Observation space
+//! Groups of four (one quaternion each), every entry scaled to O(1) and clipped to ±10:
+//!
+//! | index | `sensors` | `full_state` |
+//! |---|---|---|
+//! | 0–3 | ẍ_s/10 [m/s²], θ̈/10 [rad/s²], ẋ_s [m/s], θ̇ [rad/s] | x_s, θ, x_ul, x_ur /0.1 [m, rad] |
+//! | 4–7 | left: s_l/0.1 [m], ṡ_l [m/s], (p_lower − p₀)/1 MPa, (p_upper − p₀)/1 MPa | ẋ_s, θ̇, ẋ_ul, ẋ_ur [m/s, rad/s] |
+//! | 8–11 | right: likewise | x_gl, x_gr /0.1 [m], ẋ_gl, ẋ_gr [m/s] |
+//! | 12–15 | – | chamber pressures of the left and right strut cylinders /1 MPa |
+//! | then | preview: z_l, z_r at two distances ahead /0.1 [m], per pair | the same |
+//!
+//! Pressures are 0 for the passive car. `hisrl envs --describe ID` prints the layout.
+//!
+//! # Rewards
+//! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_travel Σ s_i² + w_tyre Σ (F_dyn,i/F_t0)² +
+//! w_force Σ (u_i/F_max)²)` with `a_w`, `θ̈_w` the ISO 2631 Wk / We weighted accelerations
+//! (`info.acc_w`, `info.roll_acc_w`); see [`super::RewardConfig`].
+//!
+//! # Starting state
+//! Static equilibrium at x = 0 (random roads start level there), displaced by
+//! `episode.initial_noise` (2 mm by default) in body heave, roll and wheel heave. Per episode
+//! the road class, speed and road seed are drawn from the environment's ChaCha8 stream; the
+//! initial displacement follows from the road seed.
+//!
+//! # Episode end
+//! `terminated`: a strut travel beyond `episode.travel_limit`, or a numerical failure
+//! (`info.reason`). `truncated`: `episode.seconds` elapsed.
+//!
+//! # Version history
+//! v0: first version.
+use rand::{Rng, RngCore, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use super::config::{ActionMode, EnvConfig, ObservationMode};
+use super::spaces::BoxSpace;
+use super::{Env, EnvError, Info, Transition};
+use crate::error::ConfigError;
+use crate::iso2631::{Weighting, WeightingFilter};
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings};
+use crate::presets;
+use crate::roads::{CombinedRoad, EventRoad, Iso8608Class, Iso8608Config, Iso8608Road, Road};
+use crate::scenario::BumpRun;
+
+/// Bound of every scaled observation entry.
+const OBS_BOUND: f32 = 10.0;
+
+/// The road of one episode, drawn at reset or given for held-out evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpisodeSpec {
+    /// Road class (random roads).
+    pub class: Iso8608Class,
+    /// Speed [m/s].
+    pub speed: f64,
+    /// Road seed (random roads).
+    pub road_seed: u64,
+}
+
+/// The environment.
+#[derive(Clone, Debug)]
+pub struct HisEnv {
+    cfg: EnvConfig,
+    sim: Simulator,
+    obs_space: BoxSpace,
+    act_space: BoxSpace,
+    obs_names: Vec<String>,
+    rng: ChaCha8Rng,
+    road: CombinedRoad,
+    episode: EpisodeSpec,
+    steps: usize,
+    max_steps: usize,
+    over: bool,
+    wk: WeightingFilter,
+    we: WeightingFilter,
+    metrics: MetricsAccumulator,
+    inputs: Inputs,
+    static_load: [f64; 2],
+    /// Node indices of the strut cylinders' chambers: [left lower, left upper, right lower,
+    /// right upper].
+    corner_nodes: Option<[usize; 4]>,
+    p0: [f64; 4],
+    min_opening: Vec<f64>,
+    episode_return: f64,
+}
+
+impl HisEnv {
+    /// Builds the environment from its configuration.
+    pub fn new(cfg: EnvConfig) -> Result<Self, ConfigError> {
+        cfg.validate()?;
+        let suspension = presets::suspension(&cfg.suspension)?;
+        let model = HalfCarModel::new(&suspension)?;
+        let n_act = match cfg.action.mode {
+            ActionMode::Active => 2,
+            ActionMode::SemiActive => {
+                if model.n_valves() == 0 {
+                    return Err(ConfigError::OutOfRange {
+                        field: "action.mode".into(),
+                        value: 0.0,
+                        accepted:
+                            "semi_active needs a suspension with valves (e.g. his-paper-valves)",
+                    });
+                }
+                model.n_valves()
+            }
+        };
+        let corner_nodes = model.strut_chamber_nodes();
+        let p0 = corner_nodes.map_or([0.0; 4], |n| n.map(|j| model.initial_pressure(j)));
+        let min_opening = model.valve_min_openings();
+        let settings = StepSettings {
+            control_dt: cfg.episode.control_dt,
+            ..StepSettings::default()
+        };
+        let sim = Simulator::new(model, cfg.physics, settings)?;
+        let obs_names = observation_names(&cfg);
+        let fs = 1.0 / cfg.episode.control_dt;
+        let static_load = suspension.vehicle.static_tyre_loads();
+        let max_steps = (cfg.episode.seconds / cfg.episode.control_dt).round() as usize;
+        let mut env = Self {
+            obs_space: BoxSpace::uniform(obs_names.len(), -OBS_BOUND, OBS_BOUND),
+            act_space: BoxSpace::uniform(n_act, -1.0, 1.0),
+            obs_names,
+            rng: ChaCha8Rng::seed_from_u64(0),
+            road: CombinedRoad {
+                random: None,
+                events: EventRoad::default(),
+            },
+            episode: EpisodeSpec {
+                class: Iso8608Class::C,
+                speed: cfg.road.speed[0],
+                road_seed: 0,
+            },
+            steps: 0,
+            max_steps,
+            over: true,
+            wk: WeightingFilter::new(Weighting::Wk, fs),
+            we: WeightingFilter::new(Weighting::We, fs),
+            metrics: MetricsAccumulator::new(cfg.episode.control_dt, static_load),
+            inputs: Inputs {
+                force: [0.0; 2],
+                valve_opening: vec![1.0; min_opening.len()],
+            },
+            static_load,
+            corner_nodes,
+            p0,
+            min_opening,
+            episode_return: 0.0,
+            sim,
+            cfg,
+        };
+        env.start_episode(env.episode)?;
+        Ok(env)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &EnvConfig {
+        &self.cfg
+    }
+
+    /// Names (with scale) of the observation entries, in order.
+    pub fn observation_names(&self) -> &[String] {
+        &self.obs_names
+    }
+
+    /// The simulator (true state for oracle controllers, model for LQR design).
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The current episode's road.
+    pub fn episode(&self) -> EpisodeSpec {
+        self.episode
+    }
+
+    /// Road heights and rates under the wheels now `([x_gl, x_gr], [ẋ_gl, ẋ_gr])`.
+    pub fn road_now(&mut self) -> ([f64; 2], [f64; 2]) {
+        let s = self.road.sample(self.sim.position());
+        let v = self.episode.speed;
+        (s.height, [s.slope[0] * v, s.slope[1] * v])
+    }
+
+    /// Draws the next episode's road from the environment's stream.
+    fn draw_episode(&mut self) -> EpisodeSpec {
+        let r = &self.cfg.road;
+        let class = r.classes[self.rng.random_range(0..r.classes.len().max(1))];
+        let speed = if r.speed[1] > r.speed[0] {
+            self.rng.random_range(r.speed[0]..=r.speed[1])
+        } else {
+            r.speed[0]
+        };
+        EpisodeSpec {
+            class,
+            speed,
+            road_seed: self.rng.next_u64(),
+        }
+    }
+
+    /// Starts an episode on a given road (held-out evaluation uses this directly).
+    pub fn start_episode(&mut self, spec: EpisodeSpec) -> Result<(), ConfigError> {
+        let r = &self.cfg.road;
+        self.road = match r.kind.bump() {
+            Some(kind) => CombinedRoad {
+                random: None,
+                events: BumpRun {
+                    height: r.bump_height,
+                    length: r.bump_length,
+                    speed: spec.speed,
+                    start_time: r.bump_time,
+                    duration: self.cfg.episode.seconds,
+                }
+                .road(kind),
+            },
+            None => CombinedRoad {
+                random: Some(Iso8608Road::new(Iso8608Config {
+                    class: spec.class,
+                    seed: spec.road_seed,
+                    coherence: r.coherence,
+                    ..Iso8608Config::default()
+                })?),
+                events: EventRoad::default(),
+            },
+        };
+        self.episode = spec;
+        self.sim.reset();
+        let sigma = self.cfg.episode.initial_noise;
+        if sigma > 0.0 {
+            let mut noise = ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0x5eed_1a17_0000_0001);
+            let mut x = self.sim.state().to_vec();
+            let half_track = self.sim.model().config().vehicle.half_track_left;
+            for (k, scale) in [(0, 1.0), (1, 1.0 / half_track), (2, 1.0), (3, 1.0)] {
+                let z: f64 = StandardNormal.sample(&mut noise);
+                x[k] = sigma * scale * z;
+            }
+            // finite by construction: a validated σ times a normal draw
+            self.sim
+                .set_state(&x)
+                .unwrap_or_else(|e| unreachable!("initial noise state rejected: {e}"));
+        }
+        self.wk.reset();
+        self.we.reset();
+        self.metrics = MetricsAccumulator::new(self.cfg.episode.control_dt, self.static_load);
+        self.inputs.force = [0.0; 2];
+        self.inputs.valve_opening.iter_mut().for_each(|o| *o = 1.0);
+        self.steps = 0;
+        self.over = false;
+        self.episode_return = 0.0;
+        Ok(())
+    }
+
+    /// Resets onto a given road and writes the first observation.
+    pub fn reset_to(&mut self, spec: EpisodeSpec, obs: &mut [f32]) -> Result<Info, ConfigError> {
+        self.start_episode(spec)?;
+        self.write_observation(obs);
+        Ok(self.info(false, None))
+    }
+
+    fn write_observation(&mut self, obs: &mut [f32]) {
+        let Self {
+            sim, road, cfg, episode, corner_nodes, p0, ..
+        } = self;
+        let x = sim.state();
+        let s = sim.signals();
+        let pos = sim.position();
+        let v = episode.speed;
+        let nq = sim.model().layout().n_q;
+        let p = corner_pressures(*corner_nodes, p0, s);
+        let mut k = 0;
+        let mut put = |value: f64| {
+            obs[k] = (value as f32).clamp(-OBS_BOUND, OBS_BOUND);
+            k += 1;
+        };
+        match cfg.observation.mode {
+            ObservationMode::Sensors => {
+                for value in [s.acc_body / 10.0, s.acc_roll / 10.0, x[nq], x[nq + 1]] {
+                    put(value);
+                }
+                for i in 0..2 {
+                    for value in [s.travel[i] / 0.1, s.travel_rate[i], p[2 * i], p[2 * i + 1]] {
+                        put(value);
+                    }
+                }
+            }
+            ObservationMode::FullState => {
+                for value in x.iter().take(4) {
+                    put(value / 0.1);
+                }
+                for value in &x[nq..nq + 4] {
+                    put(*value);
+                }
+                let r = road.sample(pos);
+                for value in [
+                    r.height[0] / 0.1,
+                    r.height[1] / 0.1,
+                    r.slope[0] * v,
+                    r.slope[1] * v,
+                ] {
+                    put(value);
+                }
+                for value in p {
+                    put(value);
+                }
+            }
+        }
+        for d in &cfg.observation.preview {
+            let r = road.sample(pos + d);
+            put(r.height[0] / 0.1);
+            put(r.height[1] / 0.1);
+        }
+    }
+
+    fn info(&self, action_clipped: bool, reason: Option<&'static str>) -> Info {
+        let s = self.sim.signals();
+        Info {
+            acc_w: 0.0,
+            roll_acc_w: 0.0,
+            travel: s.travel,
+            tyre_load: s.tyre_load,
+            contact: [s.tyre_load[0] > 0.0, s.tyre_load[1] > 0.0],
+            cavitated_nodes: s.cavitated_nodes,
+            corner_pressure: corner_pressures(self.corner_nodes, &self.p0, s),
+            force: s.force,
+            action_clipped,
+            reason,
+            episode: None,
+        }
+    }
+
+    /// Metrics of the episode so far.
+    pub fn episode_metrics(&self) -> Metrics {
+        self.metrics.finish()
+    }
+}
+
+/// Strut-cylinder chamber pressures relative to equilibrium [MPa] (0 without HIS).
+fn corner_pressures(nodes: Option<[usize; 4]>, p0: &[f64; 4], s: &Signals) -> [f64; 4] {
+    match nodes {
+        Some(nodes) => std::array::from_fn(|i| (s.pressure[nodes[i]] - p0[i]) * 1e-6),
+        None => [0.0; 4],
+    }
+}
+
+/// Observation entry names (with their scaling) for a configuration.
+pub fn observation_names(cfg: &EnvConfig) -> Vec<String> {
+    let mut names: Vec<String> = match cfg.observation.mode {
+        ObservationMode::Sensors => [
+            "body: heave acc /10 [m/s2]",
+            "body: roll acc /10 [rad/s2]",
+            "body: heave rate [m/s]",
+            "body: roll rate [rad/s]",
+            "left: travel /0.1 [m]",
+            "left: travel rate [m/s]",
+            "left: lower chamber dp [MPa]",
+            "left: upper chamber dp [MPa]",
+            "right: travel /0.1 [m]",
+            "right: travel rate [m/s]",
+            "right: lower chamber dp [MPa]",
+            "right: upper chamber dp [MPa]",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        ObservationMode::FullState => [
+            "pos: body heave /0.1 [m]",
+            "pos: roll /0.1 [rad]",
+            "pos: left wheel /0.1 [m]",
+            "pos: right wheel /0.1 [m]",
+            "vel: body heave [m/s]",
+            "vel: roll [rad/s]",
+            "vel: left wheel [m/s]",
+            "vel: right wheel [m/s]",
+            "road: left height /0.1 [m]",
+            "road: right height /0.1 [m]",
+            "road: left rate [m/s]",
+            "road: right rate [m/s]",
+            "pressure: left lower dp [MPa]",
+            "pressure: left upper dp [MPa]",
+            "pressure: right lower dp [MPa]",
+            "pressure: right upper dp [MPa]",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+    };
+    for d in &cfg.observation.preview {
+        names.push(format!("preview {d} m: left height /0.1 [m]"));
+        names.push(format!("preview {d} m: right height /0.1 [m]"));
+    }
+    names
+}
+
+impl Env for HisEnv {
+    fn observation_space(&self) -> &BoxSpace {
+        &self.obs_space
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        &self.act_space
+    }
+
+    fn reset_into(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Info {
+        if let Some(seed) = seed {
+            self.rng = ChaCha8Rng::seed_from_u64(seed);
+        }
+        let spec = self.draw_episode();
+        // the configuration was validated at construction: a road always builds
+        self.start_episode(spec)
+            .unwrap_or_else(|e| unreachable!("validated road failed to build: {e}"));
+        self.write_observation(obs);
+        self.info(false, None)
+    }
+
+    fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError> {
+        if self.over {
+            return Err(EnvError::EpisodeOver);
+        }
+        let n = self.act_space.dim();
+        if action.len() != n {
+            return Err(EnvError::ActionLength {
+                got: action.len(),
+                expected: n,
+            });
+        }
+        if let Some((index, &value)) = action.iter().enumerate().find(|(_, a)| !a.is_finite()) {
+            return Err(EnvError::InvalidAction { index, value });
+        }
+        let clipped = action.iter().any(|a| a.abs() > 1.0);
+        let a = |i: usize| f64::from(action[i].clamp(-1.0, 1.0));
+        let dt = self.cfg.episode.control_dt;
+        match self.cfg.action.mode {
+            ActionMode::Active => {
+                for i in 0..2 {
+                    let target = a(i) * self.cfg.action.max_force;
+                    self.inputs.force[i] = match self.cfg.action.lag {
+                        Some(tau) => {
+                            let f = self.inputs.force[i];
+                            f + (target - f) * (1.0 - (-dt / tau).exp())
+                        }
+                        None => target,
+                    };
+                }
+            }
+            ActionMode::SemiActive => {
+                for (i, o) in self.inputs.valve_opening.iter_mut().enumerate() {
+                    let lo = self.min_opening[i];
+                    let target = lo + 0.5 * (a(i) + 1.0) * (1.0 - lo);
+                    *o = match self.cfg.action.lag {
+                        Some(tau) => *o + (target - *o) * (1.0 - (-dt / tau).exp()),
+                        None => target,
+                    };
+                }
+            }
+        }
+        self.steps += 1;
+        let speed = self.episode.speed;
+        if self.sim.step(&self.inputs, &mut self.road, speed).is_err() {
+            self.over = true;
+            self.write_observation(obs);
+            let mut info = self.info(clipped, Some("numerical failure"));
+            info.episode = Some(self.summary());
+            return Ok(Transition {
+                reward: 0.0,
+                terminated: true,
+                truncated: false,
+                info,
+            });
+        }
+        let signals = self.sim.signals();
+        let x = self.sim.state();
+        self.metrics.push([x[0], x[1], x[2], x[3]], signals);
+        let acc_w = self.wk.process(signals.acc_body);
+        let roll_w = self.we.process(signals.acc_roll);
+        let w = &self.cfg.reward;
+        let mut cost = w.w_acc * acc_w * acc_w + w.w_roll * (w.k_rx * roll_w).powi(2);
+        for i in 0..2 {
+            let tyre = (signals.tyre_load[i] - self.static_load[i]) / self.static_load[i];
+            let u = self.inputs.force[i] / self.cfg.action.max_force;
+            cost += w.w_travel * signals.travel[i].powi(2) + w.w_tyre * tyre * tyre;
+            if self.cfg.action.mode == ActionMode::Active {
+                cost += w.w_force * u * u;
+            }
+        }
+        let reward = -w.scale * cost;
+        let terminated = signals
+            .travel
+            .iter()
+            .any(|s| s.abs() > self.cfg.episode.travel_limit);
+        let truncated = !terminated && self.steps >= self.max_steps;
+        self.episode_return += reward;
+        self.over = terminated || truncated;
+        self.write_observation(obs);
+        let mut info = self.info(clipped, terminated.then_some("travel limit"));
+        info.acc_w = acc_w;
+        info.roll_acc_w = roll_w;
+        if self.over {
+            info.episode = Some(self.summary());
+        }
+        Ok(Transition {
+            reward,
+            terminated,
+            truncated,
+            info,
+        })
+    }
+}
+
+impl HisEnv {
+    fn summary(&self) -> super::EpisodeSummary {
+        super::EpisodeSummary {
+            episode_return: self.episode_return,
+            length: self.steps,
+            metrics: self.metrics.finish(),
+        }
+    }
+}

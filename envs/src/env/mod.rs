@@ -1,0 +1,150 @@
+//! The Gymnasium-shaped environment: the [`Env`] contract, box spaces, the HIS environment,
+//! the registry of ids, the vectorised environment, wrappers and the environment checker.
+pub use check::{check_env, CheckError};
+pub use config::{
+    ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
+    RewardConfig, RoadKind, RoadSpec,
+};
+pub use his_env::{observation_names, EpisodeSpec, HisEnv};
+pub use registry::{env_config, env_ids, make};
+pub use spaces::BoxSpace;
+pub use vector::VecEnv;
+pub use wrappers::{
+    ClipAction, NormalizeObservation, RecordEpisodeStatistics, RunningMeanVar, TimeLimit,
+};
+
+mod check;
+mod config;
+mod his_env;
+mod registry;
+mod spaces;
+mod vector;
+mod wrappers;
+
+use crate::metrics::Metrics;
+
+/// The environment contract (Gymnasium's `Env`, allocation-free at its core).
+///
+/// `reset_into(Some(seed))` reseeds everything random; `reset_into(None)` continues the
+/// stream. The same seed and actions give bit-identical trajectories.
+pub trait Env {
+    /// Observation bounds and shape.
+    fn observation_space(&self) -> &BoxSpace;
+    /// Action bounds: always `[-1, 1]^n`, scaled inside.
+    fn action_space(&self) -> &BoxSpace;
+    /// Starts an episode and writes its first observation into `obs`.
+    fn reset_into(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Info;
+    /// Advances one control step and writes the next observation into `obs`. NaN/inf or a
+    /// wrong length is an error with the state untouched.
+    fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError>;
+
+    /// [`Env::reset_into`] returning a fresh observation vector.
+    fn reset(&mut self, seed: Option<u64>) -> (Vec<f32>, Info) {
+        let mut obs = vec![0.0; self.observation_space().dim()];
+        let info = self.reset_into(seed, &mut obs);
+        (obs, info)
+    }
+
+    /// [`Env::step_into`] returning a fresh observation vector.
+    fn step(&mut self, action: &[f32]) -> Result<Step, EnvError> {
+        let mut obs = vec![0.0; self.observation_space().dim()];
+        let t = self.step_into(action, &mut obs)?;
+        Ok(Step {
+            obs,
+            reward: t.reward,
+            terminated: t.terminated,
+            truncated: t.truncated,
+            info: t.info,
+        })
+    }
+}
+
+/// What one step returns besides the observation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transition {
+    /// Reward of the step.
+    pub reward: f64,
+    /// The physical episode ended (travel limit, numerical failure: `info.reason`).
+    pub terminated: bool,
+    /// The time limit ended the episode.
+    pub truncated: bool,
+    /// Per-step signals and, at the end, the episode summary.
+    pub info: Info,
+}
+
+/// One step with its observation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// Next observation.
+    pub obs: Vec<f32>,
+    /// Reward.
+    pub reward: f64,
+    /// Physical end.
+    pub terminated: bool,
+    /// Time limit.
+    pub truncated: bool,
+    /// Signals.
+    pub info: Info,
+}
+
+/// Per-step physics signals and the end-of-episode summary.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Info {
+    /// Wk-weighted body heave acceleration [m/s²].
+    pub acc_w: f64,
+    /// We-weighted roll acceleration [rad/s²].
+    pub roll_acc_w: f64,
+    /// Strut travels [m].
+    pub travel: [f64; 2],
+    /// Tyre loads [N].
+    pub tyre_load: [f64; 2],
+    /// Whether each tyre touches the road.
+    pub contact: [bool; 2],
+    /// Number of cavitated fluid nodes.
+    pub cavitated_nodes: usize,
+    /// Strut-cylinder chamber pressures relative to equilibrium [MPa].
+    pub corner_pressure: [f64; 4],
+    /// Active forces applied [N].
+    pub force: [f64; 2],
+    /// The action was outside `[-1, 1]` and was clipped.
+    pub action_clipped: bool,
+    /// Why the episode terminated, if it did.
+    pub reason: Option<&'static str>,
+    /// At the episode's end: return, length and metrics.
+    pub episode: Option<EpisodeSummary>,
+}
+
+/// Summary of a finished episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeSummary {
+    /// Sum of rewards.
+    pub episode_return: f64,
+    /// Steps taken.
+    pub length: usize,
+    /// The metrics of `road.md`.
+    pub metrics: Metrics,
+}
+
+/// A rejected step.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvError {
+    /// An action entry that is NaN or infinite.
+    #[error("action[{index}] is not finite: {value}")]
+    InvalidAction {
+        /// Entry index.
+        index: usize,
+        /// Its value.
+        value: f32,
+    },
+    /// An action of the wrong length.
+    #[error("action has length {got}, the action space has {expected}")]
+    ActionLength {
+        /// Received length.
+        got: usize,
+        /// Expected length.
+        expected: usize,
+    },
+    /// A step after the episode ended, before a reset.
+    #[error("the episode is over: call reset")]
+    EpisodeOver,
+}

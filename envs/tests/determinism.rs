@@ -1,0 +1,56 @@
+//! Same seed ⇒ identical bits (across runs and across 1 vs 2 threads in `VecEnv`); another
+//! seed differs; observations stay in bounds.
+use hisrl_envs::env::{make, Env, HisEnv, VecEnv};
+
+fn run_vec(threads: usize, seed: u64) -> (Vec<u32>, Vec<u64>) {
+    let envs: Vec<HisEnv> = (0..4)
+        .map(|_| make("HisPaper-Active-v0", &["episode.seconds=0.5".to_string()]).unwrap())
+        .collect();
+    let mut v = VecEnv::new(envs, threads).unwrap();
+    v.reset(seed);
+    let (mut obs, mut rew) = (Vec::new(), Vec::new());
+    for k in 0..250 {
+        let actions: Vec<f32> = (0..v.len() * v.act_dim())
+            .map(|i| ((k * 7 + i * 3) % 11) as f32 / 5.0 - 1.0)
+            .collect();
+        v.step(&actions).unwrap();
+        obs.extend(v.obs.iter().map(|x| x.to_bits()));
+        rew.extend(v.rewards.iter().map(|x| x.to_bits()));
+        let space = v.envs()[0].observation_space().clone();
+        for row in v.obs.chunks(v.obs_dim()) {
+            assert!(space.contains(row));
+        }
+    }
+    (obs, rew)
+}
+
+#[test]
+fn vec_env_is_bit_identical_across_thread_counts_and_runs() {
+    let one = run_vec(1, 3);
+    assert_eq!(one, run_vec(2, 3));
+    assert_eq!(one, run_vec(2, 3));
+    assert_ne!(one.1, run_vec(1, 4).1, "another seed, other rewards");
+}
+
+#[test]
+fn vec_env_autoresets_on_the_step_after_an_episode_ends() {
+    let envs: Vec<HisEnv> = (0..2)
+        .map(|_| make("Passive-Active-v0", &["episode.seconds=0.05".to_string()]).unwrap())
+        .collect();
+    let mut v = VecEnv::new(envs, 2).unwrap();
+    v.reset(0);
+    let zeros = vec![0.0; 4];
+    for _ in 0..9 {
+        v.step(&zeros).unwrap();
+        assert!(!v.truncated[0]);
+    }
+    v.step(&zeros).unwrap();
+    assert!(
+        v.truncated.iter().all(|&t| t),
+        "10 steps of 5 ms end the episode"
+    );
+    assert!(v.infos[0].episode.is_some());
+    v.step(&zeros).unwrap();
+    assert_eq!(v.rewards, vec![0.0, 0.0], "the reset step returns reward 0");
+    assert!(!v.truncated[0] && !v.terminated[0]);
+}
