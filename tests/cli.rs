@@ -260,3 +260,115 @@ fn a_bad_road_class_names_the_field_and_the_classes() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("`class`") && err.contains("A, B, C"), "{err}");
 }
+
+#[test]
+fn envs_lists_and_describes_with_quaternion_groups() {
+    let o = hisrl(&["envs", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ids: Vec<&str> = v["envs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["id"].as_str().unwrap())
+        .collect();
+    for id in [
+        "HisPaper-Active-v0",
+        "HisPaper-SemiActive-v0",
+        "HisClassic-Active-v0",
+        "Passive-Active-v0",
+        "HisPaper-BumpRight-v0",
+    ] {
+        assert!(ids.contains(&id), "{id} missing from {ids:?}");
+    }
+    let o = hisrl(&["envs", "--describe", "HisPaper-Active-v0", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["quaternion_groups"].as_array().unwrap().len(), 3);
+    assert_eq!(v["action_space"]["low"].as_array().unwrap().len(), 2);
+    let o = hisrl(&["envs", "--describe", "Nope-v0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("HisPaper-Active-v0"));
+}
+
+#[test]
+fn compare_writes_json_markdown_and_plots_with_cis() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hisrl(&[
+        "compare",
+        "--env",
+        "Passive-Active-v0",
+        "--baselines",
+        "skyhook,lqr",
+        "--episodes",
+        "3",
+        "--set",
+        "episode.seconds=2",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["episodes"], 3);
+    assert_eq!(v["seeds"].as_array().unwrap().len(), 3);
+    let lqr = &v["controllers"]["lqr (oracle)"]["rms_acc_w"];
+    let (m, lo, hi) = (
+        lqr["mean"].as_f64().unwrap(),
+        lqr["ci95"][0].as_f64().unwrap(),
+        lqr["ci95"][1].as_f64().unwrap(),
+    );
+    assert!(lo <= m && m <= hi);
+    assert!(
+        v["improvement_vs_passive"]["lqr (oracle)"]["rms_acc_w"]
+            .as_f64()
+            .unwrap()
+            > 0.2
+    );
+    assert!(v["scenarios"]["bump-right"]["skyhook"]["peak_body"].is_number());
+    assert!(dir.path().join("compare.md").exists());
+    for png in ["bump_right_body.png", "psd_body_acc.png", "bars.png"] {
+        assert!(is_png(&dir.path().join(png)), "{png}");
+    }
+}
+
+#[test]
+fn simulate_with_a_controller_records_its_forces() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = hisrl(&[
+        "simulate",
+        "--suspension",
+        "passive",
+        "--scenario",
+        "bump-right",
+        "--controller",
+        "skyhook",
+        "--duration",
+        "1",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["controller"], "skyhook");
+    assert!(
+        v["energy_j"].as_f64().unwrap() > 0.0,
+        "the actuator did work"
+    );
+}
+
+#[test]
+fn bench_json_has_the_figures() {
+    let o = hisrl(&["bench", "--seconds", "0.05", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "env_nonlinear_steps_per_s",
+        "env_linear_steps_per_s",
+        "vec_env_steps_per_s",
+        "vec_env_threads",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+}

@@ -7,6 +7,7 @@
 pub mod controllers;
 pub mod env;
 pub mod error;
+pub mod evaluate;
 pub mod iso2631;
 pub mod metrics;
 pub mod physics;

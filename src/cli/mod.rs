@@ -5,6 +5,10 @@ use clap::{Parser, Subcommand};
 use hisrl::envs::{ConfigError, SimError};
 use hisrl::plot::PlotError;
 
+mod bench;
+mod compare;
+mod controllers;
+mod envs;
 mod frf;
 mod modes;
 mod output;
@@ -29,6 +33,12 @@ enum Command {
     Frf(frf::FrfArgs),
     /// Generate and verify a two-track ISO 8608 road: profile.csv, psd.csv, PNGs.
     Road(road::RoadArgs),
+    /// List the registered environments, or describe one.
+    Envs(envs::EnvsArgs),
+    /// Controllers on the same held-out roads and bump scenarios: compare.json, .md, PNGs.
+    Compare(compare::CompareArgs),
+    /// Throughput figures of the environment on this machine.
+    Bench(bench::BenchArgs),
 }
 
 /// Dispatches the parsed command line.
@@ -38,6 +48,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Modes(a) => modes::run(a),
         Command::Frf(a) => frf::run(a),
         Command::Road(a) => road::run(a),
+        Command::Envs(a) => envs::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Bench(a) => bench::run(a),
     }
 }
 
@@ -68,6 +81,9 @@ pub enum CliError {
         #[source]
         source: csv::Error,
     },
+    /// A controller could not be run.
+    #[error(transparent)]
+    Evaluate(hisrl::envs::evaluate::EvaluateError),
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),

@@ -3,12 +3,18 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use hisrl::envs::env::{
+    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HisEnv, ObservationConfig, RewardConfig,
+    RoadKind, RoadSpec,
+};
+use hisrl::envs::evaluate::run_episode;
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
 use hisrl::envs::presets;
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
 use hisrl::envs::scenario::{record, BumpRun, BumpScenario, RandomRoadRun, Scenario, Trajectory};
 use hisrl::plot::{line_chart, Chart, Series};
 
+use super::controllers;
 use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
 use super::CliError;
 
@@ -74,6 +80,9 @@ pub struct SimulateArgs {
     /// Physics model.
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
     physics: PhysicsArg,
+    /// Controller of the active strut forces (±2 kN): passive, skyhook, groundhook, lqr.
+    #[arg(long, default_value = "passive")]
+    controller: String,
     /// Output directory (created); default `out/simulate/<suspension>-<scenario>`.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -123,9 +132,13 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     let cfg = presets::suspension(&args.suspension)?;
     let model = HalfCarModel::new(&cfg)?;
     let node_names: Vec<String> = model.node_names().iter().map(|s| s.to_string()).collect();
-    let mut sim = Simulator::new(model, mode, StepSettings::default())?;
-    let mut road = scenario.road()?;
-    let traj = record(&mut sim, &mut road, scenario.speed(), scenario.duration())?;
+    let traj = if args.controller == "passive" {
+        let mut sim = Simulator::new(model, mode, StepSettings::default())?;
+        let mut road = scenario.road()?;
+        record(&mut sim, &mut road, scenario.speed(), scenario.duration())?
+    } else {
+        controlled_run(&args.suspension, mode, &scenario, &args.controller)?
+    };
 
     let out = args
         .out
@@ -137,7 +150,7 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     let mut summary = serde_json::Map::new();
     summary.insert("suspension".into(), cfg.name.clone().into());
     summary.insert("scenario".into(), scenario.name().into());
-    summary.insert("controller".into(), "passive".into());
+    summary.insert("controller".into(), args.controller.clone().into());
     summary.insert("physics".into(), mode_name.into());
     summary.insert("speed".into(), scenario.speed().into());
     summary.insert("duration".into(), scenario.duration().into());
@@ -204,6 +217,79 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     }
     written.report();
     Ok(())
+}
+
+/// The run under an active controller: an environment of the same suspension, road and
+/// duration (no initial noise, no early termination) stepped by the controller.
+fn controlled_run(
+    suspension: &str,
+    physics: PhysicsMode,
+    scenario: &Scenario,
+    controller: &str,
+) -> Result<Trajectory, CliError> {
+    let (kind, spec, bump) = match scenario {
+        Scenario::Bump(kind, run) => (
+            match kind {
+                BumpScenario::BumpBoth => RoadKind::BumpBoth,
+                BumpScenario::BumpRight => RoadKind::BumpRight,
+                BumpScenario::BumpLeft => RoadKind::BumpLeft,
+            },
+            EpisodeSpec {
+                class: Iso8608Class::C,
+                speed: run.speed,
+                road_seed: 0,
+            },
+            run.clone(),
+        ),
+        Scenario::Road(run) => (
+            RoadKind::Road,
+            EpisodeSpec {
+                class: run.road.class,
+                speed: run.speed,
+                road_seed: run.road.seed,
+            },
+            BumpRun::default(),
+        ),
+    };
+    let coherence = match scenario {
+        Scenario::Road(run) => run.road.coherence,
+        Scenario::Bump(..) => Coherence::Model,
+    };
+    let cfg = EnvConfig {
+        id: "simulate".into(),
+        description: String::new(),
+        suspension: suspension.into(),
+        physics,
+        road: RoadSpec {
+            kind,
+            classes: vec![spec.class],
+            speed: [spec.speed, spec.speed],
+            coherence,
+            bump_height: bump.height,
+            bump_length: bump.length,
+            bump_time: bump.start_time,
+        },
+        observation: ObservationConfig::default(),
+        action: ActionConfig::default(),
+        reward: RewardConfig::default(),
+        episode: EpisodeConfig {
+            seconds: scenario.duration(),
+            travel_limit: 1.0,
+            initial_noise: 0.0,
+            ..EpisodeConfig::default()
+        },
+    };
+    let mut env = HisEnv::new(cfg)?;
+    let mut c = controllers::build(controller, &env)?;
+    let rec = run_episode(&mut env, c.as_mut(), spec, true).map_err(|e| match e {
+        hisrl::envs::evaluate::EvaluateError::Config(c) => CliError::Config(c),
+        other => CliError::Evaluate(other),
+    })?;
+    Ok(Trajectory {
+        rows: rec.rows,
+        metrics: rec.summary.metrics,
+        circuit_contents: (Vec::new(), Vec::new()),
+    })
 }
 
 /// Writes `trajectory.csv`: one row per control step, SI units, pressures in Pa absolute.

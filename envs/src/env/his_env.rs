@@ -268,7 +268,13 @@ impl HisEnv {
 
     fn write_observation(&mut self, obs: &mut [f32]) {
         let Self {
-            sim, road, cfg, episode, corner_nodes, p0, ..
+            sim,
+            road,
+            cfg,
+            episode,
+            corner_nodes,
+            p0,
+            ..
         } = self;
         let x = sim.state();
         let s = sim.signals();

@@ -136,6 +136,21 @@ impl<E: Env + Send> VecEnv<E> {
             pool,
             ..
         } = self;
+        if pool.current_num_threads() == 1 {
+            // a one-thread pool would only add a worker wake-up per step: stay on this thread
+            for i in 0..envs.len() {
+                let out = Out {
+                    reward: &mut rewards[i],
+                    terminated: &mut terminated[i],
+                    truncated: &mut truncated[i],
+                    info: &mut infos[i],
+                    needs_reset: &mut needs_reset[i],
+                };
+                let (act, o) = (&actions[i * a..(i + 1) * a], &mut obs[i * d..(i + 1) * d]);
+                step_one(&mut envs[i], act, o, out).map_err(|e| (i, e))?;
+            }
+            return Ok(());
+        }
         pool.install(|| {
             envs.par_iter_mut()
                 .zip(obs.par_chunks_mut(d))
@@ -147,24 +162,53 @@ impl<E: Env + Send> VecEnv<E> {
                 .zip(needs_reset.par_iter_mut())
                 .enumerate()
                 .try_for_each(
-                    |(i, (((((((env, o), act), r), term), trunc), info), reset))| {
-                        if *reset {
-                            *info = env.reset_into(None, o);
-                            *r = 0.0;
-                            *term = false;
-                            *trunc = false;
-                            *reset = false;
-                            return Ok(());
-                        }
-                        let t = env.step_into(act, o).map_err(|e| (i, e))?;
-                        *r = t.reward;
-                        *term = t.terminated;
-                        *trunc = t.truncated;
-                        *reset = t.terminated || t.truncated;
-                        *info = t.info;
-                        Ok(())
+                    |(
+                        i,
+                        (((((((env, o), act), reward), terminated), truncated), info), needs_reset),
+                    )| {
+                        let out = Out {
+                            reward,
+                            terminated,
+                            truncated,
+                            info,
+                            needs_reset,
+                        };
+                        step_one(env, act, o, out).map_err(|e| (i, e))
                     },
                 )
         })
     }
+}
+
+/// Where one environment's step results go.
+struct Out<'a> {
+    reward: &'a mut f64,
+    terminated: &'a mut bool,
+    truncated: &'a mut bool,
+    info: &'a mut Info,
+    needs_reset: &'a mut bool,
+}
+
+/// Steps (or, after an episode end, resets) one environment.
+fn step_one<E: Env>(
+    env: &mut E,
+    action: &[f32],
+    obs: &mut [f32],
+    out: Out,
+) -> Result<(), EnvError> {
+    if *out.needs_reset {
+        *out.info = env.reset_into(None, obs);
+        *out.reward = 0.0;
+        *out.terminated = false;
+        *out.truncated = false;
+        *out.needs_reset = false;
+        return Ok(());
+    }
+    let t = env.step_into(action, obs)?;
+    *out.reward = t.reward;
+    *out.terminated = t.terminated;
+    *out.truncated = t.truncated;
+    *out.needs_reset = t.terminated || t.truncated;
+    *out.info = t.info;
+    Ok(())
 }

@@ -310,8 +310,9 @@ enum Tracks {
     },
 }
 
-/// Ring-buffer capacity in grid points (a power of two; 655 m at dx = 0.02 m).
-const CAPACITY: usize = 1 << 15;
+/// Ring-buffer capacity in grid points (a power of two; 82 m at dx = 0.02 m, beyond the 50 m
+/// preview limit; reading further back regenerates from the seed).
+const CAPACITY: usize = 1 << 12;
 
 /// A streaming two-track ISO 8608 road.
 #[derive(Clone, Debug)]

@@ -1,0 +1,123 @@
+//! `hisrl bench`: throughput of the environment on this machine — one `HisPaper-Active-v0`
+//! in nonlinear and linear physics, single thread, and a `VecEnv` of 8 on 1 and on all
+//! threads. Wall-clock figures: for the benchmark report, never for tests.
+use std::time::Instant;
+
+use clap::Args;
+use hisrl::envs::env::{make, Env, HisEnv, VecEnv};
+use hisrl::envs::ConfigError;
+
+use super::output::to_json;
+use super::CliError;
+
+/// Arguments of `hisrl bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Environment id.
+    #[arg(long, default_value = "HisPaper-Active-v0")]
+    env: String,
+    /// Seconds of stepping per figure.
+    #[arg(long, default_value_t = 2.0)]
+    seconds: f64,
+    /// Threads of the vector figure (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print one flat JSON object of figures on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Steps `env` with a fixed action pattern for about `seconds`; steps per second.
+fn single(env: &mut HisEnv, seconds: f64) -> f64 {
+    let n = env.action_space().dim();
+    let mut obs = vec![0.0; env.observation_space().dim()];
+    env.reset_into(Some(0), &mut obs);
+    let action: Vec<f32> = (0..n).map(|i| 0.1 * (i as f32 + 1.0)).collect();
+    let start = Instant::now();
+    let mut steps = 0u64;
+    while start.elapsed().as_secs_f64() < seconds {
+        for _ in 0..200 {
+            match env.step_into(&action, &mut obs) {
+                Ok(t) if t.terminated || t.truncated => {
+                    env.reset_into(None, &mut obs);
+                }
+                Ok(_) => {}
+                Err(_) => {
+                    env.reset_into(None, &mut obs);
+                }
+            }
+        }
+        steps += 200;
+    }
+    steps as f64 / start.elapsed().as_secs_f64()
+}
+
+fn vector(id: &str, threads: usize, seconds: f64) -> Result<f64, CliError> {
+    let envs = (0..8)
+        .map(|_| make(id, &[]))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut v = VecEnv::new(envs, threads)?;
+    v.reset(0);
+    // the same action pattern as the single-env figure
+    let actions: Vec<f32> = (0..v.len() * v.act_dim())
+        .map(|i| 0.1 * ((i % v.act_dim()) as f32 + 1.0))
+        .collect();
+    let start = Instant::now();
+    let mut steps = 0u64;
+    while start.elapsed().as_secs_f64() < seconds {
+        for _ in 0..50 {
+            v.step(&actions).map_err(|(_, e)| {
+                CliError::Config(ConfigError::Override {
+                    entry: "bench".into(),
+                    reason: e.to_string(),
+                })
+            })?;
+        }
+        steps += 50 * v.len() as u64;
+    }
+    Ok(steps as f64 / start.elapsed().as_secs_f64())
+}
+
+/// Runs `hisrl bench`.
+pub fn run(args: BenchArgs) -> Result<(), CliError> {
+    if !(args.seconds > 0.0 && args.seconds.is_finite()) {
+        return Err(ConfigError::NotPositive {
+            field: "--seconds".into(),
+            value: args.seconds,
+        }
+        .into());
+    }
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    eprintln!("benchmarking {} ({} s per figure)…", args.env, args.seconds);
+    let nonlinear = single(&mut make(&args.env, &[])?, args.seconds);
+    let linear = single(
+        &mut make(&args.env, &["physics=\"linear\"".into()])?,
+        args.seconds,
+    );
+    let vec1 = vector(&args.env, 1, args.seconds)?;
+    let vecn = vector(&args.env, threads, args.seconds)?;
+    let report = serde_json::json!({
+        "env": args.env,
+        "env_nonlinear_steps_per_s": nonlinear,
+        "env_linear_steps_per_s": linear,
+        "vec_env_steps_per_s": vecn,
+        "vec_env_threads": threads,
+        "vec_env_1_thread_steps_per_s": vec1,
+        "vec_env_speedup": vecn / vec1,
+    });
+    if args.json {
+        println!("{}", to_json(&report, "bench")?);
+    } else {
+        println!("{} on this machine:", args.env);
+        println!("  one env, nonlinear physics     {nonlinear:>12.0} steps/s");
+        println!("  one env, linear physics        {linear:>12.0} steps/s");
+        println!("  VecEnv of 8, 1 thread          {vec1:>12.0} steps/s");
+        println!(
+            "  VecEnv of 8, {threads} threads        {vecn:>12.0} steps/s ({:.2}×)",
+            vecn / vec1
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,446 @@
+//! `hisrl compare`: every controller on the same held-out roads and the bump scenarios; mean
+//! and 95 % bootstrap CI per metric, improvement vs passive; `compare.json`, `compare.md`, PNGs
+//! (time responses on `bump-right`, PSD of body acceleration, bar chart).
+//!
+//! Held-out road seeds are `--seed + i` (default from 1 000 000 000): disjoint from the
+//! environments' own per-episode draws, which training uses.
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use clap::Args;
+use hisrl::envs::env::{env_config, EpisodeSpec, HisEnv, RoadKind};
+use hisrl::envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl::envs::roads::spectrum::welch;
+use hisrl::envs::ConfigError;
+use hisrl::plot::{bar_chart, line_chart, Chart, Series};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::controllers;
+use super::output::{create_dir, to_json, write_json, Written};
+use super::CliError;
+
+/// Arguments of `hisrl compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Environment id (see `hisrl envs`).
+    #[arg(long, default_value = "HisPaper-Active-v0")]
+    env: String,
+    /// Controllers to compare, comma separated (passive is always included).
+    #[arg(long, default_value = "passive,skyhook,groundhook,lqr")]
+    baselines: String,
+    /// Held-out road episodes per controller.
+    #[arg(long, default_value_t = 10)]
+    episodes: usize,
+    /// First held-out road seed.
+    #[arg(long, default_value_t = 1_000_000_000)]
+    seed: u64,
+    /// Overrides of the environment, `key=value` (repeatable).
+    #[arg(long = "set")]
+    set: Vec<String>,
+    /// Output directory (created).
+    #[arg(long, default_value = "out/compare")]
+    out: PathBuf,
+    /// Print compare.json's object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Mean and 95 % bootstrap interval of one metric.
+#[derive(Clone, Debug, Serialize)]
+struct Stat {
+    mean: f64,
+    ci95: [f64; 2],
+}
+
+/// Percentile bootstrap of the mean (2 000 resamples, seeded).
+fn bootstrap(values: &[f64], seed: u64) -> Stat {
+    let n = values.len();
+    let mean = values.iter().sum::<f64>() / n as f64;
+    if n < 2 {
+        return Stat {
+            mean,
+            ci95: [mean, mean],
+        };
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut means: Vec<f64> = (0..2000)
+        .map(|_| (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    Stat {
+        mean,
+        ci95: [means[49], means[1949]],
+    }
+}
+
+fn metric_map(m: &hisrl::envs::metrics::Metrics) -> BTreeMap<String, f64> {
+    match serde_json::to_value(m) {
+        Ok(serde_json::Value::Object(o)) => o
+            .into_iter()
+            .filter_map(|(k, v)| v.as_f64().map(|x| (k, x)))
+            .collect(),
+        _ => BTreeMap::new(),
+    }
+}
+
+/// Metrics shown in the markdown table and the bar chart, in this order.
+const KEY_METRICS: [&str; 9] = [
+    "rms_acc_w",
+    "rms_roll_acc_w",
+    "vdv_w",
+    "rms_travel_l",
+    "rms_travel_r",
+    "rms_tyre_dyn",
+    "contact_loss_frac",
+    "cavitation_frac",
+    "energy_j",
+];
+
+/// Runs `hisrl compare`.
+pub fn run(args: CompareArgs) -> Result<(), CliError> {
+    if args.episodes == 0 {
+        return Err(ConfigError::NotPositive {
+            field: "--episodes".into(),
+            value: 0.0,
+        }
+        .into());
+    }
+    let cfg = env_config(&args.env, &args.set)?;
+    let mut env = HisEnv::new(cfg.clone())?;
+    let mut names: Vec<String> = vec!["passive".into()];
+    for n in args
+        .baselines
+        .split(',')
+        .map(str::trim)
+        .filter(|n| !n.is_empty())
+    {
+        if !names.iter().any(|x| x == n) {
+            names.push(n.to_string());
+        }
+    }
+    let mut ctls = names
+        .iter()
+        .map(|n| controllers::build(n, &env))
+        .collect::<Result<Vec<_>, _>>()?;
+    let labels: Vec<String> = ctls
+        .iter()
+        .map(|c| {
+            if c.is_oracle() {
+                format!("{} (oracle)", c.name())
+            } else {
+                c.name()
+            }
+        })
+        .collect();
+
+    let (lo, hi) = (cfg.road.speed[0], cfg.road.speed[1]);
+    let specs: Vec<EpisodeSpec> = (0..args.episodes)
+        .map(|i| EpisodeSpec {
+            class: cfg.road.classes[i % cfg.road.classes.len()],
+            speed: lo + (hi - lo) * (i as f64 + 0.5) / args.episodes as f64,
+            road_seed: args.seed + i as u64,
+        })
+        .collect();
+    eprintln!(
+        "comparing {} on {} ({} held-out episodes, seeds {}..{})",
+        names.join(", "),
+        args.env,
+        args.episodes,
+        args.seed,
+        args.seed + args.episodes as u64 - 1
+    );
+    let mut per_ctl: Vec<Vec<BTreeMap<String, f64>>> = Vec::new();
+    let mut first: Vec<EpisodeRecord> = Vec::new();
+    for c in ctls.iter_mut() {
+        let mut runs = Vec::new();
+        for (i, spec) in specs.iter().enumerate() {
+            let rec = run_episode(&mut env, c.as_mut(), *spec, i == 0).map_err(eval_error)?;
+            runs.push(metric_map(&rec.summary.metrics));
+            if i == 0 {
+                first.push(rec);
+            }
+        }
+        per_ctl.push(runs);
+    }
+
+    // the bump scenarios on the same suspension and actuators
+    let mut scenarios: BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>> = BTreeMap::new();
+    let mut bump_right: Vec<EpisodeRecord> = Vec::new();
+    for (kind, name) in [
+        (RoadKind::BumpBoth, "bump-both"),
+        (RoadKind::BumpRight, "bump-right"),
+    ] {
+        let mut scfg = cfg.clone();
+        scfg.road.kind = kind;
+        scfg.road.speed = [15.0, 15.0];
+        scfg.episode.seconds = 3.0;
+        scfg.episode.initial_noise = 0.0;
+        let mut senv = HisEnv::new(scfg)?;
+        let spec = EpisodeSpec {
+            class: cfg.road.classes[0],
+            speed: 15.0,
+            road_seed: args.seed,
+        };
+        for (c, label) in ctls.iter_mut().zip(&labels) {
+            let rec = run_episode(&mut senv, c.as_mut(), spec, true).map_err(eval_error)?;
+            scenarios
+                .entry(name.into())
+                .or_default()
+                .insert(label.clone(), metric_map(&rec.summary.metrics));
+            if kind == RoadKind::BumpRight {
+                bump_right.push(rec);
+            }
+        }
+    }
+
+    // statistics
+    let keys: Vec<String> = per_ctl[0][0].keys().cloned().collect();
+    let mut stats: BTreeMap<String, BTreeMap<String, Stat>> = BTreeMap::new();
+    for (ci, label) in labels.iter().enumerate() {
+        let mut m = BTreeMap::new();
+        for (ki, key) in keys.iter().enumerate() {
+            let v: Vec<f64> = per_ctl[ci]
+                .iter()
+                .filter_map(|r| r.get(key).copied())
+                .collect();
+            m.insert(
+                key.clone(),
+                bootstrap(&v, args.seed ^ ((ci * 100 + ki) as u64)),
+            );
+        }
+        stats.insert(label.clone(), m);
+    }
+    let passive = &stats[&labels[0]];
+    let mut improvement: BTreeMap<String, BTreeMap<String, f64>> = BTreeMap::new();
+    for label in &labels {
+        let m = keys
+            .iter()
+            .filter(|k| passive[*k].mean != 0.0)
+            .map(|k| (k.clone(), 1.0 - stats[label][k].mean / passive[k].mean))
+            .collect();
+        improvement.insert(label.clone(), m);
+    }
+    let report = serde_json::json!({
+        "env": args.env,
+        "episodes": args.episodes,
+        "seeds": specs.iter().map(|s| s.road_seed).collect::<Vec<_>>(),
+        "speeds": specs.iter().map(|s| s.speed).collect::<Vec<_>>(),
+        "controllers": stats,
+        "improvement_vs_passive": improvement,
+        "scenarios": scenarios,
+    });
+
+    create_dir(&args.out)?;
+    let mut written = Written::default();
+    let path = args.out.join("compare.json");
+    write_json(&path, &report, "compare")?;
+    written.push(path);
+    let md = markdown(&args, &labels, &stats, &improvement, &scenarios);
+    let path = args.out.join("compare.md");
+    std::fs::write(&path, &md).map_err(|source| CliError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    written.push(path);
+    plots(
+        &args,
+        &cfg.id,
+        &labels,
+        &first,
+        &bump_right,
+        &stats,
+        &mut written,
+    )?;
+
+    if args.json {
+        println!("{}", to_json(&report, "compare")?);
+    } else {
+        print!("{md}");
+    }
+    written.report();
+    Ok(())
+}
+
+fn eval_error(e: hisrl::envs::evaluate::EvaluateError) -> CliError {
+    match e {
+        hisrl::envs::evaluate::EvaluateError::Config(c) => CliError::Config(c),
+        other => CliError::Evaluate(other),
+    }
+}
+
+fn markdown(
+    args: &CompareArgs,
+    labels: &[String],
+    stats: &BTreeMap<String, BTreeMap<String, Stat>>,
+    improvement: &BTreeMap<String, BTreeMap<String, f64>>,
+    scenarios: &BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>,
+) -> String {
+    let mut s = format!(
+        "# compare on {}\n\n{} held-out road episodes per controller (seeds {}..{}); mean [95 % bootstrap CI] and change vs passive (negative = better for every metric here).\n\n",
+        args.env,
+        args.episodes,
+        args.seed,
+        args.seed + args.episodes as u64 - 1
+    );
+    s += &format!(
+        "| metric | {} |\n|---|{}\n",
+        labels.join(" | "),
+        "---|".repeat(labels.len())
+    );
+    for key in KEY_METRICS {
+        s += &format!("| `{key}` |");
+        for (i, l) in labels.iter().enumerate() {
+            let st = &stats[l][key];
+            let delta = match improvement[l].get(key) {
+                Some(x) if i > 0 => format!(" ({:+.1} %)", -100.0 * x),
+                _ => String::new(),
+            };
+            s += &format!(
+                " {:.4} [{:.4}, {:.4}]{} |",
+                st.mean, st.ci95[0], st.ci95[1], delta
+            );
+        }
+        s += "\n";
+    }
+    for (name, table) in scenarios {
+        s += &format!(
+            "\n## {name} (10 cm, 15 m/s)\n\n| metric | {} |\n|---|{}\n",
+            labels.join(" | "),
+            "---|".repeat(labels.len())
+        );
+        for key in [
+            "peak_body",
+            "peak_roll",
+            "peak_wheel_l",
+            "peak_wheel_r",
+            "rms_acc_w",
+            "max_travel",
+        ] {
+            s += &format!("| `{key}` |");
+            for l in labels {
+                s += &format!(" {:.4} |", table[l].get(key).copied().unwrap_or(f64::NAN));
+            }
+            s += "\n";
+        }
+    }
+    s
+}
+
+fn plots(
+    args: &CompareArgs,
+    id: &str,
+    labels: &[String],
+    first: &[EpisodeRecord],
+    bump_right: &[EpisodeRecord],
+    stats: &BTreeMap<String, BTreeMap<String, Stat>>,
+    written: &mut Written,
+) -> Result<(), CliError> {
+    let time_chart =
+        |what: &str, y: &str, f: &dyn Fn(&hisrl::envs::scenario::TrajectoryRow) -> f64| Chart {
+            title: format!("{id} — bump-right — {what}"),
+            x_label: "time [s]".into(),
+            y_label: y.into(),
+            series: labels
+                .iter()
+                .zip(bump_right)
+                .map(|(l, r)| {
+                    Series::solid(
+                        l.clone(),
+                        r.rows.iter().map(|row| (row.t, f(row))).collect(),
+                    )
+                })
+                .collect(),
+            log_x: false,
+            log_y: false,
+        };
+    for (file, chart) in [
+        (
+            "bump_right_body.png",
+            time_chart("body heave", "body heave x_s [mm]", &|r| 1e3 * r.heave[0]),
+        ),
+        (
+            "bump_right_roll.png",
+            time_chart("roll", "roll θ [deg]", &|r| r.heave[1].to_degrees()),
+        ),
+        (
+            "bump_right_wheel.png",
+            time_chart("right wheel", "right wheel heave x_ur [mm]", &|r| {
+                1e3 * r.heave[3]
+            }),
+        ),
+    ] {
+        let path = args.out.join(file);
+        line_chart(&path, &chart)?;
+        written.push(path);
+    }
+    // PSD of body acceleration on the first held-out road
+    let mut series = Vec::new();
+    for (l, rec) in labels.iter().zip(first) {
+        let acc: Vec<f64> = rec.rows.iter().map(|r| r.signals.acc_body).collect();
+        let dt = rec.rows.get(1).map_or(0.005, |r| r.t - rec.rows[0].t);
+        let seg = (acc.len() / 4).next_power_of_two().min(acc.len()).max(4);
+        let seg = if seg > acc.len() { seg / 2 } else { seg };
+        let s = welch(&acc, &acc, dt, seg);
+        series.push(Series::solid(
+            l.clone(),
+            s.freq
+                .iter()
+                .zip(&s.pxx)
+                .filter(|(f, _)| **f >= 0.3)
+                .map(|(f, p)| (*f, *p))
+                .collect(),
+        ));
+    }
+    let path = args.out.join("psd_body_acc.png");
+    line_chart(
+        &path,
+        &Chart {
+            title: format!(
+                "{id} — body heave acceleration PSD, held-out road {}",
+                args.seed
+            ),
+            x_label: "frequency [Hz]".into(),
+            y_label: "PSD of ẍ_s [(m/s²)²/Hz]".into(),
+            series,
+            log_x: true,
+            log_y: true,
+        },
+    )?;
+    written.push(path);
+    // bars: mean relative to passive per key metric
+    let cats: Vec<String> = [
+        "rms_acc_w",
+        "rms_roll_acc_w",
+        "vdv_w",
+        "rms_travel_l",
+        "rms_travel_r",
+        "rms_tyre_dyn",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let passive = &stats[&labels[0]];
+    let bars: Vec<(String, Vec<f64>)> = labels
+        .iter()
+        .map(|l| {
+            (
+                l.clone(),
+                cats.iter()
+                    .map(|k| stats[l][k].mean / passive[k].mean)
+                    .collect(),
+            )
+        })
+        .collect();
+    let path = args.out.join("bars.png");
+    bar_chart(
+        &path,
+        &format!("{id}: held-out road means relative to passive"),
+        "mean / passive mean [–]",
+        &cats,
+        &bars,
+    )?;
+    written.push(path);
+    Ok(())
+}

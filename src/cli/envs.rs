@@ -1,0 +1,104 @@
+//! `hisrl envs`: the registered environment ids, or one described: spaces, observation layout
+//! in quaternion groups, action meaning, reward terms.
+use clap::Args;
+use hisrl::envs::env::{env_config, env_ids, observation_names, ActionMode, Env, HisEnv};
+
+use super::output::to_json;
+use super::CliError;
+
+/// Arguments of `hisrl envs`.
+#[derive(Debug, Args)]
+pub struct EnvsArgs {
+    /// Describe one environment instead of listing them.
+    #[arg(long)]
+    describe: Option<String>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `hisrl envs`.
+pub fn run(args: EnvsArgs) -> Result<(), CliError> {
+    let Some(id) = args.describe else {
+        let list = env_ids()
+            .iter()
+            .map(|id| {
+                let cfg = env_config(id, &[])?;
+                Ok(serde_json::json!({ "id": id, "description": cfg.description }))
+            })
+            .collect::<Result<Vec<_>, CliError>>()?;
+        if args.json {
+            println!("{}", to_json(&serde_json::json!({ "envs": list }), "envs")?);
+        } else {
+            for e in &list {
+                println!(
+                    "{:<24} {}",
+                    e["id"].as_str().unwrap_or(""),
+                    e["description"].as_str().unwrap_or("")
+                );
+            }
+        }
+        return Ok(());
+    };
+    let cfg = env_config(&id, &[])?;
+    let env = HisEnv::new(cfg.clone())?;
+    let names = observation_names(&cfg);
+    let actions: Vec<String> = match cfg.action.mode {
+        ActionMode::Active => vec![
+            format!(
+                "left strut force / {} N (+ pushes the body up)",
+                cfg.action.max_force
+            ),
+            format!("right strut force / {} N", cfg.action.max_force),
+        ],
+        ActionMode::SemiActive => (0..env.action_space().dim())
+            .map(|i| format!("valve {i} opening: -1 = minimum, +1 = fully open"))
+            .collect(),
+    };
+    let w = &cfg.reward;
+    let reward = format!(
+        "r = -{} * ({} a_w^2 + {} ({} roll_acc_w)^2 + {} sum s_i^2 + {} sum (F_dyn/F_t0)^2 + {} sum (u/F_max)^2)",
+        w.scale, w.w_acc, w.w_roll, w.k_rx, w.w_travel, w.w_tyre, w.w_force
+    );
+    if args.json {
+        let report = serde_json::json!({
+            "id": id,
+            "description": cfg.description,
+            "observation_space": env.observation_space(),
+            "action_space": env.action_space(),
+            "observation": names,
+            "quaternion_groups": names.chunks(4).collect::<Vec<_>>(),
+            "action": actions,
+            "reward": reward,
+            "config": cfg,
+        });
+        println!("{}", to_json(&report, "env description")?);
+        return Ok(());
+    }
+    println!("{id}: {}", cfg.description);
+    println!(
+        "suspension {} | physics {:?} | {} s episodes at {} s control steps",
+        cfg.suspension, cfg.physics, cfg.episode.seconds, cfg.episode.control_dt
+    );
+    println!(
+        "road {:?}: classes {:?}, speed {:?} m/s, coherence {:?}",
+        cfg.road.kind, cfg.road.classes, cfg.road.speed, cfg.road.coherence
+    );
+    println!(
+        "observation space: {} entries in [{}, {}], {} quaternion groups:",
+        names.len(),
+        env.observation_space().low[0],
+        env.observation_space().high[0],
+        names.len() / 4
+    );
+    for (g, group) in names.chunks(4).enumerate() {
+        println!("  q{g}: {}", group.join(" | "));
+    }
+    println!("action space: [-1, 1]^{}", actions.len());
+    for (i, a) in actions.iter().enumerate() {
+        println!("  a{i}: {a}");
+    }
+    println!("reward: {reward}");
+    println!("episode end: terminated when a travel exceeds {} m or on numerical failure; truncated at {} s", cfg.episode.travel_limit, cfg.episode.seconds);
+    Ok(())
+}
