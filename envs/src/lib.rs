@@ -11,6 +11,7 @@ pub mod evaluate;
 pub mod iso2631;
 pub mod metrics;
 pub mod physics;
+pub mod policy;
 pub mod presets;
 pub mod roads;
 pub mod scenario;

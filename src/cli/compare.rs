@@ -27,9 +27,13 @@ pub struct CompareArgs {
     /// Environment id (see `hisrl envs`).
     #[arg(long, default_value = "HisPaper-Active-v0")]
     env: String,
-    /// Controllers to compare, comma separated (passive is always included).
+    /// Controllers to compare, comma separated (passive is always included): passive,
+    /// skyhook, groundhook, lqr, untrained.
     #[arg(long, default_value = "passive,skyhook,groundhook,lqr")]
     baselines: String,
+    /// A frozen policy file to compare (repeatable); reported as `policy:<file stem>`.
+    #[arg(long)]
+    policy: Vec<PathBuf>,
     /// Held-out road episodes per controller.
     #[arg(long, default_value_t = 10)]
     episodes: usize,
@@ -120,6 +124,9 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
             names.push(n.to_string());
         }
     }
+    for p in &args.policy {
+        names.push(format!("policy:{}", p.display()));
+    }
     let mut ctls = names
         .iter()
         .map(|n| controllers::build(n, &env))
@@ -145,7 +152,7 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
         .collect();
     eprintln!(
         "comparing {} on {} ({} held-out episodes, seeds {}..{})",
-        names.join(", "),
+        labels.join(", "),
         args.env,
         args.episodes,
         args.seed,

@@ -81,6 +81,9 @@ pub enum CliError {
         #[source]
         source: csv::Error,
     },
+    /// A policy file that cannot be used (exit code 2).
+    #[error(transparent)]
+    Policy(hisrl::envs::policy::PolicyError),
     /// A controller could not be run.
     #[error(transparent)]
     Evaluate(hisrl::envs::evaluate::EvaluateError),
@@ -102,7 +105,7 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) => 2,
+            Self::Config(_) | Self::Policy(_) => 2,
             Self::Sim(SimError::NonFiniteInput { .. } | SimError::WrongLength { .. }) => 2,
             _ => 1,
         }

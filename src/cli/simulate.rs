@@ -80,7 +80,8 @@ pub struct SimulateArgs {
     /// Physics model.
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
     physics: PhysicsArg,
-    /// Controller of the active strut forces (±2 kN): passive, skyhook, groundhook, lqr.
+    /// Controller of the active strut forces (±2 kN): passive, skyhook, groundhook, lqr,
+    /// untrained, policy:FILE (a policy trained on an env with sensors observations).
     #[arg(long, default_value = "passive")]
     controller: String,
     /// Output directory (created); default `out/simulate/<suspension>-<scenario>`.

@@ -1,0 +1,442 @@
+//! The policy file (JSON, versioned): architecture, per-layer quaternion weights `r, i, j, k`
+//! and real bias, activation, observation normaliser, action scaling, the environment id and
+//! a hash of its configuration, and training metadata.
+//!
+//! Layer semantics (component-blocked features: a width-4n vector is `[r (n) | i (n) | j (n) |
+//! k (n)]`): `y = x W + b` with the Hamilton block weight built from the four `[in/4, out/4]`
+//! matrices (`learning.md`). Observations arrive in quaternion groups `[q0 | q1 | …]` of four
+//! signals; the policy reorders them to component blocks before the first layer. Actions are
+//! the first `act_dim` entries of `tanh` of the last layer, times `action_scale`, plus
+//! `action_bias`.
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+/// Format tag of policy files.
+pub const FORMAT: &str = "hisrl-policy";
+/// Current format version.
+pub const VERSION: u32 = 1;
+
+/// One quaternion linear layer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerFile {
+    /// Input width (multiple of 4).
+    pub d_input: usize,
+    /// Output width (multiple of 4).
+    pub d_output: usize,
+    /// Real parts, `[d_input/4][d_output/4]`.
+    pub r: Vec<Vec<f32>>,
+    /// i parts.
+    pub i: Vec<Vec<f32>>,
+    /// j parts.
+    pub j: Vec<Vec<f32>>,
+    /// k parts.
+    pub k: Vec<Vec<f32>>,
+    /// Real bias, length `d_output`.
+    pub bias: Vec<f32>,
+}
+
+/// The observation normaliser: `(obs − mean)/√(var + 1e-8)`, clipped to ±10.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalizerFile {
+    /// Means.
+    pub mean: Vec<f64>,
+    /// Variances.
+    pub var: Vec<f64>,
+}
+
+/// Where a policy came from.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PolicyMetadata {
+    /// `ppo`, `emulator`, `untrained`, …
+    pub algorithm: String,
+    /// Environment steps trained.
+    pub steps: u64,
+    /// Initialisation / training seed.
+    pub seed: u64,
+    /// Git commit of the trainer, if known.
+    pub git_commit: Option<String>,
+}
+
+/// A frozen policy as stored on disk.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// [`VERSION`] of the writer.
+    pub version: u32,
+    /// Environment id the policy was trained on.
+    pub env_id: String,
+    /// FNV-1a hash of that environment's resolved configuration (JSON).
+    pub env_config_hash: String,
+    /// Observation size.
+    pub obs_dim: usize,
+    /// Names of the observation entries it was trained on (the layout check on loading).
+    #[serde(default)]
+    pub observation: Vec<String>,
+    /// Action size (≤ the last layer's width).
+    pub act_dim: usize,
+    /// Hidden activation: `tanh` (split, component-wise).
+    pub activation: String,
+    /// The layers, input first.
+    pub layers: Vec<LayerFile>,
+    /// Observation normaliser, if the policy was trained with one.
+    pub obs_norm: Option<NormalizerFile>,
+    /// Action scale per entry.
+    pub action_scale: Vec<f32>,
+    /// Action offset per entry.
+    pub action_bias: Vec<f32>,
+    /// Training metadata.
+    #[serde(default)]
+    pub metadata: PolicyMetadata,
+}
+
+/// A policy file that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum PolicyError {
+    /// The file cannot be read.
+    #[error("cannot read policy {path:?}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not valid policy JSON (corrupt, truncated, wrong fields).
+    #[error("policy {path:?} is not a valid policy file")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The JSON cause.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// Another format or a newer version.
+    #[error("policy {path:?}: format {format:?} version {version} (this build reads {FORMAT:?} version {VERSION})")]
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// Its format tag.
+        format: String,
+        /// Its version.
+        version: u32,
+    },
+    /// A tensor of the wrong shape, or inconsistent layer widths.
+    #[error("policy {path:?}: {what}")]
+    Shape {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, naming the layer and tensor.
+        what: String,
+    },
+    /// NaN or infinite weights.
+    #[error("policy {path:?}: layer {layer} tensor `{tensor}` holds a non-finite value")]
+    NonFinite {
+        /// The file.
+        path: PathBuf,
+        /// Layer index.
+        layer: usize,
+        /// Tensor name.
+        tensor: &'static str,
+    },
+    /// The policy was trained for another environment layout.
+    #[error("policy {path:?} was trained on {policy_env} (obs {policy_obs}, actions {policy_act}); this environment is {env} (obs {env_obs}, actions {env_act})")]
+    EnvMismatch {
+        /// The file.
+        path: PathBuf,
+        /// Env id in the file.
+        policy_env: String,
+        /// Its observation size.
+        policy_obs: usize,
+        /// Its action size.
+        policy_act: usize,
+        /// The environment's id.
+        env: String,
+        /// Its observation size.
+        env_obs: usize,
+        /// Its action size.
+        env_act: usize,
+    },
+    /// The file cannot be written.
+    #[error("cannot write policy {path:?}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The I/O cause.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl PolicyFile {
+    /// Reads and validates a policy file.
+    pub fn load(path: &Path) -> Result<Self, PolicyError> {
+        let bytes = std::fs::read(path).map_err(|source| PolicyError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let file: Self = serde_json::from_slice(&bytes).map_err(|source| PolicyError::Parse {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        file.validate(path)?;
+        Ok(file)
+    }
+
+    /// Writes the file atomically (temporary file, then rename).
+    pub fn save(&self, path: &Path) -> Result<(), PolicyError> {
+        let err = |source| PolicyError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let text = serde_json::to_string(self).map_err(|e| err(std::io::Error::other(e)))?;
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text).map_err(err)?;
+        std::fs::rename(&tmp, path).map_err(err)
+    }
+
+    /// Checks format, version, shapes and finiteness; `path` names the file in errors.
+    pub fn validate(&self, path: &Path) -> Result<(), PolicyError> {
+        let shape = |what: String| PolicyError::Shape {
+            path: path.to_path_buf(),
+            what,
+        };
+        if self.format != FORMAT || self.version != VERSION {
+            return Err(PolicyError::Version {
+                path: path.to_path_buf(),
+                format: self.format.clone(),
+                version: self.version,
+            });
+        }
+        if self.activation != "tanh" {
+            return Err(shape(format!(
+                "activation {:?} (accepted: \"tanh\")",
+                self.activation
+            )));
+        }
+        if self.layers.is_empty() {
+            return Err(shape("no layers".into()));
+        }
+        if self.obs_dim % 4 != 0 || self.obs_dim != self.layers[0].d_input {
+            return Err(shape(format!(
+                "obs_dim {} must be a multiple of 4 and equal layer 0 d_input {}",
+                self.obs_dim, self.layers[0].d_input
+            )));
+        }
+        for (l, layer) in self.layers.iter().enumerate() {
+            if layer.d_input % 4 != 0 || layer.d_output % 4 != 0 {
+                return Err(shape(format!("layer {l}: widths must be multiples of 4")));
+            }
+            if l > 0 && layer.d_input != self.layers[l - 1].d_output {
+                return Err(shape(format!(
+                    "layer {l} d_input {} != layer {} d_output {}",
+                    layer.d_input,
+                    l - 1,
+                    self.layers[l - 1].d_output
+                )));
+            }
+            let (ni, no) = (layer.d_input / 4, layer.d_output / 4);
+            for (name, m) in [
+                ("r", &layer.r),
+                ("i", &layer.i),
+                ("j", &layer.j),
+                ("k", &layer.k),
+            ] {
+                if m.len() != ni || m.iter().any(|row| row.len() != no) {
+                    return Err(shape(format!(
+                        "layer {l} tensor `{name}` must be [{ni}][{no}]"
+                    )));
+                }
+                if m.iter().flatten().any(|v| !v.is_finite()) {
+                    return Err(PolicyError::NonFinite {
+                        path: path.to_path_buf(),
+                        layer: l,
+                        tensor: tensor_name(name),
+                    });
+                }
+            }
+            if layer.bias.len() != layer.d_output {
+                return Err(shape(format!(
+                    "layer {l} tensor `bias` must have {} entries",
+                    layer.d_output
+                )));
+            }
+            if layer.bias.iter().any(|v| !v.is_finite()) {
+                return Err(PolicyError::NonFinite {
+                    path: path.to_path_buf(),
+                    layer: l,
+                    tensor: "bias",
+                });
+            }
+        }
+        let last = self.layers[self.layers.len() - 1].d_output;
+        if self.act_dim == 0 || self.act_dim > last {
+            return Err(shape(format!(
+                "act_dim {} must be in 1..={last}",
+                self.act_dim
+            )));
+        }
+        if self.action_scale.len() != self.act_dim || self.action_bias.len() != self.act_dim {
+            return Err(shape(format!(
+                "action_scale and action_bias must have {} entries",
+                self.act_dim
+            )));
+        }
+        if let Some(n) = &self.obs_norm {
+            if n.mean.len() != self.obs_dim || n.var.len() != self.obs_dim {
+                return Err(shape(format!(
+                    "obs_norm mean and var must have {} entries",
+                    self.obs_dim
+                )));
+            }
+            if n.mean.iter().chain(&n.var).any(|v| !v.is_finite()) || n.var.iter().any(|v| *v < 0.0)
+            {
+                return Err(shape(
+                    "obs_norm holds a non-finite mean or a negative variance".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of trainable parameters: `in·out/4 + out` per layer.
+    pub fn parameter_count(&self) -> usize {
+        self.layers
+            .iter()
+            .map(|l| l.d_input * l.d_output / 4 + l.d_output)
+            .sum()
+    }
+}
+
+fn tensor_name(name: &str) -> &'static str {
+    match name {
+        "r" => "r",
+        "i" => "i",
+        "j" => "j",
+        _ => "k",
+    }
+}
+
+/// FNV-1a 64-bit hash of `text`, as 16 hex digits (stable across platforms and versions).
+pub(crate) fn fnv1a(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Quaternion weight initialisation of Parcollet et al. (2019), fans in quaternion units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InitScheme {
+    /// σ = 1/√(2 (n_in + n_out)).
+    Glorot,
+    /// σ = 1/√(2 n_in).
+    He,
+}
+
+impl PolicyFile {
+    /// A policy at its initialisation (Parcollet et al. 2019, Glorot scheme); see
+    /// [`PolicyFile::initialise_with`].
+    pub fn initialise(
+        env_id: &str,
+        env_config_hash: &str,
+        obs_dim: usize,
+        act_dim: usize,
+        hidden: &[usize],
+        seed: u64,
+    ) -> Self {
+        Self::initialise_with(
+            env_id,
+            env_config_hash,
+            obs_dim,
+            act_dim,
+            hidden,
+            seed,
+            InitScheme::Glorot,
+        )
+    }
+
+    /// A policy at its initialisation: modulus `χ₄ σ`, random unit pure axis, phase
+    /// U(−π, π) per quaternion weight, zero bias; widths `obs_dim → hidden… → 4⌈act_dim/4⌉`;
+    /// every number from one ChaCha8 stream of `seed` (the trainer starts from the same
+    /// values, so `untrained` is exactly the trainer's initial network).
+    pub fn initialise_with(
+        env_id: &str,
+        env_config_hash: &str,
+        obs_dim: usize,
+        act_dim: usize,
+        hidden: &[usize],
+        seed: u64,
+        scheme: InitScheme,
+    ) -> Self {
+        use rand::{Rng, SeedableRng};
+        use rand_distr::{Distribution, StandardNormal};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut widths = vec![obs_dim];
+        widths.extend_from_slice(hidden);
+        widths.push(act_dim.div_ceil(4) * 4);
+        let layers = widths
+            .windows(2)
+            .map(|w| {
+                let (ni, no) = (w[0] / 4, w[1] / 4);
+                let sigma = match scheme {
+                    InitScheme::Glorot => 1.0 / (2.0 * (ni + no) as f64).sqrt(),
+                    InitScheme::He => 1.0 / (2.0 * ni as f64).sqrt(),
+                };
+                let mut m = vec![vec![vec![0.0f32; no]; ni]; 4];
+                for a in 0..ni {
+                    for o in 0..no {
+                        let n: [f64; 7] = std::array::from_fn(|_| StandardNormal.sample(&mut rng));
+                        let modulus =
+                            sigma * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]).sqrt();
+                        let norm = (n[4] * n[4] + n[5] * n[5] + n[6] * n[6]).sqrt().max(1e-12);
+                        let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+                        let (c, s) = (theta.cos(), theta.sin());
+                        m[0][a][o] = (modulus * c) as f32;
+                        for q in 0..3 {
+                            m[q + 1][a][o] = (modulus * s * n[4 + q] / norm) as f32;
+                        }
+                    }
+                }
+                let mut m = m.into_iter();
+                LayerFile {
+                    d_input: w[0],
+                    d_output: w[1],
+                    r: m.next().unwrap_or_default(),
+                    i: m.next().unwrap_or_default(),
+                    j: m.next().unwrap_or_default(),
+                    k: m.next().unwrap_or_default(),
+                    bias: vec![0.0; w[1]],
+                }
+            })
+            .collect();
+        Self {
+            format: FORMAT.into(),
+            version: VERSION,
+            env_id: env_id.into(),
+            env_config_hash: env_config_hash.into(),
+            obs_dim,
+            observation: Vec::new(),
+            act_dim,
+            activation: "tanh".into(),
+            layers,
+            obs_norm: None,
+            action_scale: vec![1.0; act_dim],
+            action_bias: vec![0.0; act_dim],
+            metadata: PolicyMetadata {
+                algorithm: "untrained".into(),
+                steps: 0,
+                seed,
+                git_commit: None,
+            },
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! Frozen quaternion policies: the versioned policy file the trainers export, and the
+//! plain-Rust `QnnPolicy` that runs it in the step loop (f32, no allocation per action).
+pub(crate) use file::fnv1a;
+pub use file::{
+    InitScheme, LayerFile, NormalizerFile, PolicyError, PolicyFile, PolicyMetadata, FORMAT, VERSION,
+};
+pub use qnn::QnnPolicy;
+
+mod file;
+mod qnn;

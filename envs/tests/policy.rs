@@ -1,0 +1,179 @@
+//! The frozen quaternion policy: Hamilton-product layers, parameter count, initialisation
+//! statistics, file round trip, and bad files as errors (not panics).
+use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::env::make;
+use hisrl_envs::evaluate::run_episode;
+use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};
+
+/// A 4 → 4 policy with one quaternion weight `w` and zero bias.
+fn single(w: [f32; 4]) -> QnnPolicy {
+    let mut f = PolicyFile::initialise("test", "0", 4, 4, &[], 1);
+    let l = &mut f.layers[0];
+    l.r = vec![vec![w[0]]];
+    l.i = vec![vec![w[1]]];
+    l.j = vec![vec![w[2]]];
+    l.k = vec![vec![w[3]]];
+    QnnPolicy::from_file(f, "test")
+}
+
+/// `(a,b,c,d) ⊗ (e,f,g,h)` as written in `learning.md`.
+fn hamilton(w: [f32; 4], x: [f32; 4]) -> [f32; 4] {
+    let ([a, b, c, d], [e, f, g, h]) = (w, x);
+    [
+        a * e - b * f - c * g - d * h,
+        a * f + b * e + c * h - d * g,
+        a * g - b * h + c * e + d * f,
+        a * h + b * g - c * f + d * e,
+    ]
+}
+
+/// Pre-activation of the single layer (undo the output tanh).
+fn pre(p: &mut QnnPolicy, x: [f32; 4]) -> [f32; 4] {
+    let y = p.forward_blocked(&x);
+    std::array::from_fn(|i| y[i].atanh())
+}
+
+fn close(a: [f32; 4], b: [f32; 4]) -> bool {
+    // atanh of an f32 near ±0.5 loses ~1e-6: 1e-5 is the rounding budget
+    a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
+}
+
+#[test]
+fn a_one_to_one_layer_is_the_hamilton_product() {
+    let (w, x) = ([0.3, -0.2, 0.1, 0.25], [0.5, 0.4, -0.3, 0.2]);
+    assert!(close(pre(&mut single(w), x), hamilton(w, x)));
+}
+
+#[test]
+fn unit_real_weight_is_the_identity_and_unit_i_multiplies_by_i() {
+    let x = [0.5, 0.4, -0.3, 0.2];
+    assert!(close(pre(&mut single([1.0, 0.0, 0.0, 0.0]), x), x));
+    // i ⊗ (e + f i + g j + h k) = −f + e i − h j + g k
+    assert!(close(
+        pre(&mut single([0.0, 1.0, 0.0, 0.0]), x),
+        [-0.4, 0.5, -0.2, -0.3]
+    ));
+}
+
+#[test]
+fn the_layer_preserves_norms_as_the_hamilton_product_does() {
+    let (w, x) = ([0.3, -0.2, 0.1, 0.25], [0.5, 0.4, -0.3, 0.2]);
+    let y = pre(&mut single(w), x);
+    let n = |q: [f32; 4]| q.iter().map(|v| v * v).sum::<f32>().sqrt();
+    assert!((n(y) - n(w) * n(x)).abs() < 1e-5);
+}
+
+#[test]
+fn a_qnn_has_about_four_times_fewer_weights_than_the_real_mlp() {
+    let f = PolicyFile::initialise("x", "0", 16, 4, &[64, 64], 0);
+    assert_eq!(
+        f.parameter_count(),
+        16 * 64 / 4 + 64 + 64 * 64 / 4 + 64 + 64 * 4 / 4 + 4
+    );
+    let real: usize = 16 * 64 + 64 + 64 * 64 + 64 + 64 * 4 + 4;
+    let ratio = real as f64 / f.parameter_count() as f64;
+    assert!(
+        (3.5..4.0).contains(&ratio),
+        "{real} / {} = {ratio}",
+        f.parameter_count()
+    );
+}
+
+#[test]
+fn initial_weights_have_e_modulus_squared_four_sigma_squared() {
+    let f = PolicyFile::initialise("x", "0", 256, 256, &[], 9);
+    let l = &f.layers[0];
+    let mut sum = 0.0f64;
+    let mut n = 0;
+    for a in 0..64 {
+        for o in 0..64 {
+            let q = [l.r[a][o], l.i[a][o], l.j[a][o], l.k[a][o]];
+            sum += q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>();
+            n += 1;
+        }
+    }
+    let sigma2 = 1.0 / (2.0 * 128.0);
+    // 4 096 χ²₄ draws: relative standard error 1.1 %; 5 % is four of them
+    assert!((sum / n as f64 / (4.0 * sigma2) - 1.0).abs() < 0.05);
+    assert!(l.bias.iter().all(|b| *b == 0.0));
+}
+
+#[test]
+fn a_policy_file_round_trips_and_drives_an_environment() {
+    let mut env = make("HisPaper-Active-v0", &["episode.seconds=1".into()]).unwrap();
+    let f = PolicyFile::initialise(
+        &env.config().id,
+        &env.config().config_hash(),
+        12,
+        2,
+        &[16],
+        3,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("p.json");
+    f.save(&path).unwrap();
+    assert_eq!(PolicyFile::load(&path).unwrap(), f);
+    let mut p = QnnPolicy::load_for(&path, &env).unwrap();
+    assert_eq!(p.name(), "policy:p");
+    let spec = env.episode();
+    let rec = run_episode(&mut env, &mut p, spec, false).unwrap();
+    assert_eq!(rec.summary.length, 200);
+    assert!(rec.summary.metrics.rms_acc_w.is_finite());
+    let mut action = [0.0f32; 2];
+    p.act(
+        &[0.3; 12],
+        &PlantView {
+            state: &[],
+            road: [0.0; 2],
+        },
+        &mut action,
+    );
+    assert!(action.iter().all(|a| a.abs() <= 1.0));
+}
+
+#[test]
+fn corrupt_truncated_and_mismatched_files_are_errors_naming_the_file() {
+    let env = make("HisPaper-Active-v0", &[]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let good = PolicyFile::initialise("HisPaper-Active-v0", "0", 12, 2, &[16], 3);
+    let text = serde_json::to_string(&good).unwrap();
+    let truncated = dir.path().join("truncated.json");
+    std::fs::write(&truncated, &text[..text.len() / 2]).unwrap();
+    let e = QnnPolicy::load(&truncated).unwrap_err();
+    assert!(matches!(e, PolicyError::Parse { .. }) && e.to_string().contains("truncated.json"));
+    let garbage = dir.path().join("garbage.json");
+    std::fs::write(&garbage, b"\x00\xffnot json").unwrap();
+    assert!(matches!(
+        QnnPolicy::load(&garbage),
+        Err(PolicyError::Parse { .. })
+    ));
+    let mut bad = good.clone();
+    bad.layers[1].k.pop();
+    let shape = dir.path().join("shape.json");
+    bad.save(&shape).unwrap();
+    let e = QnnPolicy::load(&shape).unwrap_err().to_string();
+    assert!(e.contains("layer 1 tensor `k`"), "{e}");
+    let mut nan = good.clone();
+    nan.layers[0].bias[3] = f32::NAN;
+    let nan_path = dir.path().join("nan.json");
+    std::fs::write(&nan_path, serde_json::to_string(&nan).unwrap()).unwrap();
+    assert!(QnnPolicy::load(&nan_path).is_err());
+    let mut renamed = good.clone();
+    renamed.observation = vec!["something else".into(); 12];
+    let renamed_path = dir.path().join("renamed.json");
+    renamed.save(&renamed_path).unwrap();
+    assert!(matches!(
+        QnnPolicy::load_for(&renamed_path, &env),
+        Err(PolicyError::EnvMismatch { .. })
+    ));
+    let other = PolicyFile::initialise("Passive-Active-v0", "0", 20, 2, &[16], 3);
+    let other_path = dir.path().join("other.json");
+    other.save(&other_path).unwrap();
+    let e = QnnPolicy::load_for(&other_path, &env).unwrap_err();
+    assert!(matches!(e, PolicyError::EnvMismatch { .. }), "{e}");
+    assert!(e.to_string().contains("Passive-Active-v0"));
+    assert!(matches!(
+        QnnPolicy::load(&dir.path().join("missing.json")),
+        Err(PolicyError::Read { .. })
+    ));
+}
