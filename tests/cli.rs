@@ -372,3 +372,62 @@ fn bench_json_has_the_figures() {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
     }
 }
+
+#[test]
+fn compare_takes_untrained_and_a_policy_file_and_refuses_a_mismatched_one() {
+    use hisrl::envs::env::make;
+    use hisrl::envs::policy::PolicyFile;
+    let dir = tempfile::tempdir().unwrap();
+    let env = make("Passive-Active-v0", &[]).unwrap();
+    let mut f = PolicyFile::initialise(
+        "Passive-Active-v0",
+        &env.config().config_hash(),
+        12,
+        2,
+        &[16],
+        4,
+    );
+    f.observation = env.observation_names().to_vec();
+    let path = dir.path().join("mine.json");
+    f.save(&path).unwrap();
+    let out = dir.path().join("cmp");
+    let o = hisrl(&[
+        "compare",
+        "--env",
+        "Passive-Active-v0",
+        "--baselines",
+        "untrained",
+        "--policy",
+        path.to_str().unwrap(),
+        "--episodes",
+        "2",
+        "--set",
+        "episode.seconds=1",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["controllers"]["untrained"]["rms_acc_w"]["mean"].is_number());
+    assert!(
+        v["controllers"]["policy:mine"]["rms_acc_w"]["mean"].is_number(),
+        "{}",
+        v["controllers"]
+    );
+    let o = hisrl(&[
+        "compare",
+        "--env",
+        "HisPaper-SemiActive-v0",
+        "--baselines",
+        "passive",
+        "--policy",
+        path.to_str().unwrap(),
+        "--episodes",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("mine.json"));
+}

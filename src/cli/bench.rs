@@ -1,11 +1,16 @@
-//! `hisrl bench`: throughput of the environment on this machine — one `HisPaper-Active-v0`
-//! in nonlinear and linear physics, single thread, and a `VecEnv` of 8 on 1 and on all
-//! threads. Wall-clock figures: for the benchmark report, never for tests.
+//! `hisrl bench`: throughput on this machine — one `HisPaper-Active-v0` in nonlinear and
+//! linear physics, single thread; a `VecEnv` of 8 on 1 and on all threads; the frozen QNN
+//! policy (16 → 64 → 64 → 4) per action against burn's batch-1 forward of the same network.
+//! Wall-clock figures: for the benchmark report, never for tests.
 use std::time::Instant;
 
+use burn::tensor::{Device, Tensor, TensorData};
 use clap::Args;
+use hisrl::envs::controllers::{Controller, PlantView};
 use hisrl::envs::env::{make, Env, HisEnv, VecEnv};
+use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::ConfigError;
+use hisrl::train::quaternion::QuaternionMlpConfig;
 
 use super::output::to_json;
 use super::CliError;
@@ -78,6 +83,36 @@ fn vector(id: &str, threads: usize, seconds: f64) -> Result<f64, CliError> {
     Ok(steps as f64 / start.elapsed().as_secs_f64())
 }
 
+/// Nanoseconds per action of the frozen policy and of burn's batch-1 forward (16 → 64 → 64 → 4).
+fn policy_figures(seconds: f64) -> (f64, f64) {
+    let cpu = Device::flex();
+    let mlp = QuaternionMlpConfig::new(16, vec![64, 64], 4).init(&cpu);
+    let mut frozen = QnnPolicy::from_file(mlp.to_policy_file("bench", "0", 4), "bench");
+    let obs: Vec<f32> = (0..16).map(|i| (i as f32 * 0.37).sin()).collect();
+    let mut action = [0.0f32; 4];
+    let plant = PlantView {
+        state: &[],
+        road: [0.0; 2],
+    };
+    let time = |f: &mut dyn FnMut()| {
+        let start = Instant::now();
+        let mut n = 0u64;
+        while start.elapsed().as_secs_f64() < seconds {
+            for _ in 0..100 {
+                f();
+            }
+            n += 100;
+        }
+        start.elapsed().as_secs_f64() * 1e9 / n as f64
+    };
+    let frozen_ns = time(&mut || frozen.act(std::hint::black_box(&obs), &plant, &mut action));
+    let burn_ns = time(&mut || {
+        let x = Tensor::<2>::from_data(TensorData::new(obs.clone(), [1, 16]), &cpu);
+        std::hint::black_box(mlp.forward(x).into_data());
+    });
+    (frozen_ns, burn_ns)
+}
+
 /// Runs `hisrl bench`.
 pub fn run(args: BenchArgs) -> Result<(), CliError> {
     if !(args.seconds > 0.0 && args.seconds.is_finite()) {
@@ -98,6 +133,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     );
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
+    let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear,
@@ -106,6 +142,8 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         "vec_env_threads": threads,
         "vec_env_1_thread_steps_per_s": vec1,
         "vec_env_speedup": vecn / vec1,
+        "policy_ns_per_action": policy_ns,
+        "burn_forward_ns_per_action": burn_ns,
     });
     if args.json {
         println!("{}", to_json(&report, "bench")?);
@@ -117,6 +155,11 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         println!(
             "  VecEnv of 8, {threads} threads        {vecn:>12.0} steps/s ({:.2}×)",
             vecn / vec1
+        );
+        println!("  frozen QNN 16-64-64-4          {policy_ns:>12.0} ns/action");
+        println!(
+            "  burn batch-1 forward, same net {burn_ns:>12.0} ns/action ({:.0}× slower)",
+            burn_ns / policy_ns
         );
     }
     Ok(())

@@ -99,6 +99,14 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
         println!("  a{i}: {a}");
     }
     println!("reward: {reward}");
+    let obs = names.len();
+    let widths = [obs, 64, 64, 4];
+    let qnn: usize = widths.windows(2).map(|w| w[0] * w[1] / 4 + w[1]).sum();
+    let real: usize = widths.windows(2).map(|w| w[0] * w[1] + w[1]).sum();
+    println!(
+        "default QNN policy {obs} -> 64 -> 64 -> 4: {qnn} parameters (a real MLP of the same widths: {real}, {:.1}x more)",
+        real as f64 / qnn as f64
+    );
     println!("episode end: terminated when a travel exceeds {} m or on numerical failure; truncated at {} s", cfg.episode.travel_limit, cfg.episode.seconds);
     Ok(())
 }
