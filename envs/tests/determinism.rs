@@ -1,6 +1,6 @@
 //! Same seed ⇒ identical bits (across runs and across 1 vs 2 threads in `VecEnv`); another
 //! seed differs; observations stay in bounds.
-use hisrl_envs::env::{make, Env, HisEnv, VecEnv};
+use hisrl_envs::env::{make, HisEnv, VecEnv};
 
 fn run_vec(threads: usize, seed: u64) -> (Vec<u32>, Vec<u64>) {
     let envs: Vec<HisEnv> = (0..4)
@@ -16,7 +16,7 @@ fn run_vec(threads: usize, seed: u64) -> (Vec<u32>, Vec<u64>) {
         v.step(&actions).unwrap();
         obs.extend(v.obs.iter().map(|x| x.to_bits()));
         rew.extend(v.rewards.iter().map(|x| x.to_bits()));
-        let space = v.envs()[0].observation_space().clone();
+        let space = v.observation_space().clone();
         for row in v.obs.chunks(v.obs_dim()) {
             assert!(space.contains(row));
         }

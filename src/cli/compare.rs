@@ -417,17 +417,7 @@ fn plots(
     )?;
     written.push(path);
     // bars: mean relative to passive per key metric
-    let cats: Vec<String> = [
-        "rms_acc_w",
-        "rms_roll_acc_w",
-        "vdv_w",
-        "rms_travel_l",
-        "rms_travel_r",
-        "rms_tyre_dyn",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let cats: Vec<String> = KEY_METRICS[..6].iter().map(|s| s.to_string()).collect();
     let passive = &stats[&labels[0]];
     let bars: Vec<(String, Vec<f64>)> = labels
         .iter()

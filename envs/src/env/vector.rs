@@ -1,19 +1,153 @@
 //! `VecEnv`: N environments stepped in batch into preallocated structure-of-arrays buffers,
-//! in parallel on a rayon pool, with next-step autoreset (Gymnasium 1.x / EnvPool): the step
-//! after an episode ends resets that environment and returns its first observation with
-//! reward 0. Environment i is seeded `seed + i`; each owns its streams, so results do not
-//! depend on the thread count.
-use rayon::prelude::*;
+//! with next-step autoreset (Gymnasium 1.x / EnvPool): the step after an episode ends resets
+//! that environment and returns its first observation with reward 0. Environment i is seeded
+//! `seed + i`; each owns its streams, so results do not depend on the thread count.
+//!
+//! Parallelism: the environments are split into contiguous blocks, one per thread; the first
+//! block is stepped on the caller's thread, each other block lives on a persistent worker
+//! thread that owns it. Workers wait for the next step by spinning briefly, then yielding, then
+//! sleeping: on this 2-core VM waking a parked thread (a rayon worker, a fresh spawn) cost
+//! ~100 µs per step, as much as stepping four HIS environments.
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
+use super::spaces::BoxSpace;
 use super::{Env, EnvError, Info};
 use crate::error::ConfigError;
 
-/// A batch of environments.
-pub struct VecEnv<E> {
+/// What a block is asked to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Command {
+    Step,
+    Reset(u64),
+}
+
+/// One block of environments and its step buffers.
+struct Block<E> {
+    first: usize,
     envs: Vec<E>,
-    pool: rayon::ThreadPool,
+    actions: Vec<f32>,
+    obs: Vec<f32>,
+    rewards: Vec<f64>,
+    terminated: Vec<bool>,
+    truncated: Vec<bool>,
+    infos: Vec<Info>,
+    needs_reset: Vec<bool>,
+    command: Command,
+    result: Result<(), (usize, EnvError)>,
+}
+
+impl<E: Env> Block<E> {
+    fn new(first: usize, envs: Vec<E>, obs_dim: usize, act_dim: usize) -> Self {
+        let n = envs.len();
+        Self {
+            first,
+            envs,
+            actions: vec![0.0; n * act_dim],
+            obs: vec![0.0; n * obs_dim],
+            rewards: vec![0.0; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            infos: vec![Info::default(); n],
+            needs_reset: vec![false; n],
+            command: Command::Step,
+            result: Ok(()),
+        }
+    }
+
+    /// Runs the pending command on every environment of the block.
+    fn run(&mut self, obs_dim: usize, act_dim: usize) {
+        let (d, a) = (obs_dim, act_dim);
+        self.result = Ok(());
+        for j in 0..self.envs.len() {
+            let o = &mut self.obs[j * d..(j + 1) * d];
+            if let Command::Reset(seed) = self.command {
+                let s = seed.wrapping_add((self.first + j) as u64);
+                self.infos[j] = self.envs[j].reset_into(Some(s), o);
+                self.rewards[j] = 0.0;
+                self.terminated[j] = false;
+                self.truncated[j] = false;
+                self.needs_reset[j] = false;
+                continue;
+            }
+            if self.needs_reset[j] {
+                self.infos[j] = self.envs[j].reset_into(None, o);
+                self.rewards[j] = 0.0;
+                self.terminated[j] = false;
+                self.truncated[j] = false;
+                self.needs_reset[j] = false;
+                continue;
+            }
+            match self.envs[j].step_into(&self.actions[j * a..(j + 1) * a], o) {
+                Ok(t) => {
+                    self.rewards[j] = t.reward;
+                    self.terminated[j] = t.terminated;
+                    self.truncated[j] = t.truncated;
+                    self.needs_reset[j] = t.terminated || t.truncated;
+                    self.infos[j] = t.info;
+                }
+                Err(e) => {
+                    self.result = Err((self.first + j, e));
+                    return;
+                }
+            }
+        }
+    }
+}
+
+/// The hand-off between the caller and one worker.
+struct Channel<E> {
+    block: Mutex<Block<E>>,
+    /// Commands posted so far.
+    posted: AtomicU64,
+    /// Commands finished so far.
+    finished: AtomicU64,
+    stop: AtomicBool,
+}
+
+/// Waits until `ready()` holds: spin, then yield, then sleep in short naps.
+fn wait_for(ready: impl Fn() -> bool) {
+    let start = Instant::now();
+    let mut spins = 0u32;
+    while !ready() {
+        spins += 1;
+        if spins < 2000 {
+            std::hint::spin_loop();
+        } else if start.elapsed() < Duration::from_millis(2) {
+            std::thread::yield_now();
+        } else {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+}
+
+fn worker<E: Env>(ch: Arc<Channel<E>>, obs_dim: usize, act_dim: usize) {
+    let mut seen = 0u64;
+    loop {
+        wait_for(|| ch.posted.load(Ordering::Acquire) > seen || ch.stop.load(Ordering::Acquire));
+        if ch.stop.load(Ordering::Acquire) {
+            return;
+        }
+        seen = ch.posted.load(Ordering::Acquire);
+        match ch.block.lock() {
+            Ok(mut block) => block.run(obs_dim, act_dim),
+            Err(_) => return,
+        }
+        ch.finished.store(seen, Ordering::Release);
+    }
+}
+
+/// A batch of environments.
+pub struct VecEnv<E: Env + Send + 'static> {
+    local: Block<E>,
+    remote: Vec<Arc<Channel<E>>>,
+    handles: Vec<JoinHandle<()>>,
+    n: usize,
     obs_dim: usize,
     act_dim: usize,
+    observation_space: BoxSpace,
     /// Observations, row-major `[n × obs_dim]`.
     pub obs: Vec<f32>,
     /// Rewards of the last step.
@@ -24,47 +158,87 @@ pub struct VecEnv<E> {
     pub truncated: Vec<bool>,
     /// Infos of the last step.
     pub infos: Vec<Info>,
-    needs_reset: Vec<bool>,
 }
 
-impl<E: Env + Send> VecEnv<E> {
-    /// Wraps `envs` (all with the same spaces) on a pool of `threads` threads.
-    pub fn new(envs: Vec<E>, threads: usize) -> Result<Self, ConfigError> {
+impl<E: Env + Send + 'static> VecEnv<E> {
+    /// Wraps `envs` (all with the same spaces), stepped on `threads` threads (≥ 1).
+    pub fn new(mut envs: Vec<E>, threads: usize) -> Result<Self, ConfigError> {
         let first = envs.first().ok_or(ConfigError::NotPositive {
             field: "num_envs".into(),
             value: 0.0,
         })?;
-        let (obs_dim, act_dim) = (first.observation_space().dim(), first.action_space().dim());
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.max(1))
-            .build()
-            .map_err(|e| ConfigError::Override {
-                entry: format!("threads={threads}"),
-                reason: e.to_string(),
-            })?;
+        if threads == 0 {
+            return Err(ConfigError::NotPositive {
+                field: "threads".into(),
+                value: 0.0,
+            });
+        }
+        let observation_space = first.observation_space().clone();
+        let (obs_dim, act_dim) = (observation_space.dim(), first.action_space().dim());
         let n = envs.len();
+        let threads = threads.min(n);
+        let size = n.div_ceil(threads);
+        let mut blocks = Vec::new();
+        let mut start = 0;
+        while !envs.is_empty() {
+            let rest = envs.split_off(size.min(envs.len()));
+            blocks.push(Block::new(
+                start,
+                std::mem::replace(&mut envs, rest),
+                obs_dim,
+                act_dim,
+            ));
+            start += size;
+        }
+        let mut blocks = blocks.into_iter();
+        let local = blocks.next().ok_or(ConfigError::NotPositive {
+            field: "num_envs".into(),
+            value: 0.0,
+        })?;
+        let mut remote = Vec::new();
+        let mut handles = Vec::new();
+        for block in blocks {
+            let ch = Arc::new(Channel {
+                block: Mutex::new(block),
+                posted: AtomicU64::new(0),
+                finished: AtomicU64::new(0),
+                stop: AtomicBool::new(false),
+            });
+            let worker_ch = Arc::clone(&ch);
+            let handle = std::thread::Builder::new()
+                .name("hisrl-vec-env".into())
+                .spawn(move || worker(worker_ch, obs_dim, act_dim))
+                .map_err(|e| ConfigError::Override {
+                    entry: format!("threads={threads}"),
+                    reason: e.to_string(),
+                })?;
+            remote.push(ch);
+            handles.push(handle);
+        }
         Ok(Self {
-            envs,
-            pool,
+            local,
+            remote,
+            handles,
+            n,
             obs_dim,
             act_dim,
+            observation_space,
             obs: vec![0.0; n * obs_dim],
             rewards: vec![0.0; n],
             terminated: vec![false; n],
             truncated: vec![false; n],
             infos: vec![Info::default(); n],
-            needs_reset: vec![false; n],
         })
     }
 
     /// Number of environments.
     pub fn len(&self) -> usize {
-        self.envs.len()
+        self.n
     }
 
     /// Whether there are none (never: construction needs one).
     pub fn is_empty(&self) -> bool {
-        self.envs.is_empty()
+        self.n == 0
     }
 
     /// Observation size of one environment.
@@ -77,138 +251,124 @@ impl<E: Env + Send> VecEnv<E> {
         self.act_dim
     }
 
-    /// Threads in the pool.
-    pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
+    /// The observation space of each environment.
+    pub fn observation_space(&self) -> &BoxSpace {
+        &self.observation_space
     }
 
-    /// The environments.
-    pub fn envs(&self) -> &[E] {
-        &self.envs
+    /// Threads used per step.
+    pub fn threads(&self) -> usize {
+        1 + self.remote.len()
+    }
+
+    /// Posts `command` (with `actions` for steps) to every block, runs the local one, waits
+    /// for the others and gathers all results into the batch buffers.
+    fn dispatch(&mut self, command: Command, actions: &[f32]) -> Result<(), (usize, EnvError)> {
+        let (d, a) = (self.obs_dim, self.act_dim);
+        for ch in &self.remote {
+            if let Ok(mut b) = ch.block.lock() {
+                b.command = command;
+                let first = b.first;
+                let k = b.envs.len();
+                if command == Command::Step {
+                    b.actions
+                        .copy_from_slice(&actions[first * a..(first + k) * a]);
+                }
+            }
+            ch.posted.fetch_add(1, Ordering::AcqRel);
+        }
+        self.local.command = command;
+        if command == Command::Step {
+            let k = self.local.envs.len();
+            self.local.actions.copy_from_slice(&actions[..k * a]);
+        }
+        self.local.run(d, a);
+        let mut result = std::mem::replace(&mut self.local.result, Ok(()));
+        gather(
+            &self.local,
+            d,
+            &mut self.obs,
+            &mut self.rewards,
+            &mut self.terminated,
+            &mut self.truncated,
+            &mut self.infos,
+        );
+        for (i, ch) in self.remote.iter().enumerate() {
+            let target = ch.posted.load(Ordering::Acquire);
+            let handle = &self.handles[i];
+            wait_for(|| ch.finished.load(Ordering::Acquire) >= target || handle.is_finished());
+            if ch.finished.load(Ordering::Acquire) < target {
+                // the worker died: an environment panicked there; carry the panic to the caller
+                let h = self.handles.remove(i);
+                match h.join() {
+                    Err(payload) => std::panic::resume_unwind(payload),
+                    Ok(()) => unreachable!("a vector worker stopped without being asked"),
+                }
+            }
+            if let Ok(mut b) = ch.block.lock() {
+                let r = std::mem::replace(&mut b.result, Ok(()));
+                result = result.and(r);
+                gather(
+                    &b,
+                    d,
+                    &mut self.obs,
+                    &mut self.rewards,
+                    &mut self.terminated,
+                    &mut self.truncated,
+                    &mut self.infos,
+                );
+            }
+        }
+        result
     }
 
     /// Resets every environment, env i with seed `seed + i`.
     pub fn reset(&mut self, seed: u64) {
-        let d = self.obs_dim;
-        let Self {
-            envs,
-            obs,
-            infos,
-            pool,
-            ..
-        } = self;
-        pool.install(|| {
-            envs.par_iter_mut()
-                .zip(obs.par_chunks_mut(d))
-                .zip(infos.par_iter_mut())
-                .enumerate()
-                .for_each(|(i, ((env, o), info))| {
-                    *info = env.reset_into(Some(seed.wrapping_add(i as u64)), o);
-                });
-        });
-        self.rewards.fill(0.0);
-        self.terminated.fill(false);
-        self.truncated.fill(false);
-        self.needs_reset.fill(false);
+        // resets cannot fail
+        let _ = self.dispatch(Command::Reset(seed), &[]);
     }
 
     /// Steps every environment with its row of `actions` (`[n × act_dim]`); an environment
     /// whose episode ended on the previous step is reset instead (reward 0).
     pub fn step(&mut self, actions: &[f32]) -> Result<(), (usize, EnvError)> {
-        let (d, a) = (self.obs_dim, self.act_dim);
-        if actions.len() != self.envs.len() * a {
+        if actions.len() != self.n * self.act_dim {
             return Err((
                 0,
                 EnvError::ActionLength {
                     got: actions.len(),
-                    expected: self.envs.len() * a,
+                    expected: self.n * self.act_dim,
                 },
             ));
         }
-        let Self {
-            envs,
-            obs,
-            rewards,
-            terminated,
-            truncated,
-            infos,
-            needs_reset,
-            pool,
-            ..
-        } = self;
-        if pool.current_num_threads() == 1 {
-            // a one-thread pool would only add a worker wake-up per step: stay on this thread
-            for i in 0..envs.len() {
-                let out = Out {
-                    reward: &mut rewards[i],
-                    terminated: &mut terminated[i],
-                    truncated: &mut truncated[i],
-                    info: &mut infos[i],
-                    needs_reset: &mut needs_reset[i],
-                };
-                let (act, o) = (&actions[i * a..(i + 1) * a], &mut obs[i * d..(i + 1) * d]);
-                step_one(&mut envs[i], act, o, out).map_err(|e| (i, e))?;
-            }
-            return Ok(());
-        }
-        pool.install(|| {
-            envs.par_iter_mut()
-                .zip(obs.par_chunks_mut(d))
-                .zip(actions.par_chunks(a))
-                .zip(rewards.par_iter_mut())
-                .zip(terminated.par_iter_mut())
-                .zip(truncated.par_iter_mut())
-                .zip(infos.par_iter_mut())
-                .zip(needs_reset.par_iter_mut())
-                .enumerate()
-                .try_for_each(
-                    |(
-                        i,
-                        (((((((env, o), act), reward), terminated), truncated), info), needs_reset),
-                    )| {
-                        let out = Out {
-                            reward,
-                            terminated,
-                            truncated,
-                            info,
-                            needs_reset,
-                        };
-                        step_one(env, act, o, out).map_err(|e| (i, e))
-                    },
-                )
-        })
+        self.dispatch(Command::Step, actions)
     }
 }
 
-/// Where one environment's step results go.
-struct Out<'a> {
-    reward: &'a mut f64,
-    terminated: &'a mut bool,
-    truncated: &'a mut bool,
-    info: &'a mut Info,
-    needs_reset: &'a mut bool,
-}
-
-/// Steps (or, after an episode end, resets) one environment.
-fn step_one<E: Env>(
-    env: &mut E,
-    action: &[f32],
+/// Copies a block's results into the batch buffers at its offset.
+fn gather<E>(
+    b: &Block<E>,
+    d: usize,
     obs: &mut [f32],
-    out: Out,
-) -> Result<(), EnvError> {
-    if *out.needs_reset {
-        *out.info = env.reset_into(None, obs);
-        *out.reward = 0.0;
-        *out.terminated = false;
-        *out.truncated = false;
-        *out.needs_reset = false;
-        return Ok(());
+    rewards: &mut [f64],
+    terminated: &mut [bool],
+    truncated: &mut [bool],
+    infos: &mut [Info],
+) {
+    let (f, k) = (b.first, b.envs.len());
+    obs[f * d..(f + k) * d].copy_from_slice(&b.obs);
+    rewards[f..f + k].copy_from_slice(&b.rewards);
+    terminated[f..f + k].copy_from_slice(&b.terminated);
+    truncated[f..f + k].copy_from_slice(&b.truncated);
+    infos[f..f + k].clone_from_slice(&b.infos);
+}
+
+impl<E: Env + Send + 'static> Drop for VecEnv<E> {
+    fn drop(&mut self) {
+        for ch in &self.remote {
+            ch.stop.store(true, Ordering::Release);
+        }
+        for h in self.handles.drain(..) {
+            let _ = h.join();
+        }
     }
-    let t = env.step_into(action, obs)?;
-    *out.reward = t.reward;
-    *out.terminated = t.terminated;
-    *out.truncated = t.truncated;
-    *out.needs_reset = t.terminated || t.truncated;
-    *out.info = t.info;
-    Ok(())
 }
