@@ -680,3 +680,31 @@ impl HalfCarModel {
         e
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::pipe_loss;
+
+    #[test]
+    fn the_turbulent_correction_only_adds_loss_and_is_continuous() {
+        let (r, k) = (8.2e8, 1.8e6); // 7 mm pipe: Re = k |Q| with k = 4/(π D ν)
+        for i in 0..400 {
+            let q = 1e-5 * f64::from(i);
+            let lam = pipe_loss(r, None, (0.0, 0.0), q);
+            let turb = pipe_loss(r, Some(k), (0.0, 0.0), q);
+            assert!(turb >= lam);
+            if k * q <= 2000.0 {
+                assert_eq!(turb, lam, "laminar below Re 2000");
+            }
+        }
+        // continuous at both ends of the blend (1e-9 relative steps in Q)
+        for re in [2000.0, 4000.0] {
+            let q = re / k;
+            let (a, b) = (
+                pipe_loss(r, Some(k), (0.0, 0.0), q * (1.0 - 1e-9)),
+                pipe_loss(r, Some(k), (0.0, 0.0), q * (1.0 + 1e-9)),
+            );
+            assert!(((a - b) / a).abs() < 1e-6, "jump at Re {re}: {a} vs {b}");
+        }
+    }
+}

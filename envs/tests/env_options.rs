@@ -1,0 +1,75 @@
+//! Environment options: per-episode randomisation of road class and speed, actuator lag,
+//! serialisable and freezable observation normalisation.
+use hisrl_envs::env::{make, Env, NormalizeObservation, RunningMeanVar};
+
+#[test]
+fn classes_and_speeds_are_drawn_per_episode_from_the_env_stream() {
+    let overrides = [
+        "road.classes=['A','C','E']".to_string(),
+        "road.speed=[5.0, 30.0]".to_string(),
+    ];
+    let mut env = make("Passive-Active-v0", &overrides).unwrap();
+    env.reset(Some(1));
+    let mut seen = Vec::new();
+    for _ in 0..12 {
+        env.reset(None);
+        let e = env.episode();
+        assert!((5.0..=30.0).contains(&e.speed));
+        seen.push((e.class, e.speed));
+    }
+    let classes: std::collections::BTreeSet<_> = seen.iter().map(|s| s.0).collect();
+    assert_eq!(
+        classes.len(),
+        3,
+        "all three classes appear in 12 draws: {seen:?}"
+    );
+    // and the same seed replays the same sequence
+    env.reset(Some(1));
+    let again: Vec<_> = (0..12)
+        .map(|_| {
+            env.reset(None);
+            let e = env.episode();
+            (e.class, e.speed)
+        })
+        .collect();
+    assert_eq!(seen, again);
+}
+
+#[test]
+fn a_first_order_actuator_lag_delays_the_force() {
+    let mut env = make("Passive-Active-v0", &["action.lag=0.02".to_string()]).unwrap();
+    env.reset(Some(0));
+    let s = env.step(&[1.0, 1.0]).unwrap();
+    // one 5 ms step of a 20 ms lag: 1 − e^(−0.25) of the 2 kN command
+    let expected = 2000.0 * (1.0 - (-0.25f64).exp());
+    assert!(
+        (s.info.force[0] - expected).abs() < 1e-9,
+        "{}",
+        s.info.force[0]
+    );
+    for _ in 0..200 {
+        env.step(&[1.0, 1.0]).unwrap();
+    }
+    let s = env.step(&[1.0, 1.0]).unwrap();
+    assert!((s.info.force[0] - 2000.0).abs() < 1e-6);
+}
+
+#[test]
+fn normalisation_statistics_serialise_and_freeze() {
+    let env = make("Passive-Active-v0", &[]).unwrap();
+    let mut norm = NormalizeObservation::new(env);
+    norm.reset(Some(3));
+    for _ in 0..100 {
+        norm.step(&[0.2, -0.2]).unwrap();
+    }
+    let json = serde_json::to_string(&norm.stats).unwrap();
+    let back: RunningMeanVar = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, norm.stats);
+    norm.frozen = true;
+    let before = norm.stats.clone();
+    norm.step(&[0.2, -0.2]).unwrap();
+    assert_eq!(norm.stats, before, "frozen statistics do not move");
+    norm.frozen = false;
+    norm.step(&[0.2, -0.2]).unwrap();
+    assert_ne!(norm.stats, before);
+}
