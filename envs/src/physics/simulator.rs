@@ -10,9 +10,10 @@
 //! the local error: with `k₅ = f(x_{n+1})` (reused as the next `k₁`, so free),
 //! `e = h/6 |k₄ − k₅|` is an O(h³) estimate, normalised per state by
 //! `tolerance · scale_i` (1 mm, 1 cm/s, the content that moves a liquid-stiff node by 1 bar,
-//! 10 cm³/s). Steps with a norm above 1 are retried smaller; `h ← h · clamp(0.9 e^(−1/3),
-//! 0.2, 2)`. Everything depends on the state and the settings only, so runs stay
-//! bit-reproducible.
+//! 10 cm³/s). Steps with a norm above 1 are retried with `h · clamp(0.9 e^(−1/3), 0.2, 2)`;
+//! accepted ones set the next step by PI control, `h · clamp(0.9 e^(−0.7/3) e_prev^(0.4/3),
+//! 0.2, 2)` (no growth right after a rejection). Everything depends on the state and the
+//! settings only, so runs stay bit-reproducible.
 use nalgebra::DMatrix;
 
 use super::linear::LinearModel;
@@ -144,6 +145,7 @@ pub struct Simulator {
     substeps: usize,
     rejected: usize,
     h_last: f64,
+    err_prev: f64,
     stiffness: f64,
     error_scale: Vec<f64>,
     k: [Vec<f64>; 5],
@@ -182,6 +184,7 @@ impl Simulator {
             substeps: 0,
             rejected: 0,
             h_last: f64::INFINITY,
+            err_prev: 1.0,
             stiffness,
             error_scale,
             k: std::array::from_fn(|_| vec![0.0; n]),
@@ -200,6 +203,7 @@ impl Simulator {
     pub fn reset(&mut self) {
         self.x.copy_from_slice(&self.x_eq);
         self.h_last = f64::INFINITY;
+        self.err_prev = 1.0;
         self.t = 0.0;
         self.position = 0.0;
         let road = RoadInput::default();
@@ -396,10 +400,12 @@ impl Simulator {
             }
             err /= tol;
             let accepted = err <= 1.0 || h_try <= h_min || !err.is_finite();
-            let grow = if err > 0.0 {
-                0.9 * err.powf(-1.0 / 3.0)
+            // PI control on accepted steps (Gustafsson): damps the accept/reject cycling
+            let e = err.max(1e-10);
+            let grow = if accepted {
+                0.9 * e.powf(-0.7 / 3.0) * self.err_prev.powf(0.4 / 3.0)
             } else {
-                2.0
+                0.9 * e.powf(-1.0 / 3.0)
             };
             // no growth right after a rejection; a step cut short at the interval end keeps
             // the step size it was cut from
@@ -411,6 +417,7 @@ impl Simulator {
                 t += h_try;
                 r0 = r1;
                 self.substeps += 1;
+                self.err_prev = e.min(1.0);
                 h = if h_try < h { h.max(next) } else { next };
             } else {
                 self.rejected += 1;
