@@ -23,9 +23,16 @@ pub struct Spectrum {
 }
 
 /// Welch estimate with segments of `segment` samples (a power of two is fastest) spaced `dx`
-/// [m]; `x` and `y` of equal length ≥ `segment`.
+/// [m]; `x` and `y` of equal length ≥ `segment` ≥ 4, else the spectrum is empty.
 pub fn welch(x: &[f64], y: &[f64], dx: f64, segment: usize) -> Spectrum {
-    assert!(x.len() == y.len() && x.len() >= segment && segment >= 4);
+    if x.len() != y.len() || x.len() < segment || segment < 4 {
+        return Spectrum {
+            freq: Vec::new(),
+            pxx: Vec::new(),
+            pyy: Vec::new(),
+            pxy: Vec::new(),
+        };
+    }
     let window: Vec<f64> = (0..segment)
         .map(|i| 0.5 - 0.5 * (2.0 * PI * i as f64 / segment as f64).cos())
         .collect();
@@ -96,8 +103,10 @@ pub struct BandEstimate {
 /// Octave bands with edges `0.02 · 2^k` up to 2 cycles/m (the last one partial).
 pub fn validation_bands() -> Vec<(f64, f64)> {
     let mut edges = vec![0.02];
-    while *edges.last().unwrap() * 2.0 < 2.0 {
-        edges.push(edges.last().unwrap() * 2.0);
+    let mut edge = 0.02;
+    while edge * 2.0 < 2.0 {
+        edge *= 2.0;
+        edges.push(edge);
     }
     edges.push(2.0);
     edges.windows(2).map(|w| (w[0], w[1])).collect()
