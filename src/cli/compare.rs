@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use hisrl::envs::env::{env_config, EpisodeSpec, HisEnv, RoadKind};
+use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind};
 use hisrl::envs::evaluate::{run_episode, EpisodeRecord};
 use hisrl::envs::roads::spectrum::welch;
 use hisrl::envs::ConfigError;
@@ -123,6 +123,13 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
         if !names.iter().any(|x| x == n) {
             names.push(n.to_string());
         }
+    }
+    if cfg.action.mode == ActionMode::SemiActive && names.iter().any(|n| n == "lqr") {
+        eprintln!(
+            "skipping lqr: state feedback needs active forces, {} drives valves",
+            args.env
+        );
+        names.retain(|n| n != "lqr");
     }
     for p in &args.policy {
         names.push(format!("policy:{}", p.display()));
