@@ -60,15 +60,11 @@ pub fn run_episode(
     }
     loop {
         let (road, _) = env.road_now();
-        let state = env.simulator().state().to_vec();
-        controller.act(
-            &obs,
-            &PlantView {
-                state: &state,
-                road,
-            },
-            &mut action,
-        );
+        let plant = PlantView {
+            state: env.simulator().state(),
+            road,
+        };
+        controller.act(&obs, &plant, &mut action);
         let t = env
             .step_into(&action, &mut obs)
             .map_err(|source| EvaluateError::Action {
