@@ -151,3 +151,16 @@ fn valves_are_drivable_and_only_dissipate() {
         "the openings must change the response"
     );
 }
+
+#[test]
+fn a_numerical_failure_is_an_error_with_the_last_good_state_kept() {
+    let m = HalfCarModel::new(&his()).unwrap();
+    let mut s = Simulator::new(m.clone(), PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+    let mut x = s.state().to_vec();
+    x[m.layout().n_q] = 1e300; // a body velocity whose squares overflow
+    s.set_state(&x).unwrap();
+    let r = s.step(&Inputs::default(), &mut EventRoad::default(), 15.0);
+    assert!(matches!(r, Err(SimError::NumericalFailure { .. })), "{r:?}");
+    assert_eq!(s.state(), &x[..], "the state is the last good one");
+    assert!(s.state().iter().all(|v| v.is_finite()));
+}
