@@ -108,9 +108,10 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Adds the signals of one control step; `heave` holds
-    /// `[x_s, θ, x_ul, x_ur]` at that step.
-    pub fn push(&mut self, heave: [f64; 4], s: &Signals) {
+    /// Adds the signals of one control step; `heave` holds `[x_s, θ, x_ul, x_ur]` at that
+    /// step. Returns this step's weighted accelerations `(a_w [m/s²], θ̈_w [rad/s²])`, the
+    /// signals the environment's reward uses.
+    pub fn push(&mut self, heave: [f64; 4], s: &Signals) -> (f64, f64) {
         self.n += 1;
         let a_w = self.wk.process(s.acc_body);
         let r_w = self.we.process(s.acc_roll);
@@ -143,6 +144,7 @@ impl MetricsAccumulator {
             self.min_pressure = self.min_pressure.min(p);
         }
         self.energy += s.actuator_power.abs() * self.dt;
+        (a_w, r_w)
     }
 
     /// The metrics so far (zeros before the first step).

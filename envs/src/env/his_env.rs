@@ -48,7 +48,6 @@ use super::config::{ActionMode, EnvConfig, ObservationMode};
 use super::spaces::BoxSpace;
 use super::{Env, EnvError, Info, Transition};
 use crate::error::ConfigError;
-use crate::iso2631::{Weighting, WeightingFilter};
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings};
 use crate::presets;
@@ -83,8 +82,6 @@ pub struct HisEnv {
     steps: usize,
     max_steps: usize,
     over: bool,
-    wk: WeightingFilter,
-    we: WeightingFilter,
     metrics: MetricsAccumulator,
     inputs: Inputs,
     static_load: [f64; 2],
@@ -125,7 +122,6 @@ impl HisEnv {
         };
         let sim = Simulator::new(model, cfg.physics, settings)?;
         let obs_names = observation_names(&cfg);
-        let fs = 1.0 / cfg.episode.control_dt;
         let static_load = suspension.vehicle.static_tyre_loads();
         let max_steps = (cfg.episode.seconds / cfg.episode.control_dt).round() as usize;
         let mut env = Self {
@@ -145,8 +141,6 @@ impl HisEnv {
             steps: 0,
             max_steps,
             over: true,
-            wk: WeightingFilter::new(Weighting::Wk, fs),
-            we: WeightingFilter::new(Weighting::We, fs),
             metrics: MetricsAccumulator::new(cfg.episode.control_dt, static_load),
             inputs: Inputs {
                 force: [0.0; 2],
@@ -248,8 +242,6 @@ impl HisEnv {
                 .set_state(&x)
                 .unwrap_or_else(|e| unreachable!("initial noise state rejected: {e}"));
         }
-        self.wk.reset();
-        self.we.reset();
         self.metrics = MetricsAccumulator::new(self.cfg.episode.control_dt, self.static_load);
         self.inputs.force = [0.0; 2];
         self.inputs.valve_opening.iter_mut().for_each(|o| *o = 1.0);
@@ -484,9 +476,8 @@ impl Env for HisEnv {
         }
         let signals = self.sim.signals();
         let x = self.sim.state();
-        self.metrics.push([x[0], x[1], x[2], x[3]], signals);
-        let acc_w = self.wk.process(signals.acc_body);
-        let roll_w = self.we.process(signals.acc_roll);
+        // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
+        let (acc_w, roll_w) = self.metrics.push([x[0], x[1], x[2], x[3]], signals);
         let w = &self.cfg.reward;
         let mut cost = w.w_acc * acc_w * acc_w + w.w_roll * (w.k_rx * roll_w).powi(2);
         for i in 0..2 {
