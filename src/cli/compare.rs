@@ -170,7 +170,7 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
     for c in ctls.iter_mut() {
         let mut runs = Vec::new();
         for (i, spec) in specs.iter().enumerate() {
-            let rec = run_episode(&mut env, c.as_mut(), *spec, i == 0).map_err(eval_error)?;
+            let rec = run_episode(&mut env, c.as_mut(), *spec, i == 0)?;
             runs.push(metric_map(&rec.summary.metrics));
             if i == 0 {
                 first.push(rec);
@@ -198,7 +198,7 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
             road_seed: args.seed,
         };
         for (c, label) in ctls.iter_mut().zip(&labels) {
-            let rec = run_episode(&mut senv, c.as_mut(), spec, true).map_err(eval_error)?;
+            let rec = run_episode(&mut senv, c.as_mut(), spec, true)?;
             scenarios
                 .entry(name.into())
                 .or_default()
@@ -275,13 +275,6 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
     }
     written.report();
     Ok(())
-}
-
-fn eval_error(e: hisrl::envs::evaluate::EvaluateError) -> CliError {
-    match e {
-        hisrl::envs::evaluate::EvaluateError::Config(c) => CliError::Config(c),
-        other => CliError::Evaluate(other),
-    }
 }
 
 fn markdown(

@@ -101,6 +101,16 @@ pub enum CliError {
     },
 }
 
+impl From<hisrl::envs::evaluate::EvaluateError> for CliError {
+    /// A bad road configuration is bad input; a refused action is the controller's failure.
+    fn from(e: hisrl::envs::evaluate::EvaluateError) -> Self {
+        match e {
+            hisrl::envs::evaluate::EvaluateError::Config(c) => Self::Config(c),
+            other => Self::Evaluate(other),
+        }
+    }
+}
+
 impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {

@@ -282,10 +282,7 @@ fn controlled_run(
     };
     let mut env = HisEnv::new(cfg)?;
     let mut c = controllers::build(controller, &env)?;
-    let rec = run_episode(&mut env, c.as_mut(), spec, true).map_err(|e| match e {
-        hisrl::envs::evaluate::EvaluateError::Config(c) => CliError::Config(c),
-        other => CliError::Evaluate(other),
-    })?;
+    let rec = run_episode(&mut env, c.as_mut(), spec, true)?;
     Ok(Trajectory {
         rows: rec.rows,
         metrics: rec.summary.metrics,
