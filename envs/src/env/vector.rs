@@ -63,17 +63,14 @@ impl<E: Env> Block<E> {
         self.result = Ok(());
         for j in 0..self.envs.len() {
             let o = &mut self.obs[j * d..(j + 1) * d];
-            if let Command::Reset(seed) = self.command {
-                let s = seed.wrapping_add((self.first + j) as u64);
-                self.infos[j] = self.envs[j].reset_into(Some(s), o);
-                self.rewards[j] = 0.0;
-                self.terminated[j] = false;
-                self.truncated[j] = false;
-                self.needs_reset[j] = false;
-                continue;
-            }
-            if self.needs_reset[j] {
-                self.infos[j] = self.envs[j].reset_into(None, o);
+            // an explicit reset, or the next-step autoreset after an episode end
+            let reset = match self.command {
+                Command::Reset(seed) => Some(Some(seed.wrapping_add((self.first + j) as u64))),
+                Command::Step if self.needs_reset[j] => Some(None),
+                Command::Step => None,
+            };
+            if let Some(seed) = reset {
+                self.infos[j] = self.envs[j].reset_into(seed, o);
                 self.rewards[j] = 0.0;
                 self.terminated[j] = false;
                 self.truncated[j] = false;
