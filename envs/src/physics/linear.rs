@@ -18,6 +18,9 @@ pub struct LinearModel {
     pub b_u: DMatrix<f64>,
     /// Road input matrix `B_road` [n × 4] (`x_gl, x_gr` [m], `ẋ_gl, ẋ_gr` [m/s]).
     pub b_road: DMatrix<f64>,
+    /// Node pressure map `δp = P δx` [Pa per state unit], `n_nodes × n` (empty without
+    /// hydraulics).
+    pub pressure: DMatrix<f64>,
     /// Names of the states, in order.
     pub state_names: Vec<String>,
 }
@@ -110,6 +113,7 @@ impl HalfCarModel {
             b_road[(nq + 2 + i, 2 + i)] = ct / self.mass[2 + i];
         }
         let mut a = DMatrix::<f64>::zeros(n, n);
+        let mut pressure = DMatrix::<f64>::zeros(lay.n_nodes, n);
         if let Some(net) = &self.network {
             let compliance: Vec<f64> = net
                 .nodes
@@ -149,7 +153,9 @@ impl HalfCarModel {
             }
             for j in 0..nn {
                 p_l[(j, j)] = 1.0 / compliance[j];
+                pressure[(j, lay.content() + j)] = p_l[(j, j)];
             }
+            pressure.view_mut((0, 0), (nn, nq)).copy_from(&p_q);
             // generalised forces Gᵀ δp
             for &(node, kk, g) in &self.area_matrix {
                 for c in 0..nq {
@@ -207,6 +213,7 @@ impl HalfCarModel {
             a,
             b_u,
             b_road,
+            pressure,
             state_names: self.state_names(),
         }
     }

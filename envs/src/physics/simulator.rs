@@ -110,20 +110,11 @@ impl DiscreteLinear {
                 e.push(ex[(r, c)]);
             }
         }
-        let lay = model.layout();
-        let mut p_map = vec![0.0; lay.n_nodes * n];
-        let mut p0 = Vec::new();
-        if let Some(net) = &model.network {
-            for (j, node) in net.nodes.iter().enumerate() {
-                let c = node.law.tangent_compliance(node.p0);
-                p_map[j * n + lay.content() + j] = 1.0 / c;
-                p0.push(node.p0);
-            }
-            for &(node, k, g) in &model.area_matrix {
-                let c = net.nodes[node].law.tangent_compliance(net.nodes[node].p0);
-                p_map[node * n + k] -= g / c;
-            }
-        }
+        let nodes = lin.pressure.nrows();
+        let p_map = (0..nodes * n)
+            .map(|i| lin.pressure[(i / n, i % n)])
+            .collect();
+        let p0 = (0..nodes).map(|j| model.initial_pressure(j)).collect();
         Self {
             lin,
             e,
