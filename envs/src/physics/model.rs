@@ -410,7 +410,7 @@ impl HalfCarModel {
 
     /// Strut compressions and rates `(s, ṡ)` [m, m/s].
     #[inline]
-    fn struts(&self, q: &[f64], v: &[f64]) -> ([f64; 2], [f64; 2]) {
+    pub(crate) fn struts(&self, q: &[f64], v: &[f64]) -> ([f64; 2], [f64; 2]) {
         let mut s = [0.0; 2];
         let mut sd = [0.0; 2];
         for i in 0..2 {

@@ -488,10 +488,8 @@ impl Simulator {
                 s.acc_roll = acc(nq + 1);
                 let model = &self.model;
                 let x = &self.x;
-                let j = &model.strut_jacobian;
+                (s.travel, s.travel_rate) = model.struts(&x[..nq], &x[nq..2 * nq]);
                 for i in 0..2 {
-                    s.travel[i] = (0..4).map(|k| j[i][k] * x[k]).sum();
-                    s.travel_rate[i] = (0..4).map(|k| j[i][k] * x[nq + k]).sum();
                     let tyre = &model.vehicle.tyre;
                     s.tyre_load[i] = model.static_tyre[i]
                         + tyre.stiffness * (road.height[i] - x[2 + i])
