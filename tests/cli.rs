@@ -368,6 +368,7 @@ fn bench_json_has_the_figures() {
         "env_linear_steps_per_s",
         "vec_env_steps_per_s",
         "vec_env_threads",
+        "ppo_env_steps_per_s",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
     }
@@ -430,4 +431,150 @@ fn compare_takes_untrained_and_a_policy_file_and_refuses_a_mismatched_one() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("mine.json"));
+}
+
+/// A tiny PPO run on the passive car: 2 envs × 32 steps × 4 updates, quarter-second episodes.
+const TINY: [&str; 22] = [
+    "--set",
+    "env.id=Passive-Active-v0",
+    "--set",
+    "env.set=['episode.seconds=0.25']",
+    "--set",
+    "env.num_envs=2",
+    "--set",
+    "ppo.rollout_steps=32",
+    "--set",
+    "ppo.minibatch_size=16",
+    "--set",
+    "total_steps=256",
+    "--set",
+    "network.actor_hidden=[8]",
+    "--set",
+    "eval.episodes=1",
+    "--set",
+    "checkpoint.every_steps=128",
+    "--set",
+    "eval.every_steps=128",
+    "--set",
+    "name=tiny",
+];
+
+#[test]
+fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("train");
+    let mut args = vec!["train"];
+    args.extend(TINY);
+    args.extend([
+        "--compare-episodes",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let o = hisrl(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["steps"], 256);
+    assert!(v["eval"]["improvement_vs_passive"].is_number());
+    let cmp = &v["compare"]["controllers"];
+    for name in ["passive", "lqr (oracle)", "untrained", "policy:tiny"] {
+        assert!(cmp[name]["rms_acc_w"]["mean"].is_number(), "{name}: {cmp}");
+    }
+    let run = out.join("checkpoints/tiny");
+    assert_eq!(
+        std::fs::read_to_string(run.join("latest")).unwrap().trim(),
+        "step_0000000256"
+    );
+    for f in [
+        "agent.bpk",
+        "optimizer.json",
+        "state.json",
+        "config.toml",
+        "policy.json",
+    ] {
+        assert!(run.join("step_0000000256").join(f).exists(), "{f}");
+    }
+    assert!(run.join("policy.json").exists());
+    let csv = std::fs::read_to_string(out.join("runs/tiny/scalars.csv")).unwrap();
+    for tag in [
+        "charts/SPS",
+        "losses/approx_kl",
+        "eval/rms_acc_w",
+        "eval/improvement_vs_passive",
+    ] {
+        assert!(csv.contains(tag), "{tag}");
+    }
+    let events = std::fs::read_dir(out.join("runs/tiny"))
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            name.to_string_lossy().starts_with("events.out.tfevents.")
+        })
+        .count();
+    assert_eq!(events, 1);
+    assert!(out.join("compare/tiny/compare.json").exists());
+
+    // eval of the run directory
+    let eval_out = dir.path().join("eval");
+    let o = hisrl(&[
+        "eval",
+        "--checkpoint",
+        run.to_str().unwrap(),
+        "--episodes",
+        "2",
+        "--out",
+        eval_out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["env"], "Passive-Active-v0");
+    assert!(v["metrics"]["rms_acc_w"]["ci95"][1].is_number());
+    assert!(v["improvement_vs_passive"]["rms_acc_w"].is_number());
+    assert!(eval_out.join("eval.json").exists());
+
+    // resuming a finished run with a longer budget continues from its last checkpoint
+    let o = hisrl(&[
+        "train",
+        "--resume",
+        run.to_str().unwrap(),
+        "--set",
+        "total_steps=384",
+        "--compare-episodes",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("resuming tiny"));
+    assert_eq!(
+        std::fs::read_to_string(run.join("latest")).unwrap().trim(),
+        "step_0000000384"
+    );
+
+    // a corrupt checkpoint is exit code 2 naming the file
+    let state = run.join("step_0000000384/state.json");
+    std::fs::write(&state, "{").unwrap();
+    let o = hisrl(&[
+        "train",
+        "--resume",
+        run.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("state.json"));
+}
+
+#[test]
+fn train_refuses_bad_settings_with_exit_code_2_naming_the_field() {
+    let o = hisrl(&["train", "--set", "ppo.clip_coef=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("ppo.clip_coef"));
+    let o = hisrl(&["train", "--set", "env.id=NoSuchEnv-v0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("NoSuchEnv-v0"));
+    let o = hisrl(&["eval", "--checkpoint", "/nonexistent/policy.json"]);
+    assert_eq!(o.status.code(), Some(2));
 }

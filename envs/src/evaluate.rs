@@ -1,7 +1,7 @@
 //! Running a controller in an environment over one episode, recording its trajectory and
 //! metrics: the loop behind `simulate --controller`, `compare` and evaluation.
 use crate::controllers::{Controller, PlantView};
-use crate::env::{Env, EnvError, EpisodeSpec, EpisodeSummary, HisEnv};
+use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HisEnv};
 use crate::error::ConfigError;
 use crate::scenario::TrajectoryRow;
 
@@ -31,6 +31,19 @@ pub enum EvaluateError {
         #[source]
         source: EnvError,
     },
+}
+
+/// The held-out road episodes `seed, seed + 1, …`: classes cycled through the config's list,
+/// speeds spread evenly over its range (held out: training roads have the top seed bit set).
+pub fn held_out_specs(cfg: &EnvConfig, episodes: usize, seed: u64) -> Vec<EpisodeSpec> {
+    let (lo, hi) = (cfg.road.speed[0], cfg.road.speed[1]);
+    (0..episodes)
+        .map(|i| EpisodeSpec {
+            class: cfg.road.classes[i % cfg.road.classes.len()],
+            speed: lo + (hi - lo) * (i as f64 + 0.5) / episodes as f64,
+            road_seed: seed + i as u64,
+        })
+        .collect()
 }
 
 fn row(env: &HisEnv) -> TrajectoryRow {

@@ -1,6 +1,7 @@
 //! `hisrl bench`: throughput on this machine — one `HisPaper-Active-v0` in nonlinear and
 //! linear physics, single thread; a `VecEnv` of 8 on 1 and on all threads; the frozen QNN
-//! policy (16 → 64 → 64 → 4) per action against burn's batch-1 forward of the same network.
+//! policy (16 → 64 → 64 → 4) per action against burn's batch-1 forward of the same network;
+//! the full PPO loop (rollouts + updates) of the default training config.
 //! Wall-clock figures: for the benchmark report, never for tests.
 use std::time::Instant;
 
@@ -10,6 +11,8 @@ use hisrl::envs::controllers::{Controller, PlantView};
 use hisrl::envs::env::{make, Env, HisEnv, VecEnv};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::ConfigError;
+use hisrl::train::config::TrainConfig;
+use hisrl::train::ppo::{PpoTrainer, RunPaths};
 use hisrl::train::quaternion::QuaternionMlpConfig;
 
 use super::output::to_json;
@@ -113,6 +116,27 @@ fn policy_figures(seconds: f64) -> (f64, f64) {
     (frozen_ns, burn_ns)
 }
 
+/// Environment steps per second of the default training config's full PPO loop (rollouts,
+/// values, GAE, updates), over about `seconds` of updates; logs and checkpoints go to a
+/// temporary directory.
+fn ppo_figure(seconds: f64) -> Result<f64, CliError> {
+    let cfg = TrainConfig::load(None, &[])?;
+    let dir = std::env::temp_dir().join(format!("hisrl-bench-ppo-{}", std::process::id()));
+    let paths = RunPaths {
+        log_dir: dir.join("runs"),
+        checkpoint_dir: dir.join("checkpoints"),
+    };
+    let mut trainer = PpoTrainer::new(cfg.clone(), paths, None)?;
+    // one warm-up update, then as many as fit the time at the 20 000 steps/s goal
+    trainer.run(Some(1))?;
+    let updates = ((seconds * 20_000.0 / cfg.batch_size() as f64).ceil() as u64).max(2);
+    let start = Instant::now();
+    trainer.run(Some(1 + updates))?;
+    let sps = (updates * cfg.batch_size() as u64) as f64 / start.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(sps)
+}
+
 /// Runs `hisrl bench`.
 pub fn run(args: BenchArgs) -> Result<(), CliError> {
     if !(args.seconds > 0.0 && args.seconds.is_finite()) {
@@ -134,6 +158,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
+    let ppo = ppo_figure(args.seconds)?;
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear,
@@ -144,6 +169,8 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         "vec_env_speedup": vecn / vec1,
         "policy_ns_per_action": policy_ns,
         "burn_forward_ns_per_action": burn_ns,
+        "ppo_env_steps_per_s": ppo,
+        "ppo_env": TrainConfig::load(None, &[])?.env.id,
     });
     if args.json {
         println!("{}", to_json(&report, "bench")?);
@@ -161,6 +188,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
             "  burn batch-1 forward, same net {burn_ns:>12.0} ns/action ({:.0}× slower)",
             burn_ns / policy_ns
         );
+        println!("  PPO, default config, end to end {ppo:>11.0} env steps/s");
     }
     Ok(())
 }

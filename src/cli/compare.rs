@@ -8,8 +8,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind};
-use hisrl::envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind, TRAINING_SEED_BIT};
+use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord};
 use hisrl::envs::roads::spectrum::welch;
 use hisrl::envs::ConfigError;
 use hisrl::plot::{bar_chart, line_chart, Chart, Series};
@@ -49,17 +49,48 @@ pub struct CompareArgs {
     /// Print compare.json's object on stdout.
     #[arg(long)]
     json: bool,
+    /// Print nothing on stdout (a caller reports the result).
+    #[arg(skip)]
+    quiet: bool,
+}
+
+impl CompareArgs {
+    /// The comparison `hisrl train` ends with: `policy` against passive, LQR and the same
+    /// network untrained, on `env` with the default held-out seeds; `quiet` keeps stdout free
+    /// of the markdown table.
+    pub fn for_policy(
+        env: &str,
+        set: &[String],
+        policy: PathBuf,
+        episodes: usize,
+        out: PathBuf,
+        quiet: bool,
+    ) -> Self {
+        Self {
+            env: env.into(),
+            baselines: "passive,lqr,untrained".into(),
+            policy: vec![policy],
+            episodes,
+            seed: 1_000_000_000,
+            set: set.to_vec(),
+            out,
+            json: false,
+            quiet,
+        }
+    }
 }
 
 /// Mean and 95 % bootstrap interval of one metric.
 #[derive(Clone, Debug, Serialize)]
-struct Stat {
-    mean: f64,
-    ci95: [f64; 2],
+pub struct Stat {
+    /// Mean.
+    pub mean: f64,
+    /// Percentile bootstrap interval.
+    pub ci95: [f64; 2],
 }
 
 /// Percentile bootstrap of the mean (2 000 resamples, seeded).
-fn bootstrap(values: &[f64], seed: u64) -> Stat {
+pub fn bootstrap(values: &[f64], seed: u64) -> Stat {
     let n = values.len();
     let mean = values.iter().sum::<f64>() / n as f64;
     if n < 2 {
@@ -79,7 +110,8 @@ fn bootstrap(values: &[f64], seed: u64) -> Stat {
     }
 }
 
-fn metric_map(m: &hisrl::envs::metrics::Metrics) -> BTreeMap<String, f64> {
+/// The metrics as a name → value map (absent optional metrics left out).
+pub fn metric_map(m: &hisrl::envs::metrics::Metrics) -> BTreeMap<String, f64> {
     match serde_json::to_value(m) {
         Ok(serde_json::Value::Object(o)) => o
             .into_iter()
@@ -102,15 +134,33 @@ const KEY_METRICS: [&str; 9] = [
     "energy_j",
 ];
 
-/// Runs `hisrl compare`.
-pub fn run(args: CompareArgs) -> Result<(), CliError> {
-    if args.episodes == 0 {
+/// Checks `--episodes` (≥ 1) and `--seed` (the held-out range stays below the training
+/// roads' seeds).
+pub fn check_held_out(episodes: usize, seed: u64) -> Result<(), CliError> {
+    if episodes == 0 {
         return Err(ConfigError::NotPositive {
             field: "--episodes".into(),
             value: 0.0,
         }
         .into());
     }
+    if seed
+        .checked_add(episodes as u64)
+        .is_none_or(|end| end > TRAINING_SEED_BIT)
+    {
+        return Err(ConfigError::OutOfRange {
+            field: "--seed".into(),
+            value: seed as f64,
+            accepted: "seed + episodes ≤ 2^63 (seeds with the top bit set are training roads)",
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// Runs `hisrl compare`; returns compare.json's object.
+pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
+    check_held_out(args.episodes, args.seed)?;
     let cfg = env_config(&args.env, &args.set)?;
     let mut env = HisEnv::new(cfg.clone())?;
     let mut names: Vec<String> = vec!["passive".into()];
@@ -134,9 +184,17 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
     for p in &args.policy {
         names.push(format!("policy:{}", p.display()));
     }
+    // `untrained` is the compared policy's own network at its initialisation, when there is one
+    let reference = match args.policy.first() {
+        Some(p) => Some(controllers::load_policy_file(p)?),
+        None => None,
+    };
     let mut ctls = names
         .iter()
-        .map(|n| controllers::build(n, &env))
+        .map(|n| match (n.as_str(), &reference) {
+            ("untrained", Some(file)) => Ok(controllers::untrained_like(file)),
+            _ => controllers::build(n, &env),
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let labels: Vec<String> = ctls
         .iter()
@@ -149,14 +207,7 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
         })
         .collect();
 
-    let (lo, hi) = (cfg.road.speed[0], cfg.road.speed[1]);
-    let specs: Vec<EpisodeSpec> = (0..args.episodes)
-        .map(|i| EpisodeSpec {
-            class: cfg.road.classes[i % cfg.road.classes.len()],
-            speed: lo + (hi - lo) * (i as f64 + 0.5) / args.episodes as f64,
-            road_seed: args.seed + i as u64,
-        })
-        .collect();
+    let specs = held_out_specs(&cfg, args.episodes, args.seed);
     eprintln!(
         "comparing {} on {} ({} held-out episodes, seeds {}..{})",
         labels.join(", "),
@@ -270,11 +321,11 @@ pub fn run(args: CompareArgs) -> Result<(), CliError> {
 
     if args.json {
         println!("{}", to_json(&report, "compare")?);
-    } else {
+    } else if !args.quiet {
         print!("{md}");
     }
     written.report();
-    Ok(())
+    Ok(report)
 }
 
 fn markdown(

@@ -1,12 +1,13 @@
 //! Controller names on the command line: `passive`, `skyhook`, `groundhook`, `lqr`,
 //! `untrained` (the default QNN architecture 12/16 → 64 → 64 → 4 at its seed-0 initialisation)
-//! and `policy:FILE` (a frozen policy file).
-use std::path::Path;
+//! and `policy:FILE` (a frozen policy file, or a checkpoint directory holding one).
+use std::path::{Path, PathBuf};
 
 use hisrl::envs::controllers::{Controller, Groundhook, Lqr, Passive, Skyhook};
 use hisrl::envs::env::{Env, HisEnv};
-use hisrl::envs::policy::{PolicyFile, QnnPolicy};
+use hisrl::envs::policy::{InitScheme, PolicyFile, QnnPolicy};
 use hisrl::envs::ConfigError;
+use hisrl::train::checkpoint;
 
 use super::CliError;
 
@@ -40,8 +41,13 @@ pub fn build(name: &str, env: &HisEnv) -> Result<Box<dyn Controller>, CliError> 
             Box::new(QnnPolicy::from_file(file, "untrained"))
         }
         other if other.starts_with("policy:") => {
-            let path = Path::new(&other["policy:".len()..]);
-            Box::new(QnnPolicy::load_for(path, env).map_err(CliError::Policy)?)
+            let given = Path::new(&other["policy:".len()..]);
+            let mut p = QnnPolicy::load_for(&policy_path(given)?, env).map_err(CliError::Policy)?;
+            let stem = given
+                .file_stem()
+                .map_or("policy".into(), |s| s.to_string_lossy());
+            p.set_name(format!("policy:{stem}"));
+            Box::new(p)
         }
         other => {
             return Err(ConfigError::UnknownName {
@@ -52,4 +58,46 @@ pub fn build(name: &str, env: &HisEnv) -> Result<Box<dyn Controller>, CliError> 
             .into())
         }
     })
+}
+
+/// The policy file `path` denotes: the file itself, or `policy.json` of a checkpoint step
+/// directory or of a run directory's latest checkpoint.
+pub fn policy_path(path: &Path) -> Result<PathBuf, CliError> {
+    if path.is_dir() {
+        let step = checkpoint::resolve(path).map_err(CliError::Checkpoint)?;
+        Ok(step.join("policy.json"))
+    } else {
+        Ok(path.to_path_buf())
+    }
+}
+
+/// Loads the policy file `path` denotes (see [`policy_path`]).
+pub fn load_policy_file(path: &Path) -> Result<PolicyFile, CliError> {
+    let file = policy_path(path)?;
+    PolicyFile::load(&file).map_err(CliError::Policy)
+}
+
+/// `untrained` for a trained policy: the same architecture at its initialisation (same seed,
+/// scheme and output gain) with the same observation normaliser, so the comparison isolates what
+/// training changed in the weights.
+pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
+    let hidden: Vec<usize> = trained.layers[..trained.layers.len().saturating_sub(1)]
+        .iter()
+        .map(|l| l.d_output)
+        .collect();
+    let mut file = PolicyFile::initialise_with(
+        &trained.env_id,
+        &trained.env_config_hash,
+        trained.obs_dim,
+        trained.act_dim,
+        &hidden,
+        trained.metadata.seed,
+        trained.metadata.init_scheme.unwrap_or(InitScheme::Glorot),
+    );
+    if let Some(gain) = trained.metadata.init_output_gain {
+        file.scale_output_layer(gain);
+    }
+    file.observation = trained.observation.clone();
+    file.obs_norm = trained.obs_norm.clone();
+    Box::new(QnnPolicy::from_file(file, "untrained"))
 }

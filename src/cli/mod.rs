@@ -9,11 +9,13 @@ mod bench;
 mod compare;
 mod controllers;
 mod envs;
+mod eval;
 mod frf;
 mod modes;
 mod output;
 mod road;
 mod simulate;
+mod train;
 
 /// hisrl: roll-plane half car with a hydraulically interconnected suspension (HIS).
 #[derive(Debug, Parser)]
@@ -37,7 +39,11 @@ enum Command {
     Envs(envs::EnvsArgs),
     /// Controllers on the same held-out roads and bump scenarios: compare.json, .md, PNGs.
     Compare(compare::CompareArgs),
-    /// Throughput figures of the environment on this machine.
+    /// Train a controller (PPO by default): TensorBoard logs, checkpoints, final comparison.
+    Train(train::TrainArgs),
+    /// Evaluate a checkpoint or policy file against passive on held-out roads: eval.json.
+    Eval(eval::EvalArgs),
+    /// Throughput figures of the environment, the policy and training on this machine.
     Bench(bench::BenchArgs),
 }
 
@@ -49,7 +55,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Frf(a) => frf::run(a),
         Command::Road(a) => road::run(a),
         Command::Envs(a) => envs::run(a),
-        Command::Compare(a) => compare::run(a),
+        Command::Compare(a) => compare::run(a).map(|_| ()),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
         Command::Bench(a) => bench::run(a),
     }
 }
@@ -87,6 +95,12 @@ pub enum CliError {
     /// A controller could not be run.
     #[error(transparent)]
     Evaluate(hisrl::envs::evaluate::EvaluateError),
+    /// A checkpoint that cannot be read (exit code 2).
+    #[error(transparent)]
+    Checkpoint(hisrl::train::checkpoint::CheckpointError),
+    /// Training failed.
+    #[error(transparent)]
+    Train(Box<hisrl::train::ppo::TrainError>),
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -111,11 +125,28 @@ impl From<hisrl::envs::evaluate::EvaluateError> for CliError {
     }
 }
 
+impl From<hisrl::train::ppo::TrainError> for CliError {
+    fn from(e: hisrl::train::ppo::TrainError) -> Self {
+        Self::Train(Box::new(e))
+    }
+}
+
 impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) | Self::Policy(_) => 2,
+            Self::Config(_) | Self::Policy(_) | Self::Checkpoint(_) => 2,
+            Self::Train(e)
+                if matches!(
+                    **e,
+                    hisrl::train::ppo::TrainError::Config(_)
+                        | hisrl::train::ppo::TrainError::Checkpoint(
+                            hisrl::train::checkpoint::CheckpointError::Invalid { .. },
+                        )
+                ) =>
+            {
+                2
+            }
             Self::Sim(SimError::NonFiniteInput { .. } | SimError::WrongLength { .. }) => 2,
             _ => 1,
         }

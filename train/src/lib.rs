@@ -1,3 +1,11 @@
-//! hisrl-train: quaternion neural networks on burn (Flex CPU backend) and their export to the
-//! frozen policy files that `hisrl-envs` runs in the step loop. This crate owns autodiff.
+//! hisrl-train: quaternion neural networks on burn (Flex CPU backend), their export to the
+//! frozen policy files that `hisrl-envs` runs in the step loop, and the trainers (PPO) with
+//! their logs and checkpoints. This crate owns autodiff.
+pub mod adam;
+pub mod agent;
+pub mod checkpoint;
+pub mod config;
+pub mod logging;
+pub mod ppo;
+pub mod progress;
 pub mod quaternion;

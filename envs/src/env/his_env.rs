@@ -31,8 +31,9 @@
 //! # Starting state
 //! Static equilibrium at x = 0 (random roads start level there), displaced by
 //! `episode.initial_noise` (2 mm by default) in body heave, roll and wheel heave. Per episode
-//! the road class, speed and road seed are drawn from the environment's ChaCha8 stream; the
-//! initial displacement follows from the road seed.
+//! the road class, speed and road seed are drawn from the environment's ChaCha8 stream (road
+//! seeds with the top bit set, [`TRAINING_SEED_BIT`]: held-out evaluation seeds are below
+//! 2^63); the initial displacement follows from the road seed.
 //!
 //! # Episode end
 //! `terminated`: a strut travel beyond `episode.travel_limit`, or a numerical failure
@@ -51,6 +52,10 @@ use crate::error::ConfigError;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings};
 use crate::presets;
+
+/// Set in every road seed an environment draws for itself (training): held-out evaluation
+/// seeds are below 2^63, so the two sets are disjoint by construction.
+pub const TRAINING_SEED_BIT: u64 = 1 << 63;
 use crate::roads::{CombinedRoad, EventRoad, Iso8608Class, Iso8608Config, Iso8608Road, Road};
 use crate::scenario::BumpRun;
 
@@ -197,7 +202,7 @@ impl HisEnv {
         EpisodeSpec {
             class,
             speed,
-            road_seed: self.rng.next_u64(),
+            road_seed: self.rng.next_u64() | TRAINING_SEED_BIT,
         }
     }
 

@@ -5,8 +5,8 @@ pub use config::{
     ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
     RewardConfig, RoadKind, RoadSpec,
 };
-pub use his_env::{observation_names, EpisodeSpec, HisEnv};
-pub use registry::{env_config, env_ids, make};
+pub use his_env::{observation_names, EpisodeSpec, HisEnv, TRAINING_SEED_BIT};
+pub use registry::{apply_override, env_config, env_ids, make};
 pub use spaces::BoxSpace;
 pub use vector::VecEnv;
 pub use wrappers::{

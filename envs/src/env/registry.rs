@@ -65,7 +65,9 @@ pub fn env_config(id: &str, overrides: &[String]) -> Result<EnvConfig, ConfigErr
     Ok(cfg)
 }
 
-fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), ConfigError> {
+/// Applies one `key=value` override (dotted key, TOML value; a bare word is a string) to a
+/// parsed TOML table; shared by environment presets and training configs.
+pub fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), ConfigError> {
     let err = |reason: &str| ConfigError::Override {
         entry: entry.to_string(),
         reason: reason.to_string(),

@@ -59,6 +59,11 @@ pub struct PolicyMetadata {
     pub seed: u64,
     /// Git commit of the trainer, if known.
     pub git_commit: Option<String>,
+    /// Initialisation scheme of the trained network (`None`: Glorot), so that `untrained`
+    /// can rebuild its starting point from `seed`.
+    pub init_scheme: Option<InitScheme>,
+    /// Factor the output layer's initial weights were scaled by (`None`: 1).
+    pub init_output_gain: Option<f32>,
 }
 
 /// A frozen policy as stored on disk.
@@ -304,6 +309,17 @@ impl PolicyFile {
         Ok(())
     }
 
+    /// Scales the output layer's weights by `gain` (a small gain starts a policy near zero
+    /// action, as is usual for PPO actors) and records it in the metadata.
+    pub fn scale_output_layer(&mut self, gain: f32) {
+        if let Some(l) = self.layers.last_mut() {
+            for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
+                m.iter_mut().flatten().for_each(|w| *w *= gain);
+            }
+        }
+        self.metadata.init_output_gain = Some(gain);
+    }
+
     /// Number of trainable parameters: `in·out/4 + out` per layer.
     pub fn parameter_count(&self) -> usize {
         self.layers
@@ -436,6 +452,8 @@ impl PolicyFile {
                 steps: 0,
                 seed,
                 git_commit: None,
+                init_scheme: Some(scheme),
+                init_output_gain: None,
             },
         }
     }

@@ -132,6 +132,11 @@ impl QnnPolicy {
         Ok(p)
     }
 
+    /// Renames it (the name appears in reports).
+    pub fn set_name(&mut self, name: impl Into<String>) {
+        self.name = name.into();
+    }
+
     /// The file it was built from.
     pub fn file(&self) -> &PolicyFile {
         &self.file

@@ -70,11 +70,20 @@ impl QuaternionMlp {
     /// Output `[batch, 4⌈act/4⌉]` (blocked, after tanh) for observations `[batch, d_input]` in
     /// quaternion groups.
     pub fn forward(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.forward_linear_output(obs).tanh()
+    }
+
+    /// The same without the final tanh (a linear output layer, for value heads).
+    pub fn forward_linear_output(&self, obs: Tensor<2>) -> Tensor<2> {
         let [_, d] = obs.dims();
         let device = obs.device();
         let mut x = obs.select(1, blocked_order(d, &device));
-        for layer in &self.layers {
-            x = layer.forward(x).tanh();
+        let last = self.layers.len().saturating_sub(1);
+        for (l, layer) in self.layers.iter().enumerate() {
+            x = layer.forward(x);
+            if l < last {
+                x = x.tanh();
+            }
         }
         x
     }

@@ -1,0 +1,172 @@
+//! `hisrl train`: trains a controller (PPO by default, `train/configs/ppo.toml`), writing
+//! `runs/<name>/` (TensorBoard + CSV), `checkpoints/<name>/` (step checkpoints, `latest`,
+//! the final `policy.json`) and `compare/<name>/` (the final comparison) under `--out`.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use clap::Args;
+use hisrl::envs::ConfigError;
+use hisrl::train::checkpoint::{resolve, Checkpoint};
+use hisrl::train::config::TrainConfig;
+use hisrl::train::ppo::{PpoTrainer, RunPaths};
+
+use super::compare::{self, CompareArgs};
+use super::output::{to_json, Written};
+use super::CliError;
+
+/// Arguments of `hisrl train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training config (TOML); default: the embedded `train/configs/ppo.toml`.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Overrides of the config, `key=value` (repeatable), e.g. `ppo.learning_rate=1e-3`.
+    #[arg(long = "set")]
+    set: Vec<String>,
+    /// Continue the run in this checkpoint directory (a run directory or one `step_<N>/`);
+    /// its saved config is used (`--set` still applies).
+    #[arg(long)]
+    resume: Option<PathBuf>,
+    /// Output directory (created): runs/, checkpoints/, compare/.
+    #[arg(long, default_value = "out/train")]
+    out: PathBuf,
+    /// Held-out road episodes of the final comparison (0 skips it).
+    #[arg(long, default_value_t = 10)]
+    compare_episodes: usize,
+    /// Print the run's result as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The commit of the working tree, if this runs inside a git checkout.
+fn git_commit() -> Option<String> {
+    let out = Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+        .filter(|s| !s.is_empty())
+}
+
+fn remove_previous(dir: &Path) -> Result<(), CliError> {
+    if dir.exists() {
+        eprintln!("replacing the previous run in {}", dir.display());
+        std::fs::remove_dir_all(dir).map_err(|source| CliError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+    }
+    Ok(())
+}
+
+/// Runs `hisrl train`.
+pub fn run(args: TrainArgs) -> Result<(), CliError> {
+    let commit = git_commit();
+    let mut trainer = match &args.resume {
+        Some(dir) => {
+            if args.config.is_some() {
+                return Err(ConfigError::Override {
+                    entry: "--config".into(),
+                    reason: "a resumed run uses its checkpoint's config (use --set to change it)"
+                        .into(),
+                }
+                .into());
+            }
+            let step_dir = resolve(dir).map_err(CliError::Checkpoint)?;
+            let mut ckpt = Checkpoint::load(&step_dir).map_err(CliError::Checkpoint)?;
+            if !args.set.is_empty() {
+                ckpt.config =
+                    TrainConfig::parse(&ckpt.config.to_toml(), "checkpoint config", &args.set)?;
+            }
+            let run_dir = step_dir
+                .parent()
+                .map_or_else(|| step_dir.clone(), Path::to_path_buf);
+            let name = ckpt.config.name.clone();
+            eprintln!(
+                "resuming {name} from {} (step {})",
+                step_dir.display(),
+                ckpt.state.global_step
+            );
+            let paths = RunPaths {
+                log_dir: args.out.join("runs").join(&name),
+                checkpoint_dir: run_dir,
+            };
+            PpoTrainer::resume(ckpt, paths, commit)?
+        }
+        None => {
+            let cfg = TrainConfig::load(args.config.as_deref(), &args.set)?;
+            let paths = RunPaths {
+                log_dir: args.out.join("runs").join(&cfg.name),
+                checkpoint_dir: args.out.join("checkpoints").join(&cfg.name),
+            };
+            remove_previous(&paths.log_dir)?;
+            remove_previous(&paths.checkpoint_dir)?;
+            eprintln!(
+                "training {} ({}) on {}: {} steps, {} envs on {} threads",
+                cfg.name,
+                cfg.algorithm,
+                cfg.env.id,
+                cfg.total_steps,
+                cfg.env.num_envs,
+                cfg.env.threads
+            );
+            PpoTrainer::new(cfg, paths, commit)?
+        }
+    };
+    let cfg = trainer.config().clone();
+    let outcome = trainer.run(None)?;
+    let mut written = Written::default();
+    let run_dir = outcome
+        .checkpoint
+        .as_ref()
+        .and_then(|c| c.parent().map(Path::to_path_buf))
+        .unwrap_or_else(|| args.out.join("checkpoints").join(&cfg.name));
+    let policy_path = run_dir.join("policy.json");
+    outcome
+        .policy
+        .save(&policy_path)
+        .map_err(CliError::Policy)?;
+    written.push(policy_path.clone());
+    written.push(args.out.join("runs").join(&cfg.name));
+    eprintln!(
+        "trained {} steps in {:.0} s ({:.0} steps/s)",
+        outcome.global_step,
+        outcome.wall_seconds,
+        outcome.global_step as f64 / outcome.wall_seconds.max(1e-9)
+    );
+    let comparison = if args.compare_episodes > 0 {
+        // the run directory (its latest checkpoint holds the final policy): `policy:<name>`
+        let cargs = CompareArgs::for_policy(
+            &cfg.env.id,
+            &cfg.env.set,
+            run_dir.clone(),
+            args.compare_episodes,
+            args.out.join("compare").join(&cfg.name),
+            args.json,
+        );
+        Some(compare::run(cargs)?)
+    } else {
+        None
+    };
+    if args.json {
+        let report = serde_json::json!({
+            "name": cfg.name,
+            "env": cfg.env.id,
+            "steps": outcome.global_step,
+            "wall_seconds": outcome.wall_seconds,
+            "policy": policy_path,
+            "eval": outcome.eval.map(|e| serde_json::json!({
+                "rms_acc_w": e.rms_acc_w,
+                "improvement_vs_passive": e.improvement_vs_passive,
+                "rms_travel": e.rms_travel,
+                "passive_rms_travel": e.passive_rms_travel,
+            })),
+            "compare": comparison,
+        });
+        println!("{}", to_json(&report, "train")?);
+    }
+    written.report();
+    Ok(())
+}

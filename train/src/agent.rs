@@ -1,0 +1,218 @@
+//! The PPO agent's parameters: a QNN actor (the action mean, tanh output), a state-independent
+//! log-std vector and a QNN critic (value = real part of its single, linear output quaternion).
+//!
+//! The trainer keeps every parameter in one flat `f32` vector (actor layers, log-std, critic
+//! layers; per layer `r, i, j, k` row-major, then `bias`) so that Adam, global-norm clipping
+//! and checkpoints see one deterministic vector; [`Agent`] is the burn module built from it
+//! for a forward/backward pass, and the frozen actor is a policy file built from it.
+use burn::module::{Module, Param};
+use burn::tensor::Gradients;
+use burn::tensor::{Device, Tensor, TensorData};
+use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
+
+use crate::quaternion::{QuaternionLinear, QuaternionMlp};
+
+/// Layer widths of the agent's two networks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentShape {
+    /// Observation size (a multiple of 4).
+    pub obs_dim: usize,
+    /// Action size.
+    pub act_dim: usize,
+    /// Actor hidden widths (multiples of 4).
+    pub actor_hidden: Vec<usize>,
+    /// Critic hidden widths (multiples of 4).
+    pub critic_hidden: Vec<usize>,
+}
+
+/// The agent as a burn module (actor, log-std, critic).
+#[derive(Module, Debug)]
+pub struct Agent {
+    /// Action mean network (tanh output, first `act_dim` outputs used).
+    pub actor: QuaternionMlp,
+    /// Log standard deviation of the Gaussian policy, per action.
+    pub log_std: Param<Tensor<1>>,
+    /// Value network (linear output; the real part of output quaternion 0 is the value).
+    pub critic: QuaternionMlp,
+}
+
+/// The agent's parameters as plain values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentParams {
+    /// Widths.
+    pub shape: AgentShape,
+    /// Actor layers.
+    pub actor: Vec<LayerFile>,
+    /// Log standard deviations.
+    pub log_std: Vec<f32>,
+    /// Critic layers.
+    pub critic: Vec<LayerFile>,
+}
+
+fn layer_len(l: &LayerFile) -> usize {
+    l.d_input * l.d_output / 4 + l.d_output
+}
+
+fn push_layer(l: &LayerFile, out: &mut Vec<f32>) {
+    for m in [&l.r, &l.i, &l.j, &l.k] {
+        out.extend(m.iter().flatten());
+    }
+    out.extend(&l.bias);
+}
+
+fn read_layer(l: &mut LayerFile, flat: &[f32]) -> usize {
+    let mut at = 0;
+    for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
+        for row in m.iter_mut() {
+            let n = row.len();
+            row.copy_from_slice(&flat[at..at + n]);
+            at += n;
+        }
+    }
+    let n = l.bias.len();
+    l.bias.copy_from_slice(&flat[at..at + n]);
+    at + n
+}
+
+impl AgentParams {
+    /// The agent at its initialisation: actor from `PolicyFile::initialise_with(seed)` with
+    /// its output layer scaled by `output_gain` (so the `untrained` baseline of the same seed
+    /// and gain is this very actor), critic from `seed + 1`, log-std `init_log_std`.
+    pub fn initialise(
+        shape: AgentShape,
+        seed: u64,
+        scheme: InitScheme,
+        output_gain: f32,
+        init_log_std: f32,
+    ) -> Self {
+        let init = |hidden: &[usize], out: usize, seed: u64| {
+            PolicyFile::initialise_with("", "", shape.obs_dim, out, hidden, seed, scheme)
+        };
+        let mut actor = init(&shape.actor_hidden, shape.act_dim, seed);
+        actor.scale_output_layer(output_gain);
+        Self {
+            actor: actor.layers,
+            log_std: vec![init_log_std; shape.act_dim],
+            critic: init(&shape.critic_hidden, 1, seed.wrapping_add(1)).layers,
+            shape,
+        }
+    }
+
+    /// Number of parameters.
+    pub fn len(&self) -> usize {
+        self.actor.iter().map(layer_len).sum::<usize>()
+            + self.log_std.len()
+            + self.critic.iter().map(layer_len).sum::<usize>()
+    }
+
+    /// Whether there are none (never for a built agent).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// All parameters in the flat order (actor layers, log-std, critic layers).
+    pub fn to_flat(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.len());
+        self.actor.iter().for_each(|l| push_layer(l, &mut out));
+        out.extend(&self.log_std);
+        self.critic.iter().for_each(|l| push_layer(l, &mut out));
+        out
+    }
+
+    /// Overwrites every parameter from `flat` (length [`AgentParams::len`]).
+    pub fn set_flat(&mut self, flat: &[f32]) {
+        let mut at = 0;
+        for l in &mut self.actor {
+            at += read_layer(l, &flat[at..]);
+        }
+        let n = self.log_std.len();
+        self.log_std.copy_from_slice(&flat[at..at + n]);
+        at += n;
+        for l in &mut self.critic {
+            at += read_layer(l, &flat[at..]);
+        }
+    }
+
+    /// The burn module holding these values on `device`.
+    pub fn module(&self, device: &Device) -> Agent {
+        let mlp = |layers: &[LayerFile]| QuaternionMlp {
+            layers: layers
+                .iter()
+                .map(|l| QuaternionLinear::from_layer_file(l, device))
+                .collect(),
+        };
+        Agent {
+            actor: mlp(&self.actor),
+            log_std: Param::from_tensor(Tensor::from_data(
+                TensorData::new(self.log_std.clone(), [self.log_std.len()]),
+                device,
+            )),
+            critic: mlp(&self.critic),
+        }
+    }
+
+    /// The values of a module of this shape (e.g. one loaded from a `.bpk`).
+    pub fn from_module(shape: AgentShape, agent: &Agent) -> Self {
+        let layers = |m: &QuaternionMlp| -> Vec<LayerFile> {
+            m.layers
+                .iter()
+                .map(QuaternionLinear::to_layer_file)
+                .collect()
+        };
+        Self {
+            actor: layers(&agent.actor),
+            log_std: values(agent.log_std.val()),
+            critic: layers(&agent.critic),
+            shape,
+        }
+    }
+
+    /// The gradient of every parameter in the flat order (zero where a parameter took no
+    /// part in the loss).
+    pub fn gradient(&self, agent: &Agent, grads: &Gradients) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.len());
+        let push1 = |p: &Param<Tensor<1>>, n: usize, out: &mut Vec<f32>| match p.grad(grads) {
+            Some(g) => out.extend(values(g)),
+            None => out.extend(std::iter::repeat_n(0.0, n)),
+        };
+        let push2 = |p: &Param<Tensor<2>>, out: &mut Vec<f32>| {
+            let [a, b] = p.val().dims();
+            match p.grad(grads) {
+                Some(g) => out.extend(values(g.reshape([a * b]))),
+                None => out.extend(std::iter::repeat_n(0.0, a * b)),
+            }
+        };
+        let layers = |m: &QuaternionMlp, out: &mut Vec<f32>| {
+            for l in &m.layers {
+                for p in [&l.r, &l.i, &l.j, &l.k] {
+                    push2(p, out);
+                }
+                let n = l.bias.val().dims()[0];
+                push1(&l.bias, n, out);
+            }
+        };
+        layers(&agent.actor, &mut out);
+        push1(&agent.log_std, self.log_std.len(), &mut out);
+        layers(&agent.critic, &mut out);
+        out
+    }
+
+    /// The frozen actor: a policy file for `env_id` (normaliser and metadata set by the caller).
+    pub fn actor_file(&self, env_id: &str, env_config_hash: &str) -> PolicyFile {
+        let mut f = PolicyFile::initialise(
+            env_id,
+            env_config_hash,
+            self.shape.obs_dim,
+            self.shape.act_dim,
+            &[],
+            0,
+        );
+        f.layers = self.actor.clone();
+        f
+    }
+}
+
+/// A tensor's values.
+pub fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data().try_into_vec::<f32>().unwrap_or_default()
+}

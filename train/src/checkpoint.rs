@@ -1,0 +1,281 @@
+//! Checkpoints: `checkpoints/<run>/step_<N>/` holding the agent (`agent.bpk`, burn), the
+//! optimiser (`optimizer.json`), the trainer state (`state.json`: counters, observation and
+//! return normalisers, RNG position), the resolved config (`config.toml`) and the frozen
+//! actor (`policy.json`); plus `latest` naming the newest complete one.
+//!
+//! Each is written into a hidden temporary directory and renamed into place, then `latest`
+//! is replaced the same way, so a process killed at any moment leaves the last complete
+//! checkpoint loadable; leftover temporaries are ignored and cleaned up. Loading checks every
+//! file and names the one (and the tensor) that is missing, corrupt or does not fit.
+use std::path::{Path, PathBuf};
+
+use burn::module::Module;
+use burn::tensor::Device;
+use hisrl_envs::env::RunningMeanVar;
+use hisrl_envs::policy::PolicyFile;
+use serde::{Deserialize, Serialize};
+
+use crate::adam::Adam;
+use crate::agent::{AgentParams, AgentShape};
+use crate::config::TrainConfig;
+
+/// Format tag of `state.json`.
+pub const STATE_FORMAT: &str = "hisrl-checkpoint";
+/// Version of the checkpoint layout.
+pub const STATE_VERSION: u32 = 1;
+
+/// Why a checkpoint could not be written or read.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// A file or directory could not be read or written.
+    #[error("checkpoint file {path:?}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A file that is corrupt, truncated or does not fit the run.
+    #[error("checkpoint file {path:?}: {reason}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Position of a ChaCha8 stream (seed, stream, word position), restorable exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RngState {
+    /// Seed, 64 hex digits.
+    pub seed: String,
+    /// Stream number.
+    pub stream: u64,
+    /// Word position (decimal string: a u128).
+    pub word_pos: String,
+}
+
+/// Counters and statistics of a run between two updates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrainerState {
+    /// `hisrl-checkpoint`.
+    pub format: String,
+    /// Layout version.
+    pub version: u32,
+    /// Environment steps taken.
+    pub global_step: u64,
+    /// Updates (rollouts) done.
+    pub update: u64,
+    /// Observation normaliser.
+    pub obs_rms: RunningMeanVar,
+    /// Running variance of the discounted return (reward scaling).
+    pub ret_rms: RunningMeanVar,
+    /// The trainer's random stream (action noise, minibatch order).
+    pub rng: RngState,
+    /// Training wall time so far [s].
+    pub wall_seconds: f64,
+}
+
+/// Everything a run resumes from.
+#[derive(Clone, Debug)]
+pub struct Checkpoint {
+    /// The directory it was read from or written to.
+    pub dir: PathBuf,
+    /// Resolved config.
+    pub config: TrainConfig,
+    /// Parameters.
+    pub params: AgentParams,
+    /// Optimiser.
+    pub adam: Adam,
+    /// Counters and statistics.
+    pub state: TrainerState,
+    /// The frozen actor.
+    pub policy: PolicyFile,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CheckpointError + '_ {
+    move |source| CheckpointError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn invalid(path: &Path, reason: impl ToString) -> CheckpointError {
+    CheckpointError::Invalid {
+        path: path.to_path_buf(),
+        reason: reason.to_string(),
+    }
+}
+
+fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CheckpointError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| invalid(path, e))?;
+    std::fs::write(path, text).map_err(io(path))
+}
+
+fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, CheckpointError> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    serde_json::from_str(&text).map_err(|e| invalid(path, e))
+}
+
+/// Name of the step directory of `global_step`.
+pub fn step_dir_name(global_step: u64) -> String {
+    format!("step_{global_step:010}")
+}
+
+impl Checkpoint {
+    /// Writes the checkpoint as `run_dir/step_<N>/` atomically, points `latest` at it and
+    /// deletes all but the newest `keep_last` step directories; returns the step directory.
+    pub fn save(&self, run_dir: &Path, keep_last: usize) -> Result<PathBuf, CheckpointError> {
+        std::fs::create_dir_all(run_dir).map_err(io(run_dir))?;
+        let name = step_dir_name(self.state.global_step);
+        let tmp = run_dir.join(format!(".tmp-{name}"));
+        if tmp.exists() {
+            std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+        }
+        std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
+        let bpk = tmp.join("agent.bpk");
+        self.params
+            .module(&Device::flex())
+            .save_file(&bpk)
+            .map_err(|e| invalid(&bpk, format!("{e:?}")))?;
+        write_json(&tmp.join("optimizer.json"), &self.adam)?;
+        write_json(&tmp.join("state.json"), &self.state)?;
+        let cfg = tmp.join("config.toml");
+        std::fs::write(&cfg, self.config.to_toml()).map_err(io(&cfg))?;
+        self.policy
+            .save(&tmp.join("policy.json"))
+            .map_err(|e| invalid(&tmp.join("policy.json"), e))?;
+        let dest = run_dir.join(&name);
+        if dest.exists() {
+            std::fs::remove_dir_all(&dest).map_err(io(&dest))?;
+        }
+        std::fs::rename(&tmp, &dest).map_err(io(&dest))?;
+        let latest_tmp = run_dir.join(".latest.tmp");
+        std::fs::write(&latest_tmp, format!("{name}\n")).map_err(io(&latest_tmp))?;
+        let latest = run_dir.join("latest");
+        std::fs::rename(&latest_tmp, &latest).map_err(io(&latest))?;
+        prune(run_dir, keep_last)?;
+        Ok(dest)
+    }
+
+    /// Reads the checkpoint at `path`: a run directory (its `latest`) or a step directory.
+    pub fn load(path: &Path) -> Result<Self, CheckpointError> {
+        let dir = resolve(path)?;
+        let cfg_path = dir.join("config.toml");
+        let text = std::fs::read_to_string(&cfg_path).map_err(io(&cfg_path))?;
+        let config = TrainConfig::parse(&text, &cfg_path.display().to_string(), &[])
+            .map_err(|e| invalid(&cfg_path, e))?;
+        let state_path = dir.join("state.json");
+        let state: TrainerState = read_json(&state_path)?;
+        if state.format != STATE_FORMAT || state.version != STATE_VERSION {
+            return Err(invalid(
+                &state_path,
+                format!(
+                    "format {:?} v{} is not {STATE_FORMAT:?} v{STATE_VERSION}",
+                    state.format, state.version
+                ),
+            ));
+        }
+        let policy_path = dir.join("policy.json");
+        let policy = PolicyFile::load(&policy_path).map_err(|e| invalid(&policy_path, e))?;
+        let shape = AgentShape {
+            obs_dim: policy.obs_dim,
+            act_dim: policy.act_dim,
+            actor_hidden: config.network.actor_hidden.clone(),
+            critic_hidden: config.network.critic_hidden.clone(),
+        };
+        let template = AgentParams::initialise(
+            shape.clone(),
+            0,
+            hisrl_envs::policy::InitScheme::Glorot,
+            1.0,
+            0.0,
+        );
+        let bpk = dir.join("agent.bpk");
+        let module = template
+            .module(&Device::flex())
+            .try_load_file(&bpk)
+            .map_err(|e| invalid(&bpk, format!("does not hold this run's agent: {e:?}")))?;
+        let params = AgentParams::from_module(shape, &module);
+        if params.to_flat().iter().any(|v| !v.is_finite()) {
+            return Err(invalid(&bpk, "a parameter is not finite"));
+        }
+        let opt_path = dir.join("optimizer.json");
+        let adam: Adam = read_json(&opt_path)?;
+        let n = params.len();
+        if adam.m.len() != n || adam.v.len() != n {
+            return Err(invalid(
+                &opt_path,
+                format!(
+                    "moments for {} / {} parameters, the agent has {n}",
+                    adam.m.len(),
+                    adam.v.len()
+                ),
+            ));
+        }
+        let d = policy.obs_dim;
+        if state.obs_rms.mean.len() != d || state.obs_rms.var.len() != d {
+            return Err(invalid(
+                &state_path,
+                format!(
+                    "obs_rms has {} entries, observations {d}",
+                    state.obs_rms.mean.len()
+                ),
+            ));
+        }
+        Ok(Self {
+            dir,
+            config,
+            params,
+            adam,
+            state,
+            policy,
+        })
+    }
+}
+
+/// The step directory `path` denotes (following a run directory's `latest`).
+pub fn resolve(path: &Path) -> Result<PathBuf, CheckpointError> {
+    if path.join("state.json").exists() {
+        return Ok(path.to_path_buf());
+    }
+    let latest = path.join("latest");
+    if !latest.exists() {
+        return Err(invalid(
+            path,
+            "neither a checkpoint step directory (state.json) nor a run directory (latest)",
+        ));
+    }
+    let name = std::fs::read_to_string(&latest).map_err(io(&latest))?;
+    let name = name.trim();
+    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+        return Err(invalid(
+            &latest,
+            format!("names {name:?}, not a step directory"),
+        ));
+    }
+    Ok(path.join(name))
+}
+
+/// Deletes all but the newest `keep` step directories and any leftover temporaries.
+fn prune(run_dir: &Path, keep: usize) -> Result<(), CheckpointError> {
+    let mut steps = Vec::new();
+    for entry in std::fs::read_dir(run_dir).map_err(io(run_dir))? {
+        let entry = entry.map_err(io(run_dir))?;
+        let name = entry.file_name().to_string_lossy().to_string();
+        if name.starts_with("step_") {
+            steps.push(name);
+        } else if name.starts_with(".tmp-") {
+            std::fs::remove_dir_all(entry.path()).map_err(io(&entry.path()))?;
+        }
+    }
+    steps.sort();
+    let excess = steps.len().saturating_sub(keep.max(1));
+    for name in &steps[..excess] {
+        let p = run_dir.join(name);
+        std::fs::remove_dir_all(&p).map_err(io(&p))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,274 @@
+//! Training configuration: one TOML file (`train/configs/ppo.toml` is the default run),
+//! `key=value` overrides on any field (`ppo.learning_rate=1e-3`), validated with errors that
+//! name the field and what is accepted.
+use std::path::Path;
+
+use hisrl_envs::env::apply_override;
+use hisrl_envs::ConfigError;
+use serde::{Deserialize, Serialize};
+
+/// The default configuration (`train/configs/ppo.toml`), embedded.
+pub const DEFAULT_PPO: &str = include_str!("../configs/ppo.toml");
+
+/// A complete, resolved training configuration.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    /// Training algorithm: `ppo`.
+    pub algorithm: String,
+    /// Run name: directories `runs/<name>/` and `checkpoints/<name>/`.
+    pub name: String,
+    /// Master seed: network initialisation, action noise, minibatch order, training roads.
+    pub seed: u64,
+    /// Environment steps to train for (summed over the vector of environments).
+    pub total_steps: u64,
+    /// The environments trained on.
+    pub env: EnvSection,
+    /// Network widths and initialisation.
+    pub network: NetworkSection,
+    /// PPO hyperparameters.
+    pub ppo: PpoSection,
+    /// Periodic evaluation on held-out roads.
+    pub eval: EvalSection,
+    /// Checkpointing.
+    pub checkpoint: CheckpointSection,
+}
+
+/// Which environment, how many copies, on how many threads.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvSection {
+    /// Registered environment id.
+    pub id: String,
+    /// Overrides of the environment preset, `key=value`.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Environments stepped together.
+    pub num_envs: usize,
+    /// Threads stepping them.
+    pub threads: usize,
+}
+
+/// Network widths and initialisation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkSection {
+    /// Actor hidden widths (multiples of 4).
+    pub actor_hidden: Vec<usize>,
+    /// Critic hidden widths (multiples of 4).
+    pub critic_hidden: Vec<usize>,
+    /// He instead of Glorot initialisation.
+    pub he_init: bool,
+    /// Factor on the actor's initial output-layer weights (small: start near zero force).
+    pub actor_output_gain: f32,
+    /// Initial log standard deviation of the actions (in action units, [-1, 1] = ±max force).
+    pub init_log_std: f32,
+}
+
+/// PPO hyperparameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PpoSection {
+    /// Steps per environment per rollout.
+    pub rollout_steps: usize,
+    /// Adam learning rate.
+    pub learning_rate: f32,
+    /// Anneal the learning rate linearly to zero over the run.
+    pub anneal_lr: bool,
+    /// Discount factor per control step.
+    pub gamma: f64,
+    /// GAE λ.
+    pub gae_lambda: f64,
+    /// Clipping range of the probability ratio.
+    pub clip_coef: f32,
+    /// Clip the value loss around the old values as well.
+    pub clip_value_loss: bool,
+    /// Passes over each rollout.
+    pub epochs: usize,
+    /// Samples per gradient step.
+    pub minibatch_size: usize,
+    /// Entropy bonus weight.
+    pub ent_coef: f32,
+    /// Value-loss weight.
+    pub vf_coef: f32,
+    /// Global L2 norm the gradient is clipped to.
+    pub max_grad_norm: f32,
+    /// Stop a rollout's epochs once the approximate KL exceeds this (0 = never).
+    pub target_kl: f32,
+    /// Normalise advantages per minibatch.
+    pub normalize_advantages: bool,
+    /// Scale rewards by the running standard deviation of the discounted return.
+    pub normalize_rewards: bool,
+}
+
+/// Periodic evaluation of the deterministic policy on held-out roads.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalSection {
+    /// Evaluate every this many environment steps (0 = only at the end).
+    pub every_steps: u64,
+    /// Held-out episodes per evaluation.
+    pub episodes: usize,
+    /// First held-out road seed (training roads have the top bit set, so below 2^63 is
+    /// held out).
+    pub seed: u64,
+}
+
+/// Checkpointing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointSection {
+    /// Write a checkpoint every this many environment steps (0 = only at the end).
+    pub every_steps: u64,
+    /// Checkpoints kept (older ones are deleted; ≥ 1).
+    pub keep_last: usize,
+}
+
+impl TrainConfig {
+    /// The configuration in `text` (TOML) with `overrides` applied; `what` names the source
+    /// in errors.
+    pub fn parse(text: &str, what: &str, overrides: &[String]) -> Result<Self, ConfigError> {
+        let mut table: toml::Table = toml::from_str(text).map_err(|source| ConfigError::Parse {
+            what: what.into(),
+            source,
+        })?;
+        for entry in overrides {
+            apply_override(&mut table, entry)?;
+        }
+        let cfg: Self =
+            toml::Value::Table(table)
+                .try_into()
+                .map_err(|source| ConfigError::Parse {
+                    what: format!("{what} with overrides {overrides:?}"),
+                    source,
+                })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The configuration in the file `path` (or the embedded default when `None`).
+    pub fn load(path: Option<&Path>, overrides: &[String]) -> Result<Self, ConfigError> {
+        match path {
+            None => Self::parse(DEFAULT_PPO, "train/configs/ppo.toml", overrides),
+            Some(p) => {
+                let text = std::fs::read_to_string(p).map_err(|e| ConfigError::Override {
+                    entry: format!("--config {}", p.display()),
+                    reason: e.to_string(),
+                })?;
+                Self::parse(&text, &p.display().to_string(), overrides)
+            }
+        }
+    }
+
+    /// The resolved configuration as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Steps of one rollout over all environments.
+    pub fn batch_size(&self) -> usize {
+        self.env.num_envs * self.ppo.rollout_steps
+    }
+
+    /// Rollouts (updates) in the run.
+    pub fn updates(&self) -> u64 {
+        self.total_steps.div_ceil(self.batch_size() as u64)
+    }
+
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.algorithm != "ppo" {
+            return Err(ConfigError::UnknownName {
+                field: "algorithm".into(),
+                value: self.algorithm.clone(),
+                accepted: "ppo".into(),
+            });
+        }
+        if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
+            return Err(ConfigError::Override {
+                entry: format!("name={:?}", self.name),
+                reason: "a run name is one non-empty path component".into(),
+            });
+        }
+        let positive = [
+            ("total_steps", self.total_steps as f64),
+            ("env.num_envs", self.env.num_envs as f64),
+            ("env.threads", self.env.threads as f64),
+            ("ppo.rollout_steps", self.ppo.rollout_steps as f64),
+            ("ppo.learning_rate", f64::from(self.ppo.learning_rate)),
+            ("ppo.clip_coef", f64::from(self.ppo.clip_coef)),
+            ("ppo.epochs", self.ppo.epochs as f64),
+            ("ppo.minibatch_size", self.ppo.minibatch_size as f64),
+            ("ppo.max_grad_norm", f64::from(self.ppo.max_grad_norm)),
+            ("eval.episodes", self.eval.episodes as f64),
+            ("checkpoint.keep_last", self.checkpoint.keep_last as f64),
+        ];
+        for (field, value) in positive {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(ConfigError::NotPositive {
+                    field: field.into(),
+                    value,
+                });
+            }
+        }
+        let non_negative = [
+            ("ppo.ent_coef", self.ppo.ent_coef),
+            ("ppo.vf_coef", self.ppo.vf_coef),
+            ("ppo.target_kl", self.ppo.target_kl),
+        ];
+        for (field, value) in non_negative {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(ConfigError::Negative {
+                    field: field.into(),
+                    value: f64::from(value),
+                });
+            }
+        }
+        for (field, value) in [
+            ("ppo.gamma", self.ppo.gamma),
+            ("ppo.gae_lambda", self.ppo.gae_lambda),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(ConfigError::OutOfRange {
+                    field: field.into(),
+                    value,
+                    accepted: "[0, 1]",
+                });
+            }
+        }
+        if !(self.network.actor_output_gain > 0.0 && self.network.actor_output_gain <= 1.0) {
+            return Err(ConfigError::OutOfRange {
+                field: "network.actor_output_gain".into(),
+                value: f64::from(self.network.actor_output_gain),
+                accepted: "(0, 1]",
+            });
+        }
+        if !self.network.init_log_std.is_finite() || self.network.init_log_std.abs() > 5.0 {
+            return Err(ConfigError::OutOfRange {
+                field: "network.init_log_std".into(),
+                value: f64::from(self.network.init_log_std),
+                accepted: "[-5, 5]",
+            });
+        }
+        for (field, widths) in [
+            ("network.actor_hidden", &self.network.actor_hidden),
+            ("network.critic_hidden", &self.network.critic_hidden),
+        ] {
+            if let Some(&w) = widths.iter().find(|w| **w == 0 || **w % 4 != 0) {
+                return Err(ConfigError::OutOfRange {
+                    field: field.into(),
+                    value: w as f64,
+                    accepted: "positive multiples of 4",
+                });
+            }
+        }
+        if self.eval.seed >= 1 << 63 {
+            return Err(ConfigError::OutOfRange {
+                field: "eval.seed".into(),
+                value: self.eval.seed as f64,
+                accepted: "[0, 2^63) (training roads use seeds with the top bit set)",
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,130 @@
+//! The clipped PPO objective on one minibatch, as one burn graph (Schulman et al. 2017):
+//!
+//! ```text
+//! log π(a|s) = Σ_i −½ ((a_i − μ_i(s))/σ_i)² − ln σ_i − ½ ln 2π,     ρ = exp(log π − log π_old)
+//! L_π = mean max(−A ρ, −A clip(ρ, 1 − ε, 1 + ε))
+//! L_V = ½ mean (V(s) − R)²   (or the max with the value clipped around V_old)
+//! H   = Σ_i ln σ_i + ½ ln(2πe)
+//! L   = L_π + c_V L_V − c_H H
+//! ```
+use burn::tensor::{Device, Tensor, TensorData};
+
+use crate::agent::{values, Agent};
+
+/// One minibatch, gathered from the rollout.
+#[derive(Clone, Debug, Default)]
+pub struct Minibatch {
+    /// Samples.
+    pub size: usize,
+    /// Normalised observations `[size × obs_dim]`.
+    pub obs: Vec<f32>,
+    /// Actions `[size × act_dim]`.
+    pub actions: Vec<f32>,
+    /// Log-probabilities under the acting policy.
+    pub old_log_probs: Vec<f32>,
+    /// Advantages (normalised or not, as the config says).
+    pub advantages: Vec<f32>,
+    /// Value targets.
+    pub returns: Vec<f32>,
+    /// Values under the acting critic.
+    pub old_values: Vec<f32>,
+}
+
+/// Coefficients of the objective.
+#[derive(Clone, Copy, Debug)]
+pub struct LossCoefficients {
+    /// Ratio clipping ε.
+    pub clip: f32,
+    /// Value-loss weight.
+    pub vf: f32,
+    /// Entropy weight.
+    pub ent: f32,
+    /// Clip the value loss too.
+    pub clip_value: bool,
+}
+
+/// Diagnostics of one minibatch (scalars read back from the graph).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LossStats {
+    /// `L_π`.
+    pub policy_loss: f32,
+    /// `L_V`.
+    pub value_loss: f32,
+    /// `H`.
+    pub entropy: f32,
+    /// `mean((ρ − 1) − ln ρ)`, an unbiased estimate of KL(old ‖ new).
+    pub approx_kl: f32,
+    /// Fraction of samples with `|ρ − 1| > ε`.
+    pub clipfrac: f32,
+}
+
+const HALF_LN_2PI: f32 = 0.918_938_5;
+
+fn tensor1(v: &[f32], device: &Device) -> Tensor<1> {
+    Tensor::from_data(TensorData::new(v.to_vec(), [v.len()]), device)
+}
+
+fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
+    let cols = v.len() / rows.max(1);
+    Tensor::from_data(TensorData::new(v.to_vec(), [rows, cols]), device)
+}
+
+/// The loss tensor (scalar) of `batch` under `agent`, and its diagnostics.
+pub fn ppo_loss(
+    agent: &Agent,
+    batch: &Minibatch,
+    c: LossCoefficients,
+    device: &Device,
+) -> (Tensor<1>, LossStats) {
+    let b = batch.size;
+    let act_dim = batch.actions.len() / b;
+    let obs = tensor2(&batch.obs, b, device);
+    let actions = tensor2(&batch.actions, b, device);
+    let mu = agent.actor.forward(obs.clone()).slice([0..b, 0..act_dim]);
+    let log_std = agent.log_std.val().reshape([1, act_dim]);
+    let z = (actions - mu) / log_std.clone().exp();
+    let log_prob = (z.powi_scalar(2).mul_scalar(-0.5) - log_std.clone())
+        .sum_dim(1)
+        .reshape([b])
+        .sub_scalar(HALF_LN_2PI * act_dim as f32);
+    let log_ratio = log_prob - tensor1(&batch.old_log_probs, device);
+    let ratio = log_ratio.clone().exp();
+    let adv = tensor1(&batch.advantages, device);
+    let pg1 = adv.clone().neg() * ratio.clone();
+    let pg2 = adv.neg() * ratio.clone().clamp(1.0 - c.clip, 1.0 + c.clip);
+    let policy_loss = pg1.max_pair(pg2).mean();
+
+    let value = agent
+        .critic
+        .forward_linear_output(obs)
+        .slice([0..b, 0..1])
+        .reshape([b]);
+    let returns = tensor1(&batch.returns, device);
+    let value_loss = if c.clip_value {
+        let old = tensor1(&batch.old_values, device);
+        let clipped = old.clone() + (value.clone() - old).clamp(-c.clip, c.clip);
+        let a = (value - returns.clone()).powi_scalar(2);
+        let b2 = (clipped - returns).powi_scalar(2);
+        a.max_pair(b2).mean().mul_scalar(0.5)
+    } else {
+        (value - returns).powi_scalar(2).mean().mul_scalar(0.5)
+    };
+    let entropy = log_std
+        .sum()
+        .add_scalar((HALF_LN_2PI + 0.5) * act_dim as f32);
+    let loss = policy_loss.clone() + value_loss.clone().mul_scalar(c.vf)
+        - entropy.clone().mul_scalar(c.ent);
+
+    let lr = values(log_ratio.detach());
+    let approx_kl = lr.iter().map(|l| l.exp() - 1.0 - l).sum::<f32>() / b as f32;
+    let clipfrac = lr.iter().filter(|l| (l.exp() - 1.0).abs() > c.clip).count() as f32 / b as f32;
+    let scalar = |t: Tensor<1>| values(t.detach()).first().copied().unwrap_or(f32::NAN);
+    let stats = LossStats {
+        policy_loss: scalar(policy_loss),
+        value_loss: scalar(value_loss),
+        entropy: scalar(entropy),
+        approx_kl,
+        clipfrac,
+    };
+    (loss, stats)
+}

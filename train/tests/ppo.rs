@@ -1,0 +1,170 @@
+//! PPO at a small size: same seed ⇒ same bits on any thread count, a run killed between
+//! checkpoints resumes from the last complete one to the very policy of the uninterrupted run,
+//! and damaged checkpoints are errors naming the file.
+use std::path::Path;
+
+use hisrl_envs::policy::PolicyFile;
+use hisrl_train::checkpoint::Checkpoint;
+use hisrl_train::config::TrainConfig;
+use hisrl_train::ppo::{PpoTrainer, RunPaths};
+
+/// 2 envs × 32 steps, 4 updates, 1 s episodes on the (fast) passive car; a checkpoint every
+/// 2 updates.
+fn small(threads: usize) -> TrainConfig {
+    TrainConfig::load(
+        None,
+        &[
+            "env.id=Passive-Active-v0".into(),
+            "env.set=['episode.seconds=0.25']".into(),
+            "env.num_envs=2".into(),
+            format!("env.threads={threads}"),
+            "ppo.rollout_steps=32".into(),
+            "ppo.minibatch_size=16".into(),
+            "ppo.epochs=2".into(),
+            "total_steps=256".into(),
+            "network.actor_hidden=[8]".into(),
+            "network.critic_hidden=[8]".into(),
+            "eval.every_steps=128".into(),
+            "eval.episodes=1".into(),
+            "checkpoint.every_steps=128".into(),
+            "checkpoint.keep_last=2".into(),
+        ],
+    )
+    .unwrap()
+}
+
+fn paths(dir: &Path) -> RunPaths {
+    RunPaths {
+        log_dir: dir.join("runs"),
+        checkpoint_dir: dir.join("checkpoints"),
+    }
+}
+
+fn train(cfg: TrainConfig, dir: &Path) -> PolicyFile {
+    let mut t = PpoTrainer::new(cfg, paths(dir), None).unwrap();
+    t.run(None).unwrap().policy
+}
+
+#[test]
+fn same_seed_gives_the_same_policy_on_any_thread_count() {
+    let (a, b, c) = (
+        tempfile::tempdir().unwrap(),
+        tempfile::tempdir().unwrap(),
+        tempfile::tempdir().unwrap(),
+    );
+    let one = train(small(1), a.path());
+    let two = train(small(2), b.path());
+    assert_eq!(one, two);
+    assert_eq!(one.metadata.steps, 256);
+    // and training changed the actor
+    let start = PpoTrainer::new(small(1), paths(c.path()), None)
+        .unwrap()
+        .policy_file();
+    assert_ne!(one.layers, start.layers);
+    let mut other = small(1);
+    other.seed = 2;
+    assert_ne!(
+        train(other, c.path()).layers,
+        one.layers,
+        "the seed matters"
+    );
+}
+
+#[test]
+fn a_killed_run_resumes_from_its_last_complete_checkpoint_to_the_same_policy() {
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let uninterrupted = train(small(2), a.path());
+
+    // killed after update 3: the checkpoint of update 2 is the last complete one, and a
+    // half-written checkpoint directory is lying around
+    let mut t = PpoTrainer::new(small(2), paths(b.path()), None).unwrap();
+    t.run(Some(3)).unwrap();
+    drop(t);
+    let run_dir = b.path().join("checkpoints");
+    std::fs::create_dir_all(run_dir.join(".tmp-step_0000000192")).unwrap();
+    std::fs::write(run_dir.join(".tmp-step_0000000192/agent.bpk"), b"partial").unwrap();
+    let ckpt = Checkpoint::load(&run_dir).unwrap();
+    assert_eq!(ckpt.state.update, 2);
+    assert_eq!(ckpt.state.global_step, 128);
+    let mut resumed = PpoTrainer::resume(ckpt, paths(b.path()), None).unwrap();
+    let policy = resumed.run(None).unwrap().policy;
+    assert_eq!(policy, uninterrupted);
+    // keep_last = 2 and the leftover temporary is gone
+    let mut names: Vec<String> = std::fs::read_dir(&run_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["latest", "step_0000000128", "step_0000000256"]);
+}
+
+#[test]
+fn damaged_checkpoints_are_errors_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    train(small(1), dir.path());
+    let run_dir = dir.path().join("checkpoints");
+    let step = run_dir.join("step_0000000256");
+    let fresh = || {
+        let copy = tempfile::tempdir().unwrap();
+        for f in [
+            "agent.bpk",
+            "optimizer.json",
+            "state.json",
+            "config.toml",
+            "policy.json",
+        ] {
+            std::fs::copy(step.join(f), copy.path().join(f)).unwrap();
+        }
+        copy
+    };
+    assert!(Checkpoint::load(&step).is_ok());
+    let expect_err = |dir: &Path, file: &str| {
+        let e = Checkpoint::load(dir).unwrap_err().to_string();
+        assert!(e.contains(file), "{file}: {e}");
+    };
+    // truncated weights
+    let c = fresh();
+    let bytes = std::fs::read(c.path().join("agent.bpk")).unwrap();
+    std::fs::write(c.path().join("agent.bpk"), &bytes[..bytes.len() / 2]).unwrap();
+    expect_err(c.path(), "agent.bpk");
+    // weights of another architecture
+    let c = fresh();
+    let cfg = std::fs::read_to_string(c.path().join("config.toml")).unwrap();
+    let cfg = cfg.replace("actor_hidden = [8]", "actor_hidden = [12]");
+    std::fs::write(c.path().join("config.toml"), cfg).unwrap();
+    expect_err(c.path(), "agent.bpk");
+    // garbage state, optimizer of the wrong size, missing policy
+    let c = fresh();
+    std::fs::write(c.path().join("state.json"), b"{\"format\": 3").unwrap();
+    expect_err(c.path(), "state.json");
+    let c = fresh();
+    std::fs::write(
+        c.path().join("optimizer.json"),
+        br#"{"beta1":0.9,"beta2":0.999,"eps":1e-5,"m":[0.0],"v":[0.0],"t":1}"#,
+    )
+    .unwrap();
+    expect_err(c.path(), "optimizer.json");
+    let c = fresh();
+    std::fs::remove_file(c.path().join("policy.json")).unwrap();
+    expect_err(c.path(), "policy.json");
+    // a run directory whose `latest` points nowhere
+    std::fs::write(run_dir.join("latest"), "step_0000009999\n").unwrap();
+    expect_err(&run_dir, "step_0000009999");
+    let empty = tempfile::tempdir().unwrap();
+    expect_err(empty.path(), &empty.path().display().to_string());
+}
+
+#[test]
+fn config_errors_name_the_field() {
+    let err = |set: &str| {
+        TrainConfig::load(None, &[set.to_string()])
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(err("ppo.gamma=1.5").contains("ppo.gamma"));
+    assert!(err("network.actor_hidden=[6]").contains("network.actor_hidden"));
+    assert!(err("ppo.epochs=0").contains("ppo.epochs"));
+    assert!(err("algorithm=sac").contains("algorithm"));
+    assert!(err("ppo.learning_rat=1").contains("learning_rat"));
+    assert!(err("eval.seed=9223372036854775808").contains("eval.seed"));
+}
