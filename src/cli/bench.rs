@@ -129,10 +129,14 @@ fn ppo_figure(seconds: f64) -> Result<f64, CliError> {
     let mut trainer = PpoTrainer::new(cfg.clone(), paths, None)?;
     // one warm-up update, then as many as fit the time at the 20 000 steps/s goal
     trainer.run(Some(1))?;
-    let updates = ((seconds * 20_000.0 / cfg.batch_size() as f64).ceil() as u64).max(2);
+    let batch = cfg
+        .ppo
+        .as_ref()
+        .map_or(1, |p| p.batch_size(cfg.env.num_envs)) as f64;
+    let updates = ((seconds * 20_000.0 / batch).ceil() as u64).max(2);
     let start = Instant::now();
     trainer.run(Some(1 + updates))?;
-    let sps = (updates * cfg.batch_size() as u64) as f64 / start.elapsed().as_secs_f64();
+    let sps = updates as f64 * batch / start.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&dir);
     Ok(sps)
 }

@@ -100,7 +100,7 @@ pub enum CliError {
     Checkpoint(hisrl::train::checkpoint::CheckpointError),
     /// Training failed.
     #[error(transparent)]
-    Train(Box<hisrl::train::ppo::TrainError>),
+    Train(Box<hisrl::train::TrainError>),
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -125,8 +125,8 @@ impl From<hisrl::envs::evaluate::EvaluateError> for CliError {
     }
 }
 
-impl From<hisrl::train::ppo::TrainError> for CliError {
-    fn from(e: hisrl::train::ppo::TrainError) -> Self {
+impl From<hisrl::train::TrainError> for CliError {
+    fn from(e: hisrl::train::TrainError) -> Self {
         Self::Train(Box::new(e))
     }
 }
@@ -139,8 +139,8 @@ impl CliError {
             Self::Train(e)
                 if matches!(
                     **e,
-                    hisrl::train::ppo::TrainError::Config(_)
-                        | hisrl::train::ppo::TrainError::Checkpoint(
+                    hisrl::train::TrainError::Config(_)
+                        | hisrl::train::TrainError::Checkpoint(
                             hisrl::train::checkpoint::CheckpointError::Invalid { .. },
                         )
                 ) =>

@@ -1,4 +1,5 @@
-//! `hisrl train`: trains a controller (PPO by default, `train/configs/ppo.toml`), writing
+//! `hisrl train`: trains a controller (PPO by default, `train/configs/ppo.toml`; the paper's
+//! specialized learning with `--config train/configs/emulator.toml`), writing
 //! `runs/<name>/` (TensorBoard + CSV), `checkpoints/<name>/` (step checkpoints, `latest`,
 //! the final `policy.json`) and `compare/<name>/` (the final comparison) under `--out`.
 use std::path::{Path, PathBuf};
@@ -8,7 +9,8 @@ use clap::Args;
 use hisrl::envs::ConfigError;
 use hisrl::train::checkpoint::{resolve, Checkpoint};
 use hisrl::train::config::TrainConfig;
-use hisrl::train::ppo::{PpoTrainer, RunPaths};
+use hisrl::train::emulator::EmulatorTrainer;
+use hisrl::train::ppo::{PpoTrainer, RunOutcome, RunPaths};
 
 use super::compare::{self, CompareArgs};
 use super::output::{to_json, Written};
@@ -61,6 +63,28 @@ fn remove_previous(dir: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Either trainer.
+enum Trainer {
+    Ppo(Box<PpoTrainer>),
+    Emulator(Box<EmulatorTrainer>),
+}
+
+impl Trainer {
+    fn config(&self) -> &TrainConfig {
+        match self {
+            Self::Ppo(t) => t.config(),
+            Self::Emulator(t) => t.config(),
+        }
+    }
+
+    fn run(&mut self) -> Result<RunOutcome, CliError> {
+        Ok(match self {
+            Self::Ppo(t) => t.run(None)?,
+            Self::Emulator(t) => t.run()?,
+        })
+    }
+}
+
 /// Runs `hisrl train`.
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let commit = git_commit();
@@ -93,7 +117,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 log_dir: args.out.join("runs").join(&name),
                 checkpoint_dir: run_dir,
             };
-            PpoTrainer::resume(ckpt, paths, commit)?
+            Trainer::Ppo(Box::new(PpoTrainer::resume(ckpt, paths, commit)?))
         }
         None => {
             let cfg = TrainConfig::load(args.config.as_deref(), &args.set)?;
@@ -103,20 +127,25 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             };
             remove_previous(&paths.log_dir)?;
             remove_previous(&paths.checkpoint_dir)?;
+            let steps = match &cfg.emulator {
+                Some(e) if cfg.algorithm == "emulator" => {
+                    format!("{} rounds of {} collected steps", e.rounds, e.collect_steps)
+                }
+                _ => format!("{} steps", cfg.total_steps),
+            };
             eprintln!(
-                "training {} ({}) on {}: {} steps, {} envs on {} threads",
-                cfg.name,
-                cfg.algorithm,
-                cfg.env.id,
-                cfg.total_steps,
-                cfg.env.num_envs,
-                cfg.env.threads
+                "training {} ({}) on {}: {steps}, {} envs on {} threads",
+                cfg.name, cfg.algorithm, cfg.env.id, cfg.env.num_envs, cfg.env.threads
             );
-            PpoTrainer::new(cfg, paths, commit)?
+            if cfg.algorithm == "emulator" {
+                Trainer::Emulator(Box::new(EmulatorTrainer::new(cfg, paths, commit)?))
+            } else {
+                Trainer::Ppo(Box::new(PpoTrainer::new(cfg, paths, commit)?))
+            }
         }
     };
     let cfg = trainer.config().clone();
-    let outcome = trainer.run(None)?;
+    let outcome = trainer.run()?;
     let mut written = Written::default();
     let run_dir = outcome
         .checkpoint

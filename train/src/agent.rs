@@ -10,7 +10,8 @@ use burn::tensor::Gradients;
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
 
-use crate::quaternion::{QuaternionLinear, QuaternionMlp};
+use crate::flat::{layers_len, push_grad, push_layers, push_mlp_grad, read_layers, values};
+use crate::quaternion::QuaternionMlp;
 
 /// Layer widths of the agent's two networks.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,31 +50,6 @@ pub struct AgentParams {
     pub critic: Vec<LayerFile>,
 }
 
-fn layer_len(l: &LayerFile) -> usize {
-    l.d_input * l.d_output / 4 + l.d_output
-}
-
-fn push_layer(l: &LayerFile, out: &mut Vec<f32>) {
-    for m in [&l.r, &l.i, &l.j, &l.k] {
-        out.extend(m.iter().flatten());
-    }
-    out.extend(&l.bias);
-}
-
-fn read_layer(l: &mut LayerFile, flat: &[f32]) -> usize {
-    let mut at = 0;
-    for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
-        for row in m.iter_mut() {
-            let n = row.len();
-            row.copy_from_slice(&flat[at..at + n]);
-            at += n;
-        }
-    }
-    let n = l.bias.len();
-    l.bias.copy_from_slice(&flat[at..at + n]);
-    at + n
-}
-
 impl AgentParams {
     /// The agent at its initialisation: actor from `PolicyFile::initialise_with(seed)` with
     /// its output layer scaled by `output_gain` (so the `untrained` baseline of the same seed
@@ -100,9 +76,7 @@ impl AgentParams {
 
     /// Number of parameters.
     pub fn len(&self) -> usize {
-        self.actor.iter().map(layer_len).sum::<usize>()
-            + self.log_std.len()
-            + self.critic.iter().map(layer_len).sum::<usize>()
+        layers_len(&self.actor) + self.log_std.len() + layers_len(&self.critic)
     }
 
     /// Whether there are none (never for a built agent).
@@ -113,56 +87,39 @@ impl AgentParams {
     /// All parameters in the flat order (actor layers, log-std, critic layers).
     pub fn to_flat(&self) -> Vec<f32> {
         let mut out = Vec::with_capacity(self.len());
-        self.actor.iter().for_each(|l| push_layer(l, &mut out));
+        push_layers(&self.actor, &mut out);
         out.extend(&self.log_std);
-        self.critic.iter().for_each(|l| push_layer(l, &mut out));
+        push_layers(&self.critic, &mut out);
         out
     }
 
     /// Overwrites every parameter from `flat` (length [`AgentParams::len`]).
     pub fn set_flat(&mut self, flat: &[f32]) {
-        let mut at = 0;
-        for l in &mut self.actor {
-            at += read_layer(l, &flat[at..]);
-        }
+        let mut at = read_layers(&mut self.actor, flat);
         let n = self.log_std.len();
         self.log_std.copy_from_slice(&flat[at..at + n]);
         at += n;
-        for l in &mut self.critic {
-            at += read_layer(l, &flat[at..]);
-        }
+        read_layers(&mut self.critic, &flat[at..]);
     }
 
     /// The burn module holding these values on `device`.
     pub fn module(&self, device: &Device) -> Agent {
-        let mlp = |layers: &[LayerFile]| QuaternionMlp {
-            layers: layers
-                .iter()
-                .map(|l| QuaternionLinear::from_layer_file(l, device))
-                .collect(),
-        };
         Agent {
-            actor: mlp(&self.actor),
+            actor: QuaternionMlp::from_layers(&self.actor, device),
             log_std: Param::from_tensor(Tensor::from_data(
                 TensorData::new(self.log_std.clone(), [self.log_std.len()]),
                 device,
             )),
-            critic: mlp(&self.critic),
+            critic: QuaternionMlp::from_layers(&self.critic, device),
         }
     }
 
     /// The values of a module of this shape (e.g. one loaded from a `.bpk`).
     pub fn from_module(shape: AgentShape, agent: &Agent) -> Self {
-        let layers = |m: &QuaternionMlp| -> Vec<LayerFile> {
-            m.layers
-                .iter()
-                .map(QuaternionLinear::to_layer_file)
-                .collect()
-        };
         Self {
-            actor: layers(&agent.actor),
+            actor: agent.actor.to_layers(),
             log_std: values(agent.log_std.val()),
-            critic: layers(&agent.critic),
+            critic: agent.critic.to_layers(),
             shape,
         }
     }
@@ -171,29 +128,9 @@ impl AgentParams {
     /// part in the loss).
     pub fn gradient(&self, agent: &Agent, grads: &Gradients) -> Vec<f32> {
         let mut out = Vec::with_capacity(self.len());
-        let push1 = |p: &Param<Tensor<1>>, n: usize, out: &mut Vec<f32>| match p.grad(grads) {
-            Some(g) => out.extend(values(g)),
-            None => out.extend(std::iter::repeat_n(0.0, n)),
-        };
-        let push2 = |p: &Param<Tensor<2>>, out: &mut Vec<f32>| {
-            let [a, b] = p.val().dims();
-            match p.grad(grads) {
-                Some(g) => out.extend(values(g.reshape([a * b]))),
-                None => out.extend(std::iter::repeat_n(0.0, a * b)),
-            }
-        };
-        let layers = |m: &QuaternionMlp, out: &mut Vec<f32>| {
-            for l in &m.layers {
-                for p in [&l.r, &l.i, &l.j, &l.k] {
-                    push2(p, out);
-                }
-                let n = l.bias.val().dims()[0];
-                push1(&l.bias, n, out);
-            }
-        };
-        layers(&agent.actor, &mut out);
-        push1(&agent.log_std, self.log_std.len(), &mut out);
-        layers(&agent.critic, &mut out);
+        push_mlp_grad(&agent.actor, grads, &mut out);
+        push_grad(&agent.log_std, grads, &mut out);
+        push_mlp_grad(&agent.critic, grads, &mut out);
         out
     }
 
@@ -210,9 +147,4 @@ impl AgentParams {
         f.layers = self.actor.clone();
         f
     }
-}
-
-/// A tensor's values.
-pub fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data().try_into_vec::<f32>().unwrap_or_default()
 }

@@ -102,16 +102,12 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CheckpointError + '_ {
     }
 }
 
-fn invalid(path: &Path, reason: impl ToString) -> CheckpointError {
+/// A [`CheckpointError::Invalid`] for `path`.
+pub fn invalid(path: &Path, reason: impl ToString) -> CheckpointError {
     CheckpointError::Invalid {
         path: path.to_path_buf(),
         reason: reason.to_string(),
     }
-}
-
-fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CheckpointError> {
-    let text = serde_json::to_string_pretty(value).map_err(|e| invalid(path, e))?;
-    std::fs::write(path, text).map_err(io(path))
 }
 
 fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, CheckpointError> {
@@ -128,36 +124,17 @@ impl Checkpoint {
     /// Writes the checkpoint as `run_dir/step_<N>/` atomically, points `latest` at it and
     /// deletes all but the newest `keep_last` step directories; returns the step directory.
     pub fn save(&self, run_dir: &Path, keep_last: usize) -> Result<PathBuf, CheckpointError> {
-        std::fs::create_dir_all(run_dir).map_err(io(run_dir))?;
-        let name = step_dir_name(self.state.global_step);
-        let tmp = run_dir.join(format!(".tmp-{name}"));
-        if tmp.exists() {
-            std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
-        }
-        std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
-        let bpk = tmp.join("agent.bpk");
-        self.params
-            .module(&Device::flex())
-            .save_file(&bpk)
-            .map_err(|e| invalid(&bpk, format!("{e:?}")))?;
-        write_json(&tmp.join("optimizer.json"), &self.adam)?;
-        write_json(&tmp.join("state.json"), &self.state)?;
-        let cfg = tmp.join("config.toml");
-        std::fs::write(&cfg, self.config.to_toml()).map_err(io(&cfg))?;
-        self.policy
-            .save(&tmp.join("policy.json"))
-            .map_err(|e| invalid(&tmp.join("policy.json"), e))?;
-        let dest = run_dir.join(&name);
-        if dest.exists() {
-            std::fs::remove_dir_all(&dest).map_err(io(&dest))?;
-        }
-        std::fs::rename(&tmp, &dest).map_err(io(&dest))?;
-        let latest_tmp = run_dir.join(".latest.tmp");
-        std::fs::write(&latest_tmp, format!("{name}\n")).map_err(io(&latest_tmp))?;
-        let latest = run_dir.join("latest");
-        std::fs::rename(&latest_tmp, &latest).map_err(io(&latest))?;
-        prune(run_dir, keep_last)?;
-        Ok(dest)
+        write_step_dir(run_dir, self.state.global_step, keep_last, |tmp| {
+            let bpk = tmp.join("agent.bpk");
+            self.params
+                .module(&Device::flex())
+                .save_file(&bpk)
+                .map_err(|e| invalid(&bpk, format!("{e:?}")))?;
+            write_json(&tmp.join("optimizer.json"), &self.adam)?;
+            write_json(&tmp.join("state.json"), &self.state)?;
+            write_config(&tmp.join("config.toml"), &self.config)?;
+            write_policy(&tmp.join("policy.json"), &self.policy)
+        })
     }
 
     /// Reads the checkpoint at `path`: a run directory (its `latest`) or a step directory.
@@ -168,6 +145,15 @@ impl Checkpoint {
         let config = TrainConfig::parse(&text, &cfg_path.display().to_string(), &[])
             .map_err(|e| invalid(&cfg_path, e))?;
         let state_path = dir.join("state.json");
+        if config.algorithm != "ppo" {
+            return Err(invalid(
+                &state_path,
+                format!(
+                    "a checkpoint of an {:?} run: resuming is for PPO runs (its policy.json evaluates like any other)",
+                    config.algorithm
+                ),
+            ));
+        }
         let state: TrainerState = read_json(&state_path)?;
         if state.format != STATE_FORMAT || state.version != STATE_VERSION {
             return Err(invalid(
@@ -234,6 +220,52 @@ impl Checkpoint {
             policy,
         })
     }
+}
+
+/// Writes the resolved config.
+pub fn write_config(path: &Path, config: &TrainConfig) -> Result<(), CheckpointError> {
+    std::fs::write(path, config.to_toml()).map_err(io(path))
+}
+
+/// Writes the frozen policy.
+pub fn write_policy(path: &Path, policy: &PolicyFile) -> Result<(), CheckpointError> {
+    policy.save(path).map_err(|e| invalid(path, e))
+}
+
+/// Writes `run_dir/step_<global_step>/` atomically: `write` fills a hidden temporary
+/// directory, which is renamed into place; then `latest` is replaced the same way and all but
+/// the newest `keep_last` step directories (and leftover temporaries) are deleted.
+pub fn write_step_dir(
+    run_dir: &Path,
+    global_step: u64,
+    keep_last: usize,
+    write: impl FnOnce(&Path) -> Result<(), CheckpointError>,
+) -> Result<PathBuf, CheckpointError> {
+    std::fs::create_dir_all(run_dir).map_err(io(run_dir))?;
+    let name = step_dir_name(global_step);
+    let tmp = run_dir.join(format!(".tmp-{name}"));
+    if tmp.exists() {
+        std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
+    }
+    std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
+    write(&tmp)?;
+    let dest = run_dir.join(&name);
+    if dest.exists() {
+        std::fs::remove_dir_all(&dest).map_err(io(&dest))?;
+    }
+    std::fs::rename(&tmp, &dest).map_err(io(&dest))?;
+    let latest_tmp = run_dir.join(".latest.tmp");
+    std::fs::write(&latest_tmp, format!("{name}\n")).map_err(io(&latest_tmp))?;
+    let latest = run_dir.join("latest");
+    std::fs::rename(&latest_tmp, &latest).map_err(io(&latest))?;
+    prune(run_dir, keep_last)?;
+    Ok(dest)
+}
+
+/// Writes `value` as pretty JSON.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CheckpointError> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| invalid(path, e))?;
+    std::fs::write(path, text).map_err(io(path))
 }
 
 /// The step directory `path` denotes (following a run directory's `latest`).

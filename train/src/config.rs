@@ -9,25 +9,32 @@ use serde::{Deserialize, Serialize};
 
 /// The default configuration (`train/configs/ppo.toml`), embedded.
 pub const DEFAULT_PPO: &str = include_str!("../configs/ppo.toml");
+/// The paper's specialized learning (`train/configs/emulator.toml`), embedded.
+pub const DEFAULT_EMULATOR: &str = include_str!("../configs/emulator.toml");
 
 /// A complete, resolved training configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {
-    /// Training algorithm: `ppo`.
+    /// Training algorithm: `ppo` or `emulator`.
     pub algorithm: String,
     /// Run name: directories `runs/<name>/` and `checkpoints/<name>/`.
     pub name: String,
     /// Master seed: network initialisation, action noise, minibatch order, training roads.
     pub seed: u64,
-    /// Environment steps to train for (summed over the vector of environments).
+    /// Environment steps to train for (summed over the vector of environments; PPO).
+    #[serde(default)]
     pub total_steps: u64,
     /// The environments trained on.
     pub env: EnvSection,
     /// Network widths and initialisation.
     pub network: NetworkSection,
-    /// PPO hyperparameters.
-    pub ppo: PpoSection,
+    /// PPO hyperparameters (algorithm `ppo`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ppo: Option<PpoSection>,
+    /// Specialized-learning hyperparameters (algorithm `emulator`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub emulator: Option<EmulatorSection>,
     /// Periodic evaluation on held-out roads.
     pub eval: EvalSection,
     /// Checkpointing.
@@ -101,6 +108,43 @@ pub struct PpoSection {
     pub normalize_rewards: bool,
 }
 
+/// The paper's specialized learning (`learning.md`, Trainer 2): exploratory data, a QNN plant
+/// emulator, a QNN controller trained through it, in collect–refit–retrain rounds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmulatorSection {
+    /// Collect–refit–retrain rounds (1 = the paper's single pass).
+    pub rounds: usize,
+    /// Environment steps collected per round (over all environments).
+    pub collect_steps: u64,
+    /// Exploration: Gaussian action noise std added to the controller [action units].
+    pub explore_std: f32,
+    /// Steps each noise sample is held (low-frequency excitation) [control steps].
+    pub explore_hold: usize,
+    /// Fraction of each round's transitions held out for the emulator's accuracy.
+    pub holdout_fraction: f64,
+    /// Emulator hidden widths (multiples of 4).
+    pub emulator_hidden: Vec<usize>,
+    /// Emulator passes over the data per round.
+    pub emulator_epochs: usize,
+    /// Emulator Adam learning rate.
+    pub emulator_lr: f32,
+    /// Samples per gradient step (emulator and controller).
+    pub minibatch_size: usize,
+    /// Horizon H of the controller cost through the emulator (1 = eq 21's one-step rule).
+    pub horizon: usize,
+    /// Controller gradient steps per round.
+    pub controller_steps: usize,
+    /// Controller Adam learning rate.
+    pub controller_lr: f32,
+    /// Cost weight per observation entry (raw units), `J = Σ_h Σ_k w_k ô_k² + λ Σ u²`.
+    pub cost_weights: Vec<f32>,
+    /// λ: weight of the squared actions.
+    pub action_penalty: f32,
+    /// Global L2 norm gradients are clipped to.
+    pub max_grad_norm: f32,
+}
+
 /// Periodic evaluation of the deterministic policy on held-out roads.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -146,10 +190,21 @@ impl TrainConfig {
         Ok(cfg)
     }
 
-    /// The configuration in the file `path` (or the embedded default when `None`).
+    /// The configuration in the file `path` (or the embedded default when `None`; the
+    /// shipped configs by their repository path also when run elsewhere).
     pub fn load(path: Option<&Path>, overrides: &[String]) -> Result<Self, ConfigError> {
+        let embedded = |p: &Path| match p.to_str() {
+            Some("train/configs/ppo.toml") => Some(DEFAULT_PPO),
+            Some("train/configs/emulator.toml") => Some(DEFAULT_EMULATOR),
+            _ => None,
+        };
         match path {
             None => Self::parse(DEFAULT_PPO, "train/configs/ppo.toml", overrides),
+            Some(p) if !p.exists() && embedded(p).is_some() => Self::parse(
+                embedded(p).unwrap_or_default(),
+                &p.display().to_string(),
+                overrides,
+            ),
             Some(p) => {
                 let text = std::fs::read_to_string(p).map_err(|e| ConfigError::Override {
                     entry: format!("--config {}", p.display()),
@@ -165,24 +220,24 @@ impl TrainConfig {
         toml::to_string(self).unwrap_or_default()
     }
 
-    /// Steps of one rollout over all environments.
-    pub fn batch_size(&self) -> usize {
-        self.env.num_envs * self.ppo.rollout_steps
-    }
-
-    /// Rollouts (updates) in the run.
-    pub fn updates(&self) -> u64 {
-        self.total_steps.div_ceil(self.batch_size() as u64)
-    }
-
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if self.algorithm != "ppo" {
-            return Err(ConfigError::UnknownName {
-                field: "algorithm".into(),
-                value: self.algorithm.clone(),
-                accepted: "ppo".into(),
-            });
+        let missing = |section: &str| ConfigError::Override {
+            entry: format!("algorithm={:?}", self.algorithm),
+            reason: format!("needs a [{section}] section"),
+        };
+        match self.algorithm.as_str() {
+            "ppo" => self.validate_ppo(self.ppo.as_ref().ok_or_else(|| missing("ppo"))?)?,
+            "emulator" => {
+                self.validate_emulator(self.emulator.as_ref().ok_or_else(|| missing("emulator"))?)?
+            }
+            other => {
+                return Err(ConfigError::UnknownName {
+                    field: "algorithm".into(),
+                    value: other.into(),
+                    accepted: "ppo, emulator".into(),
+                })
+            }
         }
         if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
             return Err(ConfigError::Override {
@@ -190,52 +245,12 @@ impl TrainConfig {
                 reason: "a run name is one non-empty path component".into(),
             });
         }
-        let positive = [
-            ("total_steps", self.total_steps as f64),
+        positive(&[
             ("env.num_envs", self.env.num_envs as f64),
             ("env.threads", self.env.threads as f64),
-            ("ppo.rollout_steps", self.ppo.rollout_steps as f64),
-            ("ppo.learning_rate", f64::from(self.ppo.learning_rate)),
-            ("ppo.clip_coef", f64::from(self.ppo.clip_coef)),
-            ("ppo.epochs", self.ppo.epochs as f64),
-            ("ppo.minibatch_size", self.ppo.minibatch_size as f64),
-            ("ppo.max_grad_norm", f64::from(self.ppo.max_grad_norm)),
             ("eval.episodes", self.eval.episodes as f64),
             ("checkpoint.keep_last", self.checkpoint.keep_last as f64),
-        ];
-        for (field, value) in positive {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(ConfigError::NotPositive {
-                    field: field.into(),
-                    value,
-                });
-            }
-        }
-        let non_negative = [
-            ("ppo.ent_coef", self.ppo.ent_coef),
-            ("ppo.vf_coef", self.ppo.vf_coef),
-            ("ppo.target_kl", self.ppo.target_kl),
-        ];
-        for (field, value) in non_negative {
-            if !(value >= 0.0 && value.is_finite()) {
-                return Err(ConfigError::Negative {
-                    field: field.into(),
-                    value: f64::from(value),
-                });
-            }
-        }
-        for (field, value) in [
-            ("ppo.gamma", self.ppo.gamma),
-            ("ppo.gae_lambda", self.ppo.gae_lambda),
-        ] {
-            if !(0.0..=1.0).contains(&value) {
-                return Err(ConfigError::OutOfRange {
-                    field: field.into(),
-                    value,
-                    accepted: "[0, 1]",
-                });
-            }
-        }
+        ])?;
         if !(self.network.actor_output_gain > 0.0 && self.network.actor_output_gain <= 1.0) {
             return Err(ConfigError::OutOfRange {
                 field: "network.actor_output_gain".into(),
@@ -271,4 +286,106 @@ impl TrainConfig {
         }
         Ok(())
     }
+
+    fn validate_ppo(&self, p: &PpoSection) -> Result<(), ConfigError> {
+        positive(&[
+            ("total_steps", self.total_steps as f64),
+            ("ppo.rollout_steps", p.rollout_steps as f64),
+            ("ppo.learning_rate", f64::from(p.learning_rate)),
+            ("ppo.clip_coef", f64::from(p.clip_coef)),
+            ("ppo.epochs", p.epochs as f64),
+            ("ppo.minibatch_size", p.minibatch_size as f64),
+            ("ppo.max_grad_norm", f64::from(p.max_grad_norm)),
+        ])?;
+        non_negative(&[
+            ("ppo.ent_coef", p.ent_coef),
+            ("ppo.vf_coef", p.vf_coef),
+            ("ppo.target_kl", p.target_kl),
+        ])?;
+        for (field, value) in [("ppo.gamma", p.gamma), ("ppo.gae_lambda", p.gae_lambda)] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(ConfigError::OutOfRange {
+                    field: field.into(),
+                    value,
+                    accepted: "[0, 1]",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_emulator(&self, e: &EmulatorSection) -> Result<(), ConfigError> {
+        positive(&[
+            ("emulator.rounds", e.rounds as f64),
+            ("emulator.collect_steps", e.collect_steps as f64),
+            ("emulator.explore_hold", e.explore_hold as f64),
+            ("emulator.emulator_epochs", e.emulator_epochs as f64),
+            ("emulator.emulator_lr", f64::from(e.emulator_lr)),
+            ("emulator.minibatch_size", e.minibatch_size as f64),
+            ("emulator.horizon", e.horizon as f64),
+            ("emulator.controller_steps", e.controller_steps as f64),
+            ("emulator.controller_lr", f64::from(e.controller_lr)),
+            ("emulator.max_grad_norm", f64::from(e.max_grad_norm)),
+        ])?;
+        non_negative(&[
+            ("emulator.explore_std", e.explore_std),
+            ("emulator.action_penalty", e.action_penalty),
+        ])?;
+        if let Some(w) = e
+            .cost_weights
+            .iter()
+            .find(|w| !(**w >= 0.0 && w.is_finite()))
+        {
+            return Err(ConfigError::Negative {
+                field: "emulator.cost_weights".into(),
+                value: f64::from(*w),
+            });
+        }
+        if !(0.0..0.9).contains(&e.holdout_fraction) {
+            return Err(ConfigError::OutOfRange {
+                field: "emulator.holdout_fraction".into(),
+                value: e.holdout_fraction,
+                accepted: "[0, 0.9)",
+            });
+        }
+        if let Some(&w) = e.emulator_hidden.iter().find(|w| **w == 0 || **w % 4 != 0) {
+            return Err(ConfigError::OutOfRange {
+                field: "emulator.emulator_hidden".into(),
+                value: w as f64,
+                accepted: "positive multiples of 4",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl PpoSection {
+    /// Steps of one rollout over `num_envs` environments.
+    pub fn batch_size(&self, num_envs: usize) -> usize {
+        num_envs * self.rollout_steps
+    }
+}
+
+fn positive(fields: &[(&str, f64)]) -> Result<(), ConfigError> {
+    for &(field, value) in fields {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(ConfigError::NotPositive {
+                field: field.into(),
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn non_negative(fields: &[(&str, f32)]) -> Result<(), ConfigError> {
+    for &(field, value) in fields {
+        if !(value >= 0.0 && value.is_finite()) {
+            return Err(ConfigError::Negative {
+                field: field.into(),
+                value: f64::from(value),
+            });
+        }
+    }
+    Ok(())
 }

@@ -5,7 +5,13 @@ pub mod adam;
 pub mod agent;
 pub mod checkpoint;
 pub mod config;
+pub mod emulator;
+mod error;
+pub mod evaluation;
+pub mod flat;
 pub mod logging;
 pub mod ppo;
 pub mod progress;
 pub mod quaternion;
+
+pub use error::TrainError;

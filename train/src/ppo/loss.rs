@@ -9,7 +9,8 @@
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::agent::{values, Agent};
+use crate::agent::Agent;
+use crate::flat::values;
 
 /// One minibatch, gathered from the rollout.
 #[derive(Clone, Debug, Default)]

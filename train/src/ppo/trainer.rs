@@ -12,9 +12,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
-use hisrl_envs::controllers::{Controller, Passive, PlantView};
+use hisrl_envs::controllers::{Controller, PlantView};
 use hisrl_envs::env::{env_config, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
-use hisrl_envs::evaluate::{held_out_specs, run_episode};
 use hisrl_envs::policy::{InitScheme, NormalizerFile, PolicyFile, QnnPolicy};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -23,13 +22,16 @@ use rand_distr::{Distribution, StandardNormal};
 
 use super::loss::{ppo_loss, LossCoefficients, LossStats, Minibatch};
 use super::rollout::Rollout;
-use super::TrainError;
 use crate::adam::Adam;
-use crate::agent::{values, AgentParams, AgentShape};
+use crate::agent::{AgentParams, AgentShape};
 use crate::checkpoint::{Checkpoint, RngState, TrainerState, STATE_FORMAT, STATE_VERSION};
-use crate::config::TrainConfig;
+use crate::config::{PpoSection, TrainConfig};
+use crate::evaluation::{EvalResult, Evaluator};
+use crate::flat::values;
 use crate::logging::ScalarLog;
 use crate::progress::Progress;
+use crate::TrainError;
+use hisrl_envs::ConfigError;
 
 /// Where a run writes.
 #[derive(Clone, Debug)]
@@ -38,19 +40,6 @@ pub struct RunPaths {
     pub log_dir: PathBuf,
     /// `step_<N>/` checkpoints and `latest`.
     pub checkpoint_dir: PathBuf,
-}
-
-/// Held-out evaluation of the deterministic policy.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EvalResult {
-    /// Mean ISO 2631 Wk-weighted body acceleration RMS [m/s²].
-    pub rms_acc_w: f64,
-    /// `1 − rms_acc_w / rms_acc_w(passive)` on the same roads.
-    pub improvement_vs_passive: f64,
-    /// Mean strut travel RMS, left and right [m].
-    pub rms_travel: [f64; 2],
-    /// The same for the passive controller [m].
-    pub passive_rms_travel: [f64; 2],
 }
 
 /// What a finished (or stopped) run leaves.
@@ -71,6 +60,7 @@ pub struct RunOutcome {
 /// A PPO run.
 pub struct PpoTrainer {
     cfg: TrainConfig,
+    ppo: PpoSection,
     env_cfg: EnvConfig,
     paths: RunPaths,
     git_commit: Option<String>,
@@ -89,8 +79,7 @@ pub struct PpoTrainer {
     fresh_process: bool,
     rollout: Rollout,
     episodes: VecDeque<(f64, usize)>,
-    eval_env: HisEnv,
-    passive_eval: Option<(f64, [f64; 2])>,
+    evaluator: Evaluator,
     last_eval: Option<EvalResult>,
 }
 
@@ -233,14 +222,18 @@ impl PpoTrainer {
             .collect::<Result<Vec<_>, _>>()?;
         let envs = VecEnv::new(envs, cfg.env.threads)?;
         let n = cfg.env.num_envs;
+        let ppo = cfg.ppo.clone().ok_or_else(|| ConfigError::Override {
+            entry: format!("algorithm={:?}", cfg.algorithm),
+            reason: "the PPO trainer needs a [ppo] section".into(),
+        })?;
         let rollout = Rollout::new(
             n,
-            cfg.ppo.rollout_steps,
+            ppo.rollout_steps,
             params.shape.obs_dim,
             params.shape.act_dim,
         );
         Ok(Self {
-            eval_env: HisEnv::new(env_cfg.clone())?,
+            evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
             flat: params.to_flat(),
             env_cfg,
             paths,
@@ -259,8 +252,8 @@ impl PpoTrainer {
             fresh_process: true,
             rollout,
             episodes: VecDeque::new(),
-            passive_eval: None,
             last_eval: None,
+            ppo,
             cfg,
         })
     }
@@ -270,13 +263,18 @@ impl PpoTrainer {
         &self.cfg
     }
 
+    /// Steps of one rollout over all environments.
+    fn batch_size(&self) -> usize {
+        self.ppo.batch_size(self.cfg.env.num_envs)
+    }
+
     /// Updates per checkpoint (the environments restart their episodes at each boundary).
     fn checkpoint_interval(&self) -> u64 {
         let every = self.cfg.checkpoint.every_steps;
         if every == 0 {
             u64::MAX
         } else {
-            every.div_ceil(self.cfg.batch_size() as u64).max(1)
+            every.div_ceil(self.batch_size() as u64).max(1)
         }
     }
 
@@ -285,7 +283,7 @@ impl PpoTrainer {
         if every == 0 {
             u64::MAX
         } else {
-            every.div_ceil(self.cfg.batch_size() as u64).max(1)
+            every.div_ceil(self.batch_size() as u64).max(1)
         }
     }
 
@@ -294,7 +292,7 @@ impl PpoTrainer {
         let mut f = self
             .params
             .actor_file(&self.env_cfg.id, &self.env_cfg.config_hash());
-        f.observation = self.eval_env.observation_names().to_vec();
+        f.observation = self.evaluator.observation_names().to_vec();
         f.obs_norm = Some(NormalizerFile {
             mean: self.obs_rms.mean.clone(),
             var: self.obs_rms.var.clone(),
@@ -336,7 +334,7 @@ impl PpoTrainer {
     /// checkpoints would), logging to `paths.log_dir` and checkpointing on the way.
     pub fn run(&mut self, stop_after: Option<u64>) -> Result<RunOutcome, TrainError> {
         let mut log = ScalarLog::open(&self.paths.log_dir)?;
-        let updates = self.cfg.updates();
+        let updates = self.cfg.total_steps.div_ceil(self.batch_size() as u64);
         let mut progress = Progress::new(self.cfg.total_steps, self.global_step);
         let mut last_checkpoint = None;
         let ckpt_every = self.checkpoint_interval();
@@ -351,7 +349,7 @@ impl PpoTrainer {
             self.update += 1;
             let elapsed = started.elapsed().as_secs_f64();
             self.wall_seconds += elapsed;
-            let sps = self.cfg.batch_size() as f64 / elapsed.max(1e-9);
+            let sps = self.batch_size() as f64 / elapsed.max(1e-9);
             self.log_update(&mut log, &stats, sps)?;
             let last = self.update == updates;
             if self.update % eval_every == 0 || last {
@@ -400,7 +398,7 @@ impl PpoTrainer {
 
     /// One rollout into `self.rollout`, values included.
     fn collect(&mut self) -> Result<(), TrainError> {
-        let (n, t_max) = (self.cfg.env.num_envs, self.cfg.ppo.rollout_steps);
+        let (n, t_max) = (self.cfg.env.num_envs, self.ppo.rollout_steps);
         let (d, a) = (self.params.shape.obs_dim, self.params.shape.act_dim);
         if self.fresh_process || self.update % self.checkpoint_interval() == 0 {
             self.envs
@@ -418,7 +416,7 @@ impl PpoTrainer {
         let log_norm: f32 = self.params.log_std.iter().sum::<f32>() + 0.918_938_5 * a as f32;
         let mut mu = vec![0.0f32; a];
         let mut actions = vec![0.0f32; n * a];
-        let gamma = self.cfg.ppo.gamma;
+        let gamma = self.ppo.gamma;
         let r = &mut self.rollout;
         for t in 0..t_max {
             for i in 0..n {
@@ -451,7 +449,7 @@ impl PpoTrainer {
                 let done = self.envs.terminated[i] || self.envs.truncated[i];
                 let mut reward = self.envs.rewards[i];
                 if r.valid[k] {
-                    if self.cfg.ppo.normalize_rewards {
+                    if self.ppo.normalize_rewards {
                         self.ret_acc[i] = self.ret_acc[i] * gamma + reward;
                         self.ret_rms.update(&[self.ret_acc[i] as f32]);
                         reward = (reward / (self.ret_rms.var[0] + 1e-8).sqrt()).clamp(-10.0, 10.0);
@@ -488,13 +486,13 @@ impl PpoTrainer {
             .slice([0..rows + n, 0..1])
             .reshape([rows + n]);
         r.values.copy_from_slice(&values(v));
-        r.compute_advantages(gamma, self.cfg.ppo.gae_lambda);
+        r.compute_advantages(gamma, self.ppo.gae_lambda);
         Ok(())
     }
 
     /// Epochs × minibatches of clipped-PPO steps on the rollout; mean diagnostics.
     fn learn(&mut self, updates: u64) -> UpdateStats {
-        let p = &self.cfg.ppo;
+        let p = &self.ppo;
         let frac = if p.anneal_lr {
             1.0 - self.update as f32 / updates as f32
         } else {
@@ -629,36 +627,8 @@ impl PpoTrainer {
 
     /// The deterministic policy and the passive car on the held-out roads.
     pub fn evaluate(&mut self) -> Result<EvalResult, TrainError> {
-        let specs = held_out_specs(&self.env_cfg, self.cfg.eval.episodes, self.cfg.eval.seed);
-        let run = |env: &mut HisEnv, ctl: &mut dyn Controller| -> Result<_, TrainError> {
-            let mut acc = 0.0;
-            let mut travel = [0.0; 2];
-            for spec in &specs {
-                let m = run_episode(env, ctl, *spec, false)?.summary.metrics;
-                acc += m.rms_acc_w;
-                travel[0] += m.rms_travel_l;
-                travel[1] += m.rms_travel_r;
-            }
-            let k = specs.len() as f64;
-            Ok((acc / k, [travel[0] / k, travel[1] / k]))
-        };
-        let passive = match self.passive_eval {
-            Some(p) => p,
-            None => {
-                let mut ctl = Passive::new(&self.eval_env);
-                let p = run(&mut self.eval_env, &mut ctl)?;
-                self.passive_eval = Some(p);
-                p
-            }
-        };
-        let mut policy = QnnPolicy::from_file(self.policy_file(), "ppo");
-        let (acc, travel) = run(&mut self.eval_env, &mut policy)?;
-        Ok(EvalResult {
-            rms_acc_w: acc,
-            improvement_vs_passive: 1.0 - acc / passive.0,
-            rms_travel: travel,
-            passive_rms_travel: passive.1,
-        })
+        let policy = self.policy_file();
+        Ok(self.evaluator.evaluate(policy)?)
     }
 }
 

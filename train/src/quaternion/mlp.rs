@@ -4,7 +4,7 @@
 use burn::config::Config;
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor, TensorData};
-use hisrl_envs::policy::{InitScheme, PolicyFile};
+use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
 
 use super::linear::QuaternionLinear;
 
@@ -58,13 +58,25 @@ impl QuaternionMlpConfig {
 impl QuaternionMlp {
     /// The network holding a policy file's layers.
     pub fn from_policy_file(file: &PolicyFile, device: &Device) -> Self {
+        Self::from_layers(&file.layers, device)
+    }
+
+    /// The network holding `layers`.
+    pub fn from_layers(layers: &[LayerFile], device: &Device) -> Self {
         Self {
-            layers: file
-                .layers
+            layers: layers
                 .iter()
                 .map(|l| QuaternionLinear::from_layer_file(l, device))
                 .collect(),
         }
+    }
+
+    /// The layers' values.
+    pub fn to_layers(&self) -> Vec<LayerFile> {
+        self.layers
+            .iter()
+            .map(QuaternionLinear::to_layer_file)
+            .collect()
     }
 
     /// Output `[batch, 4⌈act/4⌉]` (blocked, after tanh) for observations `[batch, d_input]` in

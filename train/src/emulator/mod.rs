@@ -1,0 +1,12 @@
+//! Trainer 2 (`learning.md`): the paper's specialized learning — a QNN plant emulator fitted to
+//! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
+pub use dataset::{collect, Dataset, Segment};
+pub use model::{
+    emulator_grad_on_objective, emulator_loss_and_grad, emulator_predict, ControllerObjective,
+    Scales,
+};
+pub use trainer::{EmulatorAccuracy, EmulatorState, EmulatorTrainer};
+
+mod dataset;
+mod model;
+mod trainer;

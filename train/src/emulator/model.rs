@@ -1,0 +1,195 @@
+//! The plant emulator and the controller objective through it (`learning.md`, Trainer 2).
+//!
+//! Emulator: a QNN from the normalised observation and the action (one more quaternion,
+//! `(u_l, u_r, 0, 0)`) to the next normalised observation, as a residual scaled per entry by
+//! the spread of one-step changes: `ô_{t+1} = o_t + σ_Δ ⊙ E([o_t | u_t])` (linear output).
+//!
+//! Controller objective (eq 21, generalised to a horizon H; H = 1 is the paper's one-step
+//! rule): from observed states `o_0`, roll the frozen emulator with the controller's actions
+//! and minimise
+//!
+//! ```text
+//! J = (1/H) Σ_{h=1..H} [ Σ_k w_k ô_{h,k}² + λ Σ_i u_{h−1,i}² ]      (ô in raw observation units)
+//! ```
+//!
+//! The emulator supplies ∂ô/∂u — the paper's "Jacobian of the system"; its own parameters are
+//! frozen (`no_grad`), so only the controller learns.
+use burn::module::Module;
+use burn::tensor::{Device, Tensor, TensorData};
+use hisrl_envs::policy::LayerFile;
+
+use crate::flat::{push_mlp_grad, values};
+use crate::quaternion::QuaternionMlp;
+
+/// Observation normalisation and one-step spread, as constants of the graphs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scales {
+    /// Observation mean (raw units).
+    pub obs_mean: Vec<f32>,
+    /// Observation standard deviation (raw units).
+    pub obs_std: Vec<f32>,
+    /// Standard deviation of the normalised one-step change per entry.
+    pub delta_std: Vec<f32>,
+}
+
+fn row(v: &[f32], device: &Device) -> Tensor<2> {
+    Tensor::from_data(TensorData::new(v.to_vec(), [1, v.len()]), device)
+}
+
+fn matrix(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
+    let cols = v.len() / rows.max(1);
+    Tensor::from_data(TensorData::new(v.to_vec(), [rows, cols]), device)
+}
+
+/// `[o | u | 0…]`: the action as one more quaternion group.
+fn emulator_input(obs: Tensor<2>, action: Tensor<2>) -> Tensor<2> {
+    let [b, a] = action.dims();
+    let pad = 4 * a.div_ceil(4) - a;
+    let device = obs.device();
+    if pad == 0 {
+        Tensor::cat(vec![obs, action], 1)
+    } else {
+        Tensor::cat(vec![obs, action, Tensor::zeros([b, pad], &device)], 1)
+    }
+}
+
+/// One prediction step: next normalised observations `[B, d]`.
+fn predict(
+    emulator: &QuaternionMlp,
+    obs: Tensor<2>,
+    action: Tensor<2>,
+    delta_std: Tensor<2>,
+) -> Tensor<2> {
+    let out = emulator.forward_linear_output(emulator_input(obs.clone(), action));
+    obs + out * delta_std
+}
+
+/// Mean squared error of the emulator's scaled residual on one minibatch, and its gradient
+/// (flat order of the emulator's layers).
+pub fn emulator_loss_and_grad(
+    emulator: &[LayerFile],
+    obs: &[f32],
+    actions: &[f32],
+    next_obs: &[f32],
+    scales: &Scales,
+    batch: usize,
+    device: &Device,
+) -> (f32, Vec<f32>) {
+    let net = QuaternionMlp::from_layers(emulator, device);
+    let o = matrix(obs, batch, device);
+    let target = (matrix(next_obs, batch, device) - o.clone()) / row(&scales.delta_std, device);
+    let out = net.forward_linear_output(emulator_input(o, matrix(actions, batch, device)));
+    let loss = (out - target).powi_scalar(2).mean();
+    let value = values(loss.clone().detach())
+        .first()
+        .copied()
+        .unwrap_or(f32::NAN);
+    let grads = loss.backward();
+    let mut g = Vec::new();
+    push_mlp_grad(&net, &grads, &mut g);
+    (value, g)
+}
+
+/// Next normalised observations predicted for `[B, d]` normalised observations and actions
+/// (no gradient; accuracy reports).
+pub fn emulator_predict(
+    emulator: &[LayerFile],
+    obs: &[f32],
+    actions: &[f32],
+    scales: &Scales,
+    batch: usize,
+    device: &Device,
+) -> Vec<f32> {
+    let net = QuaternionMlp::from_layers(emulator, device);
+    values(predict(
+        &net,
+        matrix(obs, batch, device),
+        matrix(actions, batch, device),
+        row(&scales.delta_std, device),
+    ))
+}
+
+/// The controller objective's constants.
+#[derive(Clone, Debug)]
+pub struct ControllerObjective<'a> {
+    /// The frozen emulator.
+    pub emulator: &'a [LayerFile],
+    /// Normalisation.
+    pub scales: &'a Scales,
+    /// `w_k` per observation entry (raw units).
+    pub weights: &'a [f32],
+    /// `λ`.
+    pub action_penalty: f32,
+    /// `H`.
+    pub horizon: usize,
+    /// Actions the controller drives.
+    pub act_dim: usize,
+}
+
+impl ControllerObjective<'_> {
+    /// `J` on a minibatch of normalised start observations, and its gradient with respect to
+    /// the controller's parameters (flat order). The emulator takes no gradient.
+    pub fn loss_and_grad(
+        &self,
+        controller: &[LayerFile],
+        obs0: &[f32],
+        batch: usize,
+        device: &Device,
+    ) -> (f32, Vec<f32>) {
+        let ctl = QuaternionMlp::from_layers(controller, device);
+        let emu = QuaternionMlp::from_layers(self.emulator, device).no_grad();
+        let (mean, std) = (
+            row(&self.scales.obs_mean, device),
+            row(&self.scales.obs_std, device),
+        );
+        let delta = row(&self.scales.delta_std, device);
+        let w = row(self.weights, device);
+        let mut o = matrix(obs0, batch, device);
+        let mut cost: Option<Tensor<1>> = None;
+        for _ in 0..self.horizon {
+            let u = ctl.forward(o.clone()).slice([0..batch, 0..self.act_dim]);
+            o = predict(&emu, o, u.clone(), delta.clone());
+            let raw = o.clone() * std.clone() + mean.clone();
+            let step = (raw.powi_scalar(2) * w.clone()).sum_dim(1).mean()
+                + u.powi_scalar(2)
+                    .sum_dim(1)
+                    .mean()
+                    .mul_scalar(self.action_penalty);
+            let step = step.reshape([1]);
+            cost = Some(match cost {
+                Some(c) => c + step,
+                None => step,
+            });
+        }
+        let j = cost
+            .unwrap_or_else(|| Tensor::zeros([1], device))
+            .div_scalar(self.horizon.max(1) as f32);
+        let value = values(j.clone().detach())
+            .first()
+            .copied()
+            .unwrap_or(f32::NAN);
+        let grads = j.backward();
+        let mut g = Vec::new();
+        push_mlp_grad(&ctl, &grads, &mut g);
+        (value, g)
+    }
+}
+
+/// The emulator's gradient on the controller objective (all zeros: it is frozen); for tests.
+pub fn emulator_grad_on_objective(
+    obj: &ControllerObjective<'_>,
+    controller: &[LayerFile],
+    obs0: &[f32],
+    batch: usize,
+    device: &Device,
+) -> Vec<f32> {
+    let ctl = QuaternionMlp::from_layers(controller, device);
+    let emu = QuaternionMlp::from_layers(obj.emulator, device).no_grad();
+    let o = matrix(obs0, batch, device);
+    let u = ctl.forward(o.clone()).slice([0..batch, 0..obj.act_dim]);
+    let next = predict(&emu, o, u, row(&obj.scales.delta_std, device));
+    let grads = next.powi_scalar(2).sum().backward();
+    let mut g = Vec::new();
+    push_mlp_grad(&emu, &grads, &mut g);
+    g
+}

@@ -1,0 +1,559 @@
+//! The specialized-learning loop: per round, collect transitions with the current controller
+//! plus held exploration noise, refit the emulator on everything collected, report its one-step
+//! and H-step accuracy on held-out episodes, train the controller through it, evaluate on
+//! held-out roads and checkpoint (same `policy.json` as PPO, so eval/compare treat both alike).
+use std::path::PathBuf;
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::tensor::Device;
+use hisrl_envs::env::{env_config, Env, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::policy::{InitScheme, LayerFile, NormalizerFile, PolicyFile, QnnPolicy};
+use hisrl_envs::ConfigError;
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use super::dataset::{collect, Dataset};
+use super::model::{emulator_loss_and_grad, emulator_predict, ControllerObjective, Scales};
+use crate::adam::Adam;
+use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
+use crate::config::{EmulatorSection, TrainConfig};
+use crate::evaluation::{EvalResult, Evaluator};
+use crate::flat::{layers_len, push_layers, read_layers};
+use crate::logging::ScalarLog;
+use crate::ppo::{RunOutcome, RunPaths};
+use crate::progress::Progress;
+use crate::quaternion::QuaternionMlp;
+use crate::TrainError;
+
+/// Accuracy of the emulator on held-out episodes (normalised observation units).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EmulatorAccuracy {
+    /// One-step mean squared error of the predicted next observation.
+    pub one_step_mse: f64,
+    /// The same for "no change" (`ô_{t+1} = o_t`): the skill baseline.
+    pub one_step_persistence_mse: f64,
+    /// Steps of the multi-step check.
+    pub steps: usize,
+    /// Mean squared error after `steps` steps driven by the recorded actions.
+    pub multi_step_mse: f64,
+    /// The same for "no change".
+    pub multi_step_persistence_mse: f64,
+}
+
+/// `state.json` of an emulator checkpoint.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EmulatorState {
+    /// `hisrl-emulator-checkpoint`.
+    pub format: String,
+    /// Rounds done.
+    pub round: usize,
+    /// Environment steps collected.
+    pub global_step: u64,
+    /// Observation normaliser.
+    pub obs_rms: RunningMeanVar,
+    /// One-step spread per entry.
+    pub delta_std: Vec<f32>,
+    /// The last accuracy report.
+    pub accuracy: EmulatorAccuracy,
+}
+
+/// A specialized-learning run.
+pub struct EmulatorTrainer {
+    cfg: TrainConfig,
+    es: EmulatorSection,
+    env_cfg: EnvConfig,
+    paths: RunPaths,
+    git_commit: Option<String>,
+    envs: VecEnv<HisEnv>,
+    obs_dim: usize,
+    act_dim: usize,
+    controller: Vec<LayerFile>,
+    controller_adam: Adam,
+    emulator: Vec<LayerFile>,
+    emulator_adam: Adam,
+    norm: RunningMeanVar,
+    scales: Option<Scales>,
+    rng: ChaCha8Rng,
+    data: Dataset,
+    holdout: Dataset,
+    evaluator: Evaluator,
+    global_step: u64,
+    grad_step: u64,
+    round: usize,
+    accuracy: EmulatorAccuracy,
+}
+
+fn flat(layers: &[LayerFile]) -> Vec<f32> {
+    let mut v = Vec::with_capacity(layers_len(layers));
+    push_layers(layers, &mut v);
+    v
+}
+
+impl EmulatorTrainer {
+    /// A fresh run of `cfg` (algorithm `emulator`).
+    pub fn new(
+        cfg: TrainConfig,
+        paths: RunPaths,
+        git_commit: Option<String>,
+    ) -> Result<Self, TrainError> {
+        let es = cfg.emulator.clone().ok_or_else(|| ConfigError::Override {
+            entry: format!("algorithm={:?}", cfg.algorithm),
+            reason: "the emulator trainer needs an [emulator] section".into(),
+        })?;
+        let env_cfg = env_config(&cfg.env.id, &cfg.env.set)?;
+        let probe = HisEnv::new(env_cfg.clone())?;
+        let (obs_dim, act_dim) = (probe.observation_space().dim(), probe.action_space().dim());
+        if es.cost_weights.len() != obs_dim {
+            return Err(ConfigError::Override {
+                entry: "emulator.cost_weights".into(),
+                reason: format!(
+                    "{} weights for {} observation entries ({})",
+                    es.cost_weights.len(),
+                    obs_dim,
+                    probe.observation_names().join(", ")
+                ),
+            }
+            .into());
+        }
+        let scheme = if cfg.network.he_init {
+            InitScheme::He
+        } else {
+            InitScheme::Glorot
+        };
+        let mut ctl = PolicyFile::initialise_with(
+            "",
+            "",
+            obs_dim,
+            act_dim,
+            &cfg.network.actor_hidden,
+            cfg.seed,
+            scheme,
+        );
+        ctl.scale_output_layer(cfg.network.actor_output_gain);
+        let emu_in = obs_dim + 4 * act_dim.div_ceil(4);
+        let emulator = PolicyFile::initialise_with(
+            "",
+            "",
+            emu_in,
+            obs_dim,
+            &es.emulator_hidden,
+            cfg.seed.wrapping_add(2),
+            scheme,
+        )
+        .layers;
+        let envs = (0..cfg.env.num_envs)
+            .map(|_| HisEnv::new(env_cfg.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut envs = VecEnv::new(envs, cfg.env.threads)?;
+        envs.reset(cfg.seed ^ 0x0065_6d75_6c61_746f); // "emulato"
+        Ok(Self {
+            controller_adam: Adam::new(layers_len(&ctl.layers)),
+            emulator_adam: Adam::new(layers_len(&emulator)),
+            controller: ctl.layers,
+            emulator,
+            evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x0073_7065_6369_616c), // "special"
+            norm: RunningMeanVar::new(obs_dim),
+            scales: None,
+            data: Dataset::new(obs_dim, act_dim),
+            holdout: Dataset::new(obs_dim, act_dim),
+            global_step: 0,
+            grad_step: 0,
+            round: 0,
+            accuracy: EmulatorAccuracy::default(),
+            obs_dim,
+            act_dim,
+            envs,
+            env_cfg,
+            paths,
+            git_commit,
+            es,
+            cfg,
+        })
+    }
+
+    /// The resolved configuration.
+    pub fn config(&self) -> &TrainConfig {
+        &self.cfg
+    }
+
+    /// The controller's parameters (flat order).
+    pub fn controller_params(&self) -> Vec<f32> {
+        flat(&self.controller)
+    }
+
+    /// The emulator's parameters (flat order).
+    pub fn emulator_params(&self) -> Vec<f32> {
+        flat(&self.emulator)
+    }
+
+    /// The last emulator accuracy report.
+    pub fn accuracy(&self) -> EmulatorAccuracy {
+        self.accuracy
+    }
+
+    /// The frozen controller with the normaliser and metadata.
+    pub fn policy_file(&self) -> PolicyFile {
+        let mut f = PolicyFile::initialise(
+            &self.env_cfg.id,
+            &self.env_cfg.config_hash(),
+            self.obs_dim,
+            self.act_dim,
+            &[],
+            0,
+        );
+        f.layers = self.controller.clone();
+        f.observation = self.evaluator.observation_names().to_vec();
+        f.obs_norm = Some(NormalizerFile {
+            mean: self.norm.mean.clone(),
+            var: self.norm.var.clone(),
+        });
+        f.metadata.algorithm = "emulator".into();
+        f.metadata.steps = self.global_step;
+        f.metadata.seed = self.cfg.seed;
+        f.metadata.git_commit = self.git_commit.clone();
+        f.metadata.init_scheme = Some(if self.cfg.network.he_init {
+            InitScheme::He
+        } else {
+            InitScheme::Glorot
+        });
+        f.metadata.init_output_gain = Some(self.cfg.network.actor_output_gain);
+        f
+    }
+
+    /// Collects one round of transitions (the first round also fixes the normaliser).
+    pub fn collect_round(&mut self) -> Result<(), TrainError> {
+        let mut actor = QnnPolicy::from_file(
+            {
+                let mut f = self.policy_file();
+                f.obs_norm = None;
+                f
+            },
+            "controller",
+        );
+        let mut new = collect(
+            &mut self.envs,
+            &mut actor,
+            &self.norm,
+            self.es.explore_std,
+            self.es.explore_hold,
+            self.es.collect_steps,
+            &mut self.rng,
+        )?;
+        self.global_step +=
+            self.es.collect_steps.div_ceil(self.envs.len() as u64) * self.envs.len() as u64;
+        let held = new.split_holdout(self.es.holdout_fraction);
+        self.data.extend(new);
+        self.holdout.extend(held);
+        if self.scales.is_none() {
+            self.norm = self.data.obs_stats();
+            self.scales = Some(self.compute_scales());
+        }
+        Ok(())
+    }
+
+    fn compute_scales(&self) -> Scales {
+        let d = self.obs_dim;
+        let mean: Vec<f32> = self.norm.mean.iter().map(|m| *m as f32).collect();
+        let std: Vec<f32> = self
+            .norm
+            .var
+            .iter()
+            .map(|v| (v + 1e-8).sqrt() as f32)
+            .collect();
+        let mut sum = vec![0.0f64; d];
+        let mut count = 0usize;
+        for s in &self.data.segments {
+            let n = s.len(self.act_dim);
+            for t in 0..n {
+                for k in 0..d {
+                    let a = (s.obs[t * d + k] - mean[k]) / std[k];
+                    let b = (s.obs[(t + 1) * d + k] - mean[k]) / std[k];
+                    sum[k] += f64::from(b - a).powi(2);
+                }
+                count += 1;
+            }
+        }
+        Scales {
+            delta_std: sum
+                .iter()
+                .map(|s| ((s / count.max(1) as f64).sqrt() as f32).max(1e-3))
+                .collect(),
+            obs_mean: mean,
+            obs_std: std,
+        }
+    }
+
+    fn normalised(&self, raw: &[f32]) -> Vec<f32> {
+        let mut v = raw.to_vec();
+        for o in v.chunks_mut(self.obs_dim) {
+            self.norm.normalize(o);
+        }
+        v
+    }
+
+    /// Refits the emulator on all training transitions (`emulator_epochs` passes); mean loss
+    /// of the last pass.
+    pub fn fit_emulator(&mut self, log: &mut ScalarLog) -> Result<f32, TrainError> {
+        let Some(scales) = self.scales.clone() else {
+            return Ok(f32::NAN);
+        };
+        let device = Device::flex().autodiff();
+        let (d, a) = (self.obs_dim, self.act_dim);
+        let mut starts = self.data.starts(1);
+        let mut params = flat(&self.emulator);
+        let mut last = 0.0;
+        for _ in 0..self.es.emulator_epochs {
+            starts.shuffle(&mut self.rng);
+            let (mut sum, mut n) = (0.0, 0);
+            for chunk in starts.chunks(self.es.minibatch_size) {
+                let (mut o, mut u, mut o1) = (Vec::new(), Vec::new(), Vec::new());
+                for &(si, t) in chunk {
+                    let s = &self.data.segments[si];
+                    o.extend_from_slice(&s.obs[t * d..(t + 1) * d]);
+                    o1.extend_from_slice(&s.obs[(t + 1) * d..(t + 2) * d]);
+                    u.extend_from_slice(&s.actions[t * a..(t + 1) * a]);
+                }
+                let (o, o1) = (self.normalised(&o), self.normalised(&o1));
+                let (loss, mut g) = emulator_loss_and_grad(
+                    &self.emulator,
+                    &o,
+                    &u,
+                    &o1,
+                    &scales,
+                    chunk.len(),
+                    &device,
+                );
+                self.emulator_adam.step(
+                    &mut params,
+                    &mut g,
+                    self.es.emulator_lr,
+                    self.es.max_grad_norm,
+                );
+                read_layers(&mut self.emulator, &params);
+                sum += loss;
+                n += 1;
+            }
+            last = sum / n.max(1) as f32;
+            self.grad_step += n as u64;
+            log.scalar("emulator/train_loss", f64::from(last), self.grad_step)?;
+        }
+        Ok(last)
+    }
+
+    /// One-step and multi-step accuracy on the held-out episodes.
+    pub fn measure_accuracy(&mut self) -> EmulatorAccuracy {
+        let Some(scales) = self.scales.clone() else {
+            return EmulatorAccuracy::default();
+        };
+        let device = Device::flex();
+        let (d, a) = (self.obs_dim, self.act_dim);
+        let steps = self.es.horizon.max(20);
+        let starts = self.holdout.starts(steps);
+        let stride = (starts.len() / 2000).max(1);
+        let picked: Vec<(usize, usize)> = starts.into_iter().step_by(stride).collect();
+        if picked.is_empty() {
+            return EmulatorAccuracy::default();
+        }
+        let b = picked.len();
+        let gather = |off: usize| -> (Vec<f32>, Vec<f32>) {
+            let (mut o, mut u) = (Vec::new(), Vec::new());
+            for &(si, t) in &picked {
+                let s = &self.holdout.segments[si];
+                o.extend_from_slice(&s.obs[(t + off) * d..(t + off + 1) * d]);
+                if off < steps {
+                    u.extend_from_slice(&s.actions[(t + off) * a..(t + off + 1) * a]);
+                }
+            }
+            (o, u)
+        };
+        let mse = |x: &[f32], y: &[f32]| {
+            x.iter()
+                .zip(y)
+                .map(|(p, q)| f64::from(p - q).powi(2))
+                .sum::<f64>()
+                / x.len() as f64
+        };
+        let (o0, u0) = gather(0);
+        let o0 = self.normalised(&o0);
+        let (o1, _) = gather(1);
+        let o1 = self.normalised(&o1);
+        let pred1 = emulator_predict(&self.emulator, &o0, &u0, &scales, b, &device);
+        let mut pred = o0.clone();
+        for h in 0..steps {
+            let (_, u) = gather(h);
+            pred = emulator_predict(&self.emulator, &pred, &u, &scales, b, &device);
+        }
+        let (on, _) = gather(steps);
+        let on = self.normalised(&on);
+        EmulatorAccuracy {
+            one_step_mse: mse(&pred1, &o1),
+            one_step_persistence_mse: mse(&o0, &o1),
+            steps,
+            multi_step_mse: mse(&pred, &on),
+            multi_step_persistence_mse: mse(&o0, &on),
+        }
+    }
+
+    /// `controller_steps` gradient steps of the controller through the frozen emulator; mean
+    /// objective of the last 10 %.
+    pub fn train_controller(&mut self, log: &mut ScalarLog) -> Result<f32, TrainError> {
+        let Some(scales) = self.scales.clone() else {
+            return Ok(f32::NAN);
+        };
+        let device = Device::flex().autodiff();
+        let d = self.obs_dim;
+        let starts = self.data.starts(self.es.horizon);
+        if starts.is_empty() {
+            return Ok(f32::NAN);
+        }
+        let obj = ControllerObjective {
+            emulator: &self.emulator,
+            scales: &scales,
+            weights: &self.es.cost_weights,
+            action_penalty: self.es.action_penalty,
+            horizon: self.es.horizon,
+            act_dim: self.act_dim,
+        };
+        let mut params = flat(&self.controller);
+        let tail = (self.es.controller_steps / 10).max(1);
+        let mut recent = 0.0;
+        for step in 0..self.es.controller_steps {
+            let mut o = Vec::with_capacity(self.es.minibatch_size * d);
+            for _ in 0..self.es.minibatch_size {
+                let (si, t) = starts[self.rng.random_range(0..starts.len())];
+                o.extend_from_slice(&self.data.segments[si].obs[t * d..(t + 1) * d]);
+            }
+            let o = self.normalised(&o);
+            let (j, mut g) =
+                obj.loss_and_grad(&self.controller, &o, self.es.minibatch_size, &device);
+            self.controller_adam.step(
+                &mut params,
+                &mut g,
+                self.es.controller_lr,
+                self.es.max_grad_norm,
+            );
+            read_layers(&mut self.controller, &params);
+            self.grad_step += 1;
+            if step % 20 == 0 {
+                log.scalar("controller/objective", f64::from(j), self.grad_step)?;
+            }
+            if step + tail >= self.es.controller_steps {
+                recent += j / tail as f32;
+            }
+        }
+        Ok(recent)
+    }
+
+    fn save(&self) -> Result<PathBuf, TrainError> {
+        let state = EmulatorState {
+            format: "hisrl-emulator-checkpoint".into(),
+            round: self.round,
+            global_step: self.global_step,
+            obs_rms: self.norm.clone(),
+            delta_std: self
+                .scales
+                .as_ref()
+                .map(|s| s.delta_std.clone())
+                .unwrap_or_default(),
+            accuracy: self.accuracy,
+        };
+        Ok(write_step_dir(
+            &self.paths.checkpoint_dir,
+            self.global_step,
+            self.cfg.checkpoint.keep_last,
+            |tmp| {
+                let cpu = Device::flex();
+                for (name, layers) in [
+                    ("controller.bpk", &self.controller),
+                    ("emulator.bpk", &self.emulator),
+                ] {
+                    let p = tmp.join(name);
+                    QuaternionMlp::from_layers(layers, &cpu)
+                        .save_file(&p)
+                        .map_err(|e| crate::checkpoint::invalid(&p, format!("{e:?}")))?;
+                }
+                write_json(&tmp.join("state.json"), &state)?;
+                write_config(&tmp.join("config.toml"), &self.cfg)?;
+                write_policy(&tmp.join("policy.json"), &self.policy_file())
+            },
+        )?)
+    }
+
+    /// All rounds: collect, refit, report accuracy, train the controller, evaluate, checkpoint.
+    pub fn run(&mut self) -> Result<RunOutcome, TrainError> {
+        let mut log = ScalarLog::open(&self.paths.log_dir)?;
+        let total = self.es.collect_steps * self.es.rounds as u64;
+        let mut progress = Progress::new(total, 0);
+        let started = Instant::now();
+        let mut eval: Option<EvalResult> = None;
+        let mut checkpoint = None;
+        for round in 0..self.es.rounds {
+            self.collect_round()?;
+            progress.set(
+                self.global_step,
+                self.global_step as f64 / started.elapsed().as_secs_f64().max(1e-9),
+                None,
+            );
+            let fit = self.fit_emulator(&mut log)?;
+            let acc = self.measure_accuracy();
+            self.accuracy = acc;
+            let step = self.global_step;
+            log.scalar("emulator/one_step_mse", acc.one_step_mse, step)?;
+            log.scalar(
+                "emulator/one_step_persistence_mse",
+                acc.one_step_persistence_mse,
+                step,
+            )?;
+            log.scalar("emulator/multi_step_mse", acc.multi_step_mse, step)?;
+            log.scalar(
+                "emulator/multi_step_persistence_mse",
+                acc.multi_step_persistence_mse,
+                step,
+            )?;
+            progress.note(&format!(
+                "round {}: {} transitions, emulator loss {fit:.4}; held-out MSE one step {:.4} (no-change {:.4}), {} steps {:.4} (no-change {:.4})",
+                round + 1,
+                self.data.transitions(),
+                acc.one_step_mse,
+                acc.one_step_persistence_mse,
+                acc.steps,
+                acc.multi_step_mse,
+                acc.multi_step_persistence_mse
+            ));
+            let j = self.train_controller(&mut log)?;
+            let e = self.evaluator.evaluate(self.policy_file())?;
+            log.scalar("eval/rms_acc_w", e.rms_acc_w, step)?;
+            log.scalar(
+                "eval/improvement_vs_passive",
+                e.improvement_vs_passive,
+                step,
+            )?;
+            log.scalar("eval/rms_travel_l", e.rms_travel[0], step)?;
+            log.scalar("eval/rms_travel_r", e.rms_travel[1], step)?;
+            progress.note(&format!(
+                "round {}: controller objective {j:.4}; eval rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
+                round + 1,
+                e.rms_acc_w,
+                100.0 * e.improvement_vs_passive
+            ));
+            eval = Some(e);
+            self.round = round + 1;
+            let dir = self.save()?;
+            progress.note(&format!("checkpoint {}", dir.display()));
+            checkpoint = Some(dir);
+            log.flush()?;
+        }
+        progress.finish();
+        Ok(RunOutcome {
+            policy: self.policy_file(),
+            checkpoint,
+            eval,
+            global_step: self.global_step,
+            wall_seconds: started.elapsed().as_secs_f64(),
+        })
+    }
+}

@@ -1,0 +1,82 @@
+//! Held-out evaluation during training: the deterministic policy and the passive controller
+//! on the same held-out roads (seeds below 2^63), mean ISO-weighted comfort and travel.
+use hisrl_envs::controllers::{Controller, Passive};
+use hisrl_envs::env::{EnvConfig, HisEnv};
+use hisrl_envs::evaluate::{held_out_specs, run_episode, EvaluateError};
+use hisrl_envs::policy::{PolicyFile, QnnPolicy};
+
+/// Held-out evaluation of the deterministic policy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvalResult {
+    /// Mean ISO 2631 Wk-weighted body acceleration RMS [m/s²].
+    pub rms_acc_w: f64,
+    /// `1 − rms_acc_w / rms_acc_w(passive)` on the same roads.
+    pub improvement_vs_passive: f64,
+    /// Mean strut travel RMS, left and right [m].
+    pub rms_travel: [f64; 2],
+    /// The same for the passive controller [m].
+    pub passive_rms_travel: [f64; 2],
+}
+
+/// An evaluator with its own environment; the passive figures are computed once.
+pub struct Evaluator {
+    env: HisEnv,
+    cfg: EnvConfig,
+    episodes: usize,
+    seed: u64,
+    passive: Option<(f64, [f64; 2])>,
+}
+
+impl Evaluator {
+    /// `episodes` held-out roads from `seed` on `cfg`.
+    pub fn new(cfg: &EnvConfig, episodes: usize, seed: u64) -> Result<Self, EvaluateError> {
+        Ok(Self {
+            env: HisEnv::new(cfg.clone())?,
+            cfg: cfg.clone(),
+            episodes,
+            seed,
+            passive: None,
+        })
+    }
+
+    /// The environment's observation entry names.
+    pub fn observation_names(&self) -> &[String] {
+        self.env.observation_names()
+    }
+
+    fn run(&mut self, ctl: &mut dyn Controller) -> Result<(f64, [f64; 2]), EvaluateError> {
+        let specs = held_out_specs(&self.cfg, self.episodes, self.seed);
+        let (mut acc, mut travel) = (0.0, [0.0; 2]);
+        for spec in &specs {
+            let m = run_episode(&mut self.env, ctl, *spec, false)?
+                .summary
+                .metrics;
+            acc += m.rms_acc_w;
+            travel[0] += m.rms_travel_l;
+            travel[1] += m.rms_travel_r;
+        }
+        let k = specs.len() as f64;
+        Ok((acc / k, [travel[0] / k, travel[1] / k]))
+    }
+
+    /// Evaluates the frozen `policy` against passive.
+    pub fn evaluate(&mut self, policy: PolicyFile) -> Result<EvalResult, EvaluateError> {
+        let passive = match self.passive {
+            Some(p) => p,
+            None => {
+                let mut ctl = Passive::new(&self.env);
+                let p = self.run(&mut ctl)?;
+                self.passive = Some(p);
+                p
+            }
+        };
+        let mut policy = QnnPolicy::from_file(policy, "policy");
+        let (acc, travel) = self.run(&mut policy)?;
+        Ok(EvalResult {
+            rms_acc_w: acc,
+            improvement_vs_passive: 1.0 - acc / passive.0,
+            rms_travel: travel,
+            passive_rms_travel: passive.1,
+        })
+    }
+}

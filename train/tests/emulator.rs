@@ -1,0 +1,126 @@
+//! The specialized-learning trainer at a small size: data collection, the emulator's fit, and
+//! the gradient path (the controller learns through the emulator; the emulator stays frozen).
+use hisrl_train::config::TrainConfig;
+use hisrl_train::emulator::{
+    emulator_grad_on_objective, ControllerObjective, EmulatorTrainer, Scales,
+};
+use hisrl_train::logging::ScalarLog;
+use hisrl_train::ppo::RunPaths;
+
+fn small() -> TrainConfig {
+    TrainConfig::load(
+        Some(std::path::Path::new("train/configs/emulator.toml")),
+        &[
+            "env.set=['episode.seconds=0.5']".into(),
+            "env.num_envs=2".into(),
+            "emulator.rounds=1".into(),
+            "emulator.collect_steps=800".into(),
+            "emulator.emulator_epochs=3".into(),
+            "emulator.emulator_hidden=[16]".into(),
+            "emulator.minibatch_size=64".into(),
+            "emulator.controller_steps=20".into(),
+            "emulator.horizon=3".into(),
+            "network.actor_hidden=[8]".into(),
+            "eval.episodes=1".into(),
+        ],
+    )
+    .unwrap()
+}
+
+fn trainer(dir: &std::path::Path) -> EmulatorTrainer {
+    let paths = RunPaths {
+        log_dir: dir.join("runs"),
+        checkpoint_dir: dir.join("checkpoints"),
+    };
+    EmulatorTrainer::new(small(), paths, None).unwrap()
+}
+
+#[test]
+fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut t = trainer(dir.path());
+    let mut log = ScalarLog::open(&dir.path().join("runs")).unwrap();
+    t.collect_round().unwrap();
+    let emu0 = t.emulator_params();
+    let loss = t.fit_emulator(&mut log).unwrap();
+    assert!(loss.is_finite());
+    assert_ne!(t.emulator_params(), emu0, "fitting changes the emulator");
+
+    let (emu, ctl) = (t.emulator_params(), t.controller_params());
+    let j = t.train_controller(&mut log).unwrap();
+    assert!(j.is_finite());
+    assert_eq!(
+        t.emulator_params(),
+        emu,
+        "controller training leaves the emulator as it was"
+    );
+    assert_ne!(
+        t.controller_params(),
+        ctl,
+        "the controller's parameters change"
+    );
+}
+
+#[test]
+fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulator() {
+    use burn::tensor::Device;
+    use hisrl_envs::policy::PolicyFile;
+    let device = Device::flex().autodiff();
+    let emulator = PolicyFile::initialise("", "", 16, 12, &[8], 3).layers;
+    let controller = PolicyFile::initialise("", "", 12, 2, &[8], 4).layers;
+    let scales = Scales {
+        obs_mean: vec![0.0; 12],
+        obs_std: vec![1.0; 12],
+        delta_std: vec![0.1; 12],
+    };
+    let weights = [1.0f32; 12];
+    let obj = ControllerObjective {
+        emulator: &emulator,
+        scales: &scales,
+        weights: &weights,
+        action_penalty: 0.0,
+        horizon: 2,
+        act_dim: 2,
+    };
+    let obs: Vec<f32> = (0..4 * 12)
+        .map(|k| ((k * 37 % 11) as f32 - 5.0) / 5.0)
+        .collect();
+    let (j, g) = obj.loss_and_grad(&controller, &obs, 4, &device);
+    assert!(j.is_finite() && j > 0.0);
+    assert!(
+        g.iter().any(|x| x.abs() > 1e-9),
+        "the controller gets a gradient"
+    );
+    let ge = emulator_grad_on_objective(&obj, &controller, &obs, 4, &device);
+    assert!(
+        ge.iter().all(|x| *x == 0.0),
+        "the frozen emulator gets none"
+    );
+}
+
+#[test]
+fn a_run_reports_accuracy_evaluates_and_writes_a_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut t = trainer(dir.path());
+    let out = t.run().unwrap();
+    let acc = t.accuracy();
+    assert!(acc.one_step_mse.is_finite() && acc.one_step_persistence_mse > 0.0);
+    assert_eq!(acc.steps, 20);
+    assert!(out.eval.unwrap().rms_acc_w > 0.0);
+    assert_eq!(out.policy.metadata.algorithm, "emulator");
+    let step = out.checkpoint.unwrap();
+    for f in [
+        "controller.bpk",
+        "emulator.bpk",
+        "state.json",
+        "config.toml",
+        "policy.json",
+    ] {
+        assert!(step.join(f).exists(), "{f}");
+    }
+    // resuming is a PPO feature: the error names the file
+    let e = hisrl_train::checkpoint::Checkpoint::load(&step)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("state.json") && e.contains("emulator"), "{e}");
+}
