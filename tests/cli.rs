@@ -578,3 +578,64 @@ fn train_refuses_bad_settings_with_exit_code_2_naming_the_field() {
     let o = hisrl(&["eval", "--checkpoint", "/nonexistent/policy.json"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn paper_writes_the_report_table_and_figures() {
+    use hisrl::envs::env::make;
+    use hisrl::envs::policy::PolicyFile;
+    let dir = tempfile::tempdir().unwrap();
+    let env = make("HisPaper-Active-v0", &[]).unwrap();
+    let mut f = PolicyFile::initialise(
+        "HisPaper-Active-v0",
+        &env.config().config_hash(),
+        12,
+        2,
+        &[8],
+        3,
+    );
+    f.observation = env.observation_names().to_vec();
+    let policy = dir.path().join("his.json");
+    f.save(&policy).unwrap();
+    let out = dir.path().join("paper");
+    let o = hisrl(&[
+        "paper",
+        "--policy",
+        policy.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let peaks = v["paper_peaks"].as_array().unwrap();
+    assert_eq!(peaks.len(), 5);
+    // anchored on the passive bump-both peaks
+    assert!((peaks[0]["ours_absolute"][0].as_f64().unwrap() - 0.73).abs() < 1e-12);
+    assert!(
+        v["results"]["road-C"]["HIS + QNN"]["rms_acc_w"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    let md = std::fs::read_to_string(out.join("paper.md")).unwrap();
+    assert!(md.contains("Where we agree with the paper"));
+    for png in [
+        "body_bump_both.png",
+        "body_bump_right.png",
+        "wheel_bump_both.png",
+        "right_wheel_bump_right.png",
+        "left_wheel_bump_right.png",
+        "body_acc_road.png",
+    ] {
+        assert!(is_png(&out.join(png)), "{png}");
+    }
+    // a policy for another observation layout is refused
+    let o = hisrl(&[
+        "paper",
+        "--policy",
+        "/nonexistent.json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -13,6 +13,7 @@ mod eval;
 mod frf;
 mod modes;
 mod output;
+mod paper;
 mod road;
 mod simulate;
 mod train;
@@ -43,6 +44,8 @@ enum Command {
     Train(train::TrainArgs),
     /// Evaluate a checkpoint or policy file against passive on held-out roads: eval.json.
     Eval(eval::EvalArgs),
+    /// The paper's study: passive vs HIS vs HIS + QNN on its bumps and a random road, beside its numbers.
+    Paper(paper::PaperArgs),
     /// Throughput figures of the environment, the policy and training on this machine.
     Bench(bench::BenchArgs),
 }
@@ -58,6 +61,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Compare(a) => compare::run(a).map(|_| ()),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
+        Command::Paper(a) => paper::run_paper(a),
         Command::Bench(a) => bench::run(a),
     }
 }

@@ -40,6 +40,20 @@ pub struct TrainArgs {
     json: bool,
 }
 
+impl TrainArgs {
+    /// The default recipe on the paper's HIS (`HisPaper-Active-v0`, run `ppo-his`) into `out`.
+    pub fn for_paper(out: PathBuf) -> Self {
+        Self {
+            config: None,
+            set: vec!["env.id=HisPaper-Active-v0".into(), "name=ppo-his".into()],
+            resume: None,
+            out,
+            compare_episodes: 10,
+            json: false,
+        }
+    }
+}
+
 /// The commit of the working tree, if this runs inside a git checkout.
 fn git_commit() -> Option<String> {
     let out = Command::new("git")
