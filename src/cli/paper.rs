@@ -119,6 +119,8 @@ pub struct PeakRow {
     pub paper_change: [f64; 2],
     /// Ours [–].
     pub ours_change: [f64; 2],
+    /// HIS + QNN vs HIS, the paper's and ours (displacement from the same static height) [–].
+    pub qnn_vs_his: [f64; 2],
 }
 
 fn value(results: &Results, scenario: &str, config: &str, metric: &str) -> f64 {
@@ -150,6 +152,7 @@ pub fn peak_table(results: &Results) -> Vec<PeakRow> {
                 ours_displacement: d,
                 paper_change: [p.paper[1] / p.paper[0] - 1.0, p.paper[2] / p.paper[0] - 1.0],
                 ours_change: [abs[1] / abs[0] - 1.0, abs[2] / abs[0] - 1.0],
+                qnn_vs_his: [p.paper[2] / p.paper[1] - 1.0, abs[2] / abs[1] - 1.0],
             }
         })
         .collect()
@@ -173,16 +176,17 @@ pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
     );
     s += "## Peak overshoot (the paper's Figs 11–15)\n\n";
     s += "Absolute heights are anchored: the static body and wheel heights are set so that our passive `bump-both` peaks equal the paper's 0.73 m and 0.30 m; every other absolute number is a prediction. Displacements are from static equilibrium.\n\n";
-    s += "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN [m] | ours displacement [mm] | change vs passive, paper | ours |\n|---|---|---|---|---|---|\n";
+    s += "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN [m] | ours displacement [mm] | HIS, HIS+QNN vs passive: paper | ours | HIS+QNN vs HIS: paper / ours |\n|---|---|---|---|---|---|---|\n";
     for r in peaks {
         s += &format!(
-            "| {} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} | {:.1} / {:.1} / {:.1} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % |\n",
+            "| {} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} | {:.1} / {:.1} / {:.1} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % |\n",
             r.label,
             r.paper[0], r.paper[1], r.paper[2],
             r.ours_absolute[0], r.ours_absolute[1], r.ours_absolute[2],
             1e3 * r.ours_displacement[0], 1e3 * r.ours_displacement[1], 1e3 * r.ours_displacement[2],
             100.0 * r.paper_change[0], 100.0 * r.paper_change[1],
             100.0 * r.ours_change[0], 100.0 * r.ours_change[1],
+            100.0 * r.qnn_vs_his[0], 100.0 * r.qnn_vs_his[1],
         );
     }
     s += "\n## Comfort (ISO 2631) and travel\n\n| scenario | metric | passive | HIS | HIS + QNN |\n|---|---|---|---|---|\n";
@@ -206,8 +210,15 @@ pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
     let mut agree = Vec::new();
     let mut differ = Vec::new();
     for r in peaks {
-        for (k, what) in [(0, "HIS vs passive"), (1, "HIS + QNN vs passive")] {
-            let (p, o) = (r.paper_change[k], r.ours_change[k]);
+        for (k, what) in [
+            (0, "HIS vs passive"),
+            (1, "HIS + QNN vs passive"),
+            (2, "HIS + QNN vs HIS"),
+        ] {
+            let (p, o) = match k {
+                2 => (r.qnn_vs_his[0], r.qnn_vs_his[1]),
+                _ => (r.paper_change[k], r.ours_change[k]),
+            };
             let line = format!(
                 "{}, {what}: paper {} ({:+.1} %), ours {} ({:+.1} %)",
                 r.label,
