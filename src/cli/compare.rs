@@ -122,7 +122,7 @@ pub fn metric_map(m: &hisrl::envs::metrics::Metrics) -> BTreeMap<String, f64> {
 }
 
 /// Metrics shown in the markdown table and the bar chart, in this order.
-const KEY_METRICS: [&str; 9] = [
+pub const KEY_METRICS: [&str; 9] = [
     "rms_acc_w",
     "rms_roll_acc_w",
     "vdv_w",

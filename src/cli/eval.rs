@@ -9,7 +9,7 @@ use hisrl::envs::env::{env_config, HisEnv};
 use hisrl::envs::evaluate::{held_out_specs, run_episode};
 use hisrl::envs::policy::QnnPolicy;
 
-use super::compare::{bootstrap, check_held_out, metric_map, Stat};
+use super::compare::{bootstrap, check_held_out, metric_map, Stat, KEY_METRICS};
 use super::controllers::policy_path;
 use super::output::{create_dir, to_json, write_json, Written};
 use super::CliError;
@@ -103,22 +103,15 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
         println!("{}", to_json(&report, "eval")?);
     } else {
         println!("| metric | policy | passive | change |\n|---|---|---|---|");
-        for k in [
-            "rms_acc_w",
-            "rms_roll_acc_w",
-            "vdv_w",
-            "rms_travel_l",
-            "rms_travel_r",
-            "rms_tyre_dyn",
-        ] {
-            if let (Some(m), Some(p)) = (ms.get(k), ps.get(k)) {
+        for k in &KEY_METRICS[..6] {
+            if let (Some(m), Some(p)) = (ms.get(*k), ps.get(*k)) {
                 println!(
                     "| `{k}` | {:.4} [{:.4}, {:.4}] | {:.4} | {:+.1} % |",
                     m.mean,
                     m.ci95[0],
                     m.ci95[1],
                     p.mean,
-                    -100.0 * improvement.get(k).copied().unwrap_or(0.0)
+                    -100.0 * improvement.get(*k).copied().unwrap_or(0.0)
                 );
             }
         }

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use hisrl_envs::env::apply_override;
+use hisrl_envs::policy::InitScheme;
 use hisrl_envs::ConfigError;
 use serde::{Deserialize, Serialize};
 
@@ -356,6 +357,17 @@ impl TrainConfig {
             });
         }
         Ok(())
+    }
+}
+
+impl NetworkSection {
+    /// The initialisation scheme (`he_init`: He, else Glorot).
+    pub fn init_scheme(&self) -> InitScheme {
+        if self.he_init {
+            InitScheme::He
+        } else {
+            InitScheme::Glorot
+        }
     }
 }
 

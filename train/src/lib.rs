@@ -8,6 +8,7 @@ pub mod config;
 pub mod emulator;
 mod error;
 pub mod evaluation;
+pub mod export;
 pub mod flat;
 pub mod logging;
 pub mod ppo;

@@ -8,7 +8,7 @@ use std::time::Instant;
 use burn::module::Module;
 use burn::tensor::Device;
 use hisrl_envs::env::{env_config, Env, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
-use hisrl_envs::policy::{InitScheme, LayerFile, NormalizerFile, PolicyFile, QnnPolicy};
+use hisrl_envs::policy::{LayerFile, PolicyFile, QnnPolicy};
 use hisrl_envs::ConfigError;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -21,6 +21,7 @@ use crate::adam::Adam;
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
 use crate::config::{EmulatorSection, TrainConfig};
 use crate::evaluation::{EvalResult, Evaluator};
+use crate::export::{export_policy, Provenance};
 use crate::flat::{layers_len, push_layers, read_layers};
 use crate::logging::ScalarLog;
 use crate::ppo::{RunOutcome, RunPaths};
@@ -118,11 +119,7 @@ impl EmulatorTrainer {
             }
             .into());
         }
-        let scheme = if cfg.network.he_init {
-            InitScheme::He
-        } else {
-            InitScheme::Glorot
-        };
+        let scheme = cfg.network.init_scheme();
         let mut ctl = PolicyFile::initialise_with(
             "",
             "",
@@ -197,31 +194,19 @@ impl EmulatorTrainer {
 
     /// The frozen controller with the normaliser and metadata.
     pub fn policy_file(&self) -> PolicyFile {
-        let mut f = PolicyFile::initialise(
-            &self.env_cfg.id,
-            &self.env_cfg.config_hash(),
-            self.obs_dim,
+        export_policy(
+            &self.controller,
             self.act_dim,
-            &[],
-            0,
-        );
-        f.layers = self.controller.clone();
-        f.observation = self.evaluator.observation_names().to_vec();
-        f.obs_norm = Some(NormalizerFile {
-            mean: self.norm.mean.clone(),
-            var: self.norm.var.clone(),
-        });
-        f.metadata.algorithm = "emulator".into();
-        f.metadata.steps = self.global_step;
-        f.metadata.seed = self.cfg.seed;
-        f.metadata.git_commit = self.git_commit.clone();
-        f.metadata.init_scheme = Some(if self.cfg.network.he_init {
-            InitScheme::He
-        } else {
-            InitScheme::Glorot
-        });
-        f.metadata.init_output_gain = Some(self.cfg.network.actor_output_gain);
-        f
+            &self.env_cfg,
+            self.evaluator.observation_names(),
+            &self.norm,
+            &self.cfg,
+            Provenance {
+                algorithm: "emulator",
+                steps: self.global_step,
+                git_commit: self.git_commit.clone(),
+            },
+        )
     }
 
     /// Collects one round of transitions (the first round also fixes the normaliser).

@@ -14,7 +14,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::controllers::{Controller, PlantView};
 use hisrl_envs::env::{env_config, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
-use hisrl_envs::policy::{InitScheme, NormalizerFile, PolicyFile, QnnPolicy};
+use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -27,6 +27,7 @@ use crate::agent::{AgentParams, AgentShape};
 use crate::checkpoint::{Checkpoint, RngState, TrainerState, STATE_FORMAT, STATE_VERSION};
 use crate::config::{PpoSection, TrainConfig};
 use crate::evaluation::{EvalResult, Evaluator};
+use crate::export::{export_policy, Provenance};
 use crate::flat::values;
 use crate::logging::ScalarLog;
 use crate::progress::Progress;
@@ -136,15 +137,10 @@ impl PpoTrainer {
             actor_hidden: cfg.network.actor_hidden.clone(),
             critic_hidden: cfg.network.critic_hidden.clone(),
         };
-        let scheme = if cfg.network.he_init {
-            InitScheme::He
-        } else {
-            InitScheme::Glorot
-        };
         let params = AgentParams::initialise(
             shape,
             cfg.seed,
-            scheme,
+            cfg.network.init_scheme(),
             cfg.network.actor_output_gain,
             cfg.network.init_log_std,
         );
@@ -289,25 +285,19 @@ impl PpoTrainer {
 
     /// The frozen actor with the current normaliser and metadata.
     pub fn policy_file(&self) -> PolicyFile {
-        let mut f = self
-            .params
-            .actor_file(&self.env_cfg.id, &self.env_cfg.config_hash());
-        f.observation = self.evaluator.observation_names().to_vec();
-        f.obs_norm = Some(NormalizerFile {
-            mean: self.obs_rms.mean.clone(),
-            var: self.obs_rms.var.clone(),
-        });
-        f.metadata.algorithm = "ppo".into();
-        f.metadata.steps = self.global_step;
-        f.metadata.seed = self.cfg.seed;
-        f.metadata.git_commit = self.git_commit.clone();
-        f.metadata.init_output_gain = Some(self.cfg.network.actor_output_gain);
-        f.metadata.init_scheme = Some(if self.cfg.network.he_init {
-            InitScheme::He
-        } else {
-            InitScheme::Glorot
-        });
-        f
+        export_policy(
+            &self.params.actor,
+            self.params.shape.act_dim,
+            &self.env_cfg,
+            self.evaluator.observation_names(),
+            &self.obs_rms,
+            &self.cfg,
+            Provenance {
+                algorithm: "ppo",
+                steps: self.global_step,
+                git_commit: self.git_commit.clone(),
+            },
+        )
     }
 
     fn checkpoint(&self) -> Checkpoint {
