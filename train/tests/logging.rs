@@ -23,7 +23,7 @@ fn crc32c(data: &[u8]) -> u32 {
 
 /// TFRecord's masking of a CRC.
 fn masked(crc: u32) -> u32 {
-    ((crc >> 15) | (crc << 17)).wrapping_add(0xa282_ead8)
+    crc.rotate_right(15).wrapping_add(0xa282_ead8)
 }
 
 fn varint(b: &[u8], at: &mut usize) -> u64 {

@@ -325,7 +325,8 @@ impl PpoTrainer {
     pub fn run(&mut self, stop_after: Option<u64>) -> Result<RunOutcome, TrainError> {
         let mut log = ScalarLog::open(&self.paths.log_dir)?;
         let updates = self.cfg.total_steps.div_ceil(self.batch_size() as u64);
-        let mut progress = Progress::new(self.cfg.total_steps, self.global_step);
+        // whole rollouts: the run ends at the first multiple of the batch ≥ total_steps
+        let mut progress = Progress::new(updates * self.batch_size() as u64, self.global_step);
         let mut last_checkpoint = None;
         let ckpt_every = self.checkpoint_interval();
         let eval_every = self.eval_interval();
