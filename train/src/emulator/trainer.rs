@@ -329,11 +329,10 @@ impl EmulatorTrainer {
         Ok(last)
     }
 
-    /// One-step and multi-step accuracy on the held-out episodes.
-    pub fn measure_accuracy(&mut self) -> EmulatorAccuracy {
-        let Some(scales) = self.scales.clone() else {
-            return EmulatorAccuracy::default();
-        };
+    /// One-step and multi-step accuracy on the held-out episodes (`None` without held-out
+    /// pieces of at least the multi-step length).
+    pub fn measure_accuracy(&mut self) -> Option<EmulatorAccuracy> {
+        let scales = self.scales.clone()?;
         let device = Device::flex();
         let (d, a) = (self.obs_dim, self.act_dim);
         let steps = self.es.horizon.max(20);
@@ -341,7 +340,7 @@ impl EmulatorTrainer {
         let stride = (starts.len() / 2000).max(1);
         let picked: Vec<(usize, usize)> = starts.into_iter().step_by(stride).collect();
         if picked.is_empty() {
-            return EmulatorAccuracy::default();
+            return None;
         }
         let b = picked.len();
         let gather = |off: usize| -> (Vec<f32>, Vec<f32>) {
@@ -374,13 +373,13 @@ impl EmulatorTrainer {
         }
         let (on, _) = gather(steps);
         let on = self.normalised(&on);
-        EmulatorAccuracy {
+        Some(EmulatorAccuracy {
             one_step_mse: mse(&pred1, &o1),
             one_step_persistence_mse: mse(&o0, &o1),
             steps,
             multi_step_mse: mse(&pred, &on),
             multi_step_persistence_mse: mse(&o0, &on),
-        }
+        })
     }
 
     /// `controller_steps` gradient steps of the controller through the frozen emulator; mean
@@ -484,30 +483,39 @@ impl EmulatorTrainer {
                 None,
             );
             let fit = self.fit_emulator(&mut log)?;
-            let acc = self.measure_accuracy();
-            self.accuracy = acc;
             let step = self.global_step;
-            log.scalar("emulator/one_step_mse", acc.one_step_mse, step)?;
-            log.scalar(
-                "emulator/one_step_persistence_mse",
-                acc.one_step_persistence_mse,
-                step,
-            )?;
-            log.scalar("emulator/multi_step_mse", acc.multi_step_mse, step)?;
-            log.scalar(
-                "emulator/multi_step_persistence_mse",
-                acc.multi_step_persistence_mse,
-                step,
-            )?;
+            let held_out = match self.measure_accuracy() {
+                Some(acc) => {
+                    self.accuracy = acc;
+                    for (tag, v) in [
+                        ("emulator/one_step_mse", acc.one_step_mse),
+                        (
+                            "emulator/one_step_persistence_mse",
+                            acc.one_step_persistence_mse,
+                        ),
+                        ("emulator/multi_step_mse", acc.multi_step_mse),
+                        (
+                            "emulator/multi_step_persistence_mse",
+                            acc.multi_step_persistence_mse,
+                        ),
+                    ] {
+                        log.scalar(tag, v, step)?;
+                    }
+                    format!(
+                        "held-out MSE one step {:.4} (no-change {:.4}), {} steps {:.4} (no-change {:.4})",
+                        acc.one_step_mse,
+                        acc.one_step_persistence_mse,
+                        acc.steps,
+                        acc.multi_step_mse,
+                        acc.multi_step_persistence_mse
+                    )
+                }
+                None => "no held-out episode piece long enough to measure the emulator".into(),
+            };
             progress.note(&format!(
-                "round {}: {} transitions, emulator loss {fit:.4}; held-out MSE one step {:.4} (no-change {:.4}), {} steps {:.4} (no-change {:.4})",
+                "round {}: {} transitions, emulator loss {fit:.4}; {held_out}",
                 round + 1,
                 self.data.transitions(),
-                acc.one_step_mse,
-                acc.one_step_persistence_mse,
-                acc.steps,
-                acc.multi_step_mse,
-                acc.multi_step_persistence_mse
             ));
             let j = self.train_controller(&mut log)?;
             let e = self.evaluator.evaluate(self.policy_file())?;
