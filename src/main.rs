@@ -1,5 +1,6 @@
 //! `hisrl`: simulate the half car with passive and HIS suspensions, inspect its modes and
-//! frequency responses. Exit codes: 0 success, 2 bad input, 1 runtime failure.
+//! frequency responses, train and compare controllers, reproduce the paper's study.
+//! Exit codes: 0 success, 2 bad input, 1 runtime failure.
 use std::process::ExitCode;
 
 use clap::Parser;
