@@ -53,11 +53,6 @@ impl ScalarLog {
         })
     }
 
-    /// The log directory.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     /// Records `value` under `tag` at environment step `step`.
     pub fn scalar(&mut self, tag: &str, value: f64, step: u64) -> Result<(), LogError> {
         self.tensorboard
