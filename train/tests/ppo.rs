@@ -168,3 +168,82 @@ fn config_errors_name_the_field() {
     assert!(err("ppo.learning_rat=1").contains("learning_rat"));
     assert!(err("eval.seed=9223372036854775808").contains("eval.seed"));
 }
+
+#[test]
+fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_update() {
+    // log π(a|s) as the rollout computes it (frozen f32 actor) against the burn graph's: at the
+    // acting parameters the ratio is 1, so approx_kl ≈ 0 and nothing is clipped; a shifted
+    // old log-probability moves approx_kl by the expected amount.
+    use burn::tensor::Device;
+    use hisrl_envs::controllers::{Controller, PlantView};
+    use hisrl_envs::policy::{InitScheme, QnnPolicy};
+    use hisrl_train::agent::{AgentParams, AgentShape};
+    use hisrl_train::ppo::{ppo_loss, LossCoefficients, Minibatch};
+    let shape = AgentShape {
+        obs_dim: 12,
+        act_dim: 2,
+        actor_hidden: vec![8],
+        critic_hidden: vec![8],
+    };
+    let params = AgentParams::initialise(shape, 3, InitScheme::Glorot, 1.0, -0.7);
+    let mut actor = QnnPolicy::from_file(params.actor_file("", ""), "actor");
+    let plant = PlantView {
+        state: &[],
+        road: [0.0; 2],
+    };
+    let b = 16;
+    let mut mb = Minibatch {
+        size: b,
+        ..Minibatch::default()
+    };
+    let std: Vec<f32> = params.log_std.iter().map(|l| l.exp()).collect();
+    for s in 0..b {
+        let obs: Vec<f32> = (0..12)
+            .map(|k| (((s * 12 + k) * 7919 % 23) as f32 - 11.0) / 6.0)
+            .collect();
+        let mut mu = [0.0f32; 2];
+        actor.act(&obs, &plant, &mut mu);
+        let eps = [0.3 * (s as f32 - 8.0) / 8.0, -0.5 + 0.06 * s as f32];
+        let mut lp = 0.0;
+        for j in 0..2 {
+            mb.actions.push(mu[j] + std[j] * eps[j]);
+            lp += -0.5 * eps[j] * eps[j] - params.log_std[j] - 0.918_938_5;
+        }
+        mb.obs.extend(obs);
+        mb.old_log_probs.push(lp);
+        mb.advantages.push(1.0);
+        mb.returns.push(0.0);
+        mb.old_values.push(0.0);
+    }
+    let c = LossCoefficients {
+        clip: 0.2,
+        vf: 0.5,
+        ent: 0.0,
+        clip_value: false,
+    };
+    let device = Device::flex().autodiff();
+    let agent = params.module(&device);
+    let (_, stats) = ppo_loss(&agent, &mb, c, &device);
+    // burn vs frozen forward agree to 1e-5 (parity test), so log-ratios are ≲ 1e-4 and the
+    // KL estimate ≈ ½ l² ≲ 1e-8
+    assert!(stats.approx_kl.abs() < 1e-8, "{}", stats.approx_kl);
+    assert_eq!(stats.clipfrac, 0.0);
+    // policy loss at ratio 1 with unit advantages is −1
+    assert!(
+        (stats.policy_loss + 1.0).abs() < 1e-4,
+        "{}",
+        stats.policy_loss
+    );
+    // entropy of a diagonal Gaussian: Σ (ln σ + ½ ln 2πe)
+    let h: f32 = params.log_std.iter().map(|l| l + 1.418_938_5).sum();
+    assert!((stats.entropy - h).abs() < 1e-5);
+    // old log-probabilities 0.1 higher: log ratio −0.1 everywhere, KL ≈ e^−0.1 − 1 + 0.1
+    mb.old_log_probs.iter_mut().for_each(|l| *l += 0.1);
+    let (_, stats) = ppo_loss(&agent, &mb, c, &device);
+    let want = (-0.1f32).exp() - 1.0 + 0.1;
+    assert!(
+        (stats.approx_kl - want).abs() < 1e-5,
+        "{} vs {want}",
+        stats.approx_kl
+    );
+}

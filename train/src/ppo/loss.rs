@@ -117,8 +117,9 @@ pub fn ppo_loss(
         - entropy.clone().mul_scalar(c.ent);
 
     let lr = values(log_ratio.detach());
-    let approx_kl = lr.iter().map(|l| l.exp() - 1.0 - l).sum::<f32>() / b as f32;
-    let clipfrac = lr.iter().filter(|l| (l.exp() - 1.0).abs() > c.clip).count() as f32 / b as f32;
+    // e^l − 1 − l via exp_m1: no cancellation for the tiny log-ratios of the first epoch
+    let approx_kl = lr.iter().map(|l| l.exp_m1() - l).sum::<f32>() / b as f32;
+    let clipfrac = lr.iter().filter(|l| l.exp_m1().abs() > c.clip).count() as f32 / b as f32;
     let scalar = |t: Tensor<1>| values(t.detach()).first().copied().unwrap_or(f32::NAN);
     let stats = LossStats {
         policy_loss: scalar(policy_loss),
