@@ -14,6 +14,17 @@ fn is_png(path: &Path) -> bool {
     bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG\r\n\x1a\n")
 }
 
+/// Writes an untrained policy for env `id` (hidden widths, init seed) to `path`.
+fn untrained_policy(id: &str, hidden: &[usize], seed: u64, path: &Path) -> std::path::PathBuf {
+    use hisrl::envs::env::make;
+    use hisrl::envs::policy::PolicyFile;
+    let env = make(id, &[]).unwrap();
+    let mut f = PolicyFile::initialise(id, &env.config().config_hash(), 12, 2, hidden, seed);
+    f.observation = env.observation_names().to_vec();
+    f.save(path).unwrap();
+    path.to_path_buf()
+}
+
 const SUMMARY_KEYS: [&str; 14] = [
     "peak_body",
     "peak_wheel_l",
@@ -376,21 +387,8 @@ fn bench_json_has_the_figures() {
 
 #[test]
 fn compare_takes_untrained_and_a_policy_file_and_refuses_a_mismatched_one() {
-    use hisrl::envs::env::make;
-    use hisrl::envs::policy::PolicyFile;
     let dir = tempfile::tempdir().unwrap();
-    let env = make("Passive-Active-v0", &[]).unwrap();
-    let mut f = PolicyFile::initialise(
-        "Passive-Active-v0",
-        &env.config().config_hash(),
-        12,
-        2,
-        &[16],
-        4,
-    );
-    f.observation = env.observation_names().to_vec();
-    let path = dir.path().join("mine.json");
-    f.save(&path).unwrap();
+    let path = untrained_policy("Passive-Active-v0", &[16], 4, &dir.path().join("mine.json"));
     let out = dir.path().join("cmp");
     let o = hisrl(&[
         "compare",
@@ -581,21 +579,8 @@ fn train_refuses_bad_settings_with_exit_code_2_naming_the_field() {
 
 #[test]
 fn paper_writes_the_report_table_and_figures() {
-    use hisrl::envs::env::make;
-    use hisrl::envs::policy::PolicyFile;
     let dir = tempfile::tempdir().unwrap();
-    let env = make("HisPaper-Active-v0", &[]).unwrap();
-    let mut f = PolicyFile::initialise(
-        "HisPaper-Active-v0",
-        &env.config().config_hash(),
-        12,
-        2,
-        &[8],
-        3,
-    );
-    f.observation = env.observation_names().to_vec();
-    let policy = dir.path().join("his.json");
-    f.save(&policy).unwrap();
+    let policy = untrained_policy("HisPaper-Active-v0", &[8], 3, &dir.path().join("his.json"));
     let out = dir.path().join("paper");
     let o = hisrl(&[
         "paper",

@@ -5,6 +5,8 @@ use hisrl_envs::env::{EnvConfig, HisEnv};
 use hisrl_envs::evaluate::{held_out_specs, run_episode, EvaluateError};
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 
+use crate::logging::{LogError, ScalarLog};
+
 /// Held-out evaluation of the deterministic policy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EvalResult {
@@ -16,6 +18,20 @@ pub struct EvalResult {
     pub rms_travel: [f64; 2],
     /// The same for the passive controller [m].
     pub passive_rms_travel: [f64; 2],
+}
+
+impl EvalResult {
+    /// Records it as the `eval/*` scalars at environment step `step`.
+    pub fn log(&self, log: &mut ScalarLog, step: u64) -> Result<(), LogError> {
+        log.scalar("eval/rms_acc_w", self.rms_acc_w, step)?;
+        log.scalar(
+            "eval/improvement_vs_passive",
+            self.improvement_vs_passive,
+            step,
+        )?;
+        log.scalar("eval/rms_travel_l", self.rms_travel[0], step)?;
+        log.scalar("eval/rms_travel_r", self.rms_travel[1], step)
+    }
 }
 
 /// An evaluator with its own environment; the passive figures are computed once.

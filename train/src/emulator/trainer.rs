@@ -519,14 +519,7 @@ impl EmulatorTrainer {
             ));
             let j = self.train_controller(&mut log)?;
             let e = self.evaluator.evaluate(self.policy_file())?;
-            log.scalar("eval/rms_acc_w", e.rms_acc_w, step)?;
-            log.scalar(
-                "eval/improvement_vs_passive",
-                e.improvement_vs_passive,
-                step,
-            )?;
-            log.scalar("eval/rms_travel_l", e.rms_travel[0], step)?;
-            log.scalar("eval/rms_travel_r", e.rms_travel[1], step)?;
+            e.log(&mut log, step)?;
             progress.note(&format!(
                 "round {}: controller objective {j:.4}; eval rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
                 round + 1,

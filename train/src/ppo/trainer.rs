@@ -346,14 +346,7 @@ impl PpoTrainer {
             if self.update % eval_every == 0 || last {
                 let e = self.evaluate()?;
                 let step = self.global_step;
-                log.scalar("eval/rms_acc_w", e.rms_acc_w, step)?;
-                log.scalar(
-                    "eval/improvement_vs_passive",
-                    e.improvement_vs_passive,
-                    step,
-                )?;
-                log.scalar("eval/rms_travel_l", e.rms_travel[0], step)?;
-                log.scalar("eval/rms_travel_r", e.rms_travel[1], step)?;
+                e.log(&mut log, step)?;
                 self.last_eval = Some(e);
                 progress.note(&format!(
                     "step {step}: eval rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
