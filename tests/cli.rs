@@ -611,8 +611,51 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
         "step_0000000384"
     );
 
+    // resume refuses changes of the model or the rollout's shape, naming the field
+    for (bad, field) in [
+        ("network.actor_hidden=[12]", "network"),
+        ("env.num_envs=4", "env.num_envs"),
+        ("ppo.rollout_steps=8", "ppo.rollout_steps"),
+    ] {
+        let o = hisrl(&[
+            "train",
+            "--resume",
+            run.to_str().unwrap(),
+            "--set",
+            bad,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("`{field}`")), "{bad}: {err}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(run.join("latest")).unwrap().trim(),
+        "step_0000000384"
+    );
+
+    // the same run again is refused (exit 2, naming the ways on) and leaves the run intact;
+    // with --force it is replaced
+    let mut again = vec!["train"];
+    again.extend(TINY);
+    again.extend(["--compare-episodes", "0", "--out", out.to_str().unwrap()]);
+    let o = hisrl(&again);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--force") && err.contains("--resume"), "{err}");
+    assert!(run.join("step_0000000384/state.json").exists());
+    again.push("--force");
+    let o = hisrl(&again);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(run.join("latest")).unwrap().trim(),
+        "step_0000000256"
+    );
+    assert!(!run.join("step_0000000384").exists());
+
     // a corrupt checkpoint is exit code 2 naming the file
-    let state = run.join("step_0000000384/state.json");
+    let state = run.join("step_0000000256/state.json");
     std::fs::write(&state, "{").unwrap();
     let o = hisrl(&[
         "train",

@@ -94,6 +94,17 @@ pub enum CliError {
         #[source]
         source: csv::Error,
     },
+    /// A fresh run whose name is taken (exit code 2).
+    #[error(
+        "run {name:?} already exists in {dir:?}: continue it with `--resume {dir:?}`, replace it \
+         with `--force`, or name a new one with `--set name=<other>`"
+    )]
+    RunExists {
+        /// The run name.
+        name: String,
+        /// Its existing directory.
+        dir: PathBuf,
+    },
     /// A policy file that cannot be used (exit code 2).
     #[error(transparent)]
     Policy(hisrl::envs::policy::PolicyError),
@@ -140,7 +151,7 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) | Self::Policy(_) | Self::Checkpoint(_) => 2,
+            Self::Config(_) | Self::Policy(_) | Self::Checkpoint(_) | Self::RunExists { .. } => 2,
             Self::Train(e)
                 if matches!(
                     **e,

@@ -37,6 +37,9 @@ pub struct PaperArgs {
     /// `--out`/train) and use it instead of `--policy`.
     #[arg(long)]
     train: bool,
+    /// With `--train`: replace a previous training run in `--out`/train.
+    #[arg(long, requires = "train")]
+    force: bool,
     /// Output directory (created).
     #[arg(long, default_value = "out/paper")]
     out: PathBuf,
@@ -322,7 +325,7 @@ fn run_with(
 pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
     let policy_arg = if args.train {
         let out = args.out.join("train");
-        train::run(TrainArgs::for_paper(out.clone()))?;
+        train::run(TrainArgs::for_paper(out.clone(), args.force))?;
         out.join("checkpoints/ppo-his")
     } else {
         args.policy.clone()

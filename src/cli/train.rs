@@ -32,6 +32,10 @@ pub struct TrainArgs {
     /// Output directory (created): runs/, checkpoints/, compare/.
     #[arg(long, default_value = "out/train")]
     out: PathBuf,
+    /// Replace an existing run of the same name (its logs and checkpoints are deleted once the
+    /// config has been checked); without it an existing run is an error.
+    #[arg(long)]
+    force: bool,
     /// Held-out road episodes of the final comparison (0 skips it).
     #[arg(long, default_value_t = 10)]
     compare_episodes: usize,
@@ -41,13 +45,15 @@ pub struct TrainArgs {
 }
 
 impl TrainArgs {
-    /// The default recipe on the paper's HIS (`HisPaper-Active-v0`, run `ppo-his`) into `out`.
-    pub fn for_paper(out: PathBuf) -> Self {
+    /// The default recipe on the paper's HIS (`HisPaper-Active-v0`, run `ppo-his`) into `out`;
+    /// `force` replaces a previous run there.
+    pub fn for_paper(out: PathBuf, force: bool) -> Self {
         Self {
             config: None,
             set: vec!["env.id=HisPaper-Active-v0".into(), "name=ppo-his".into()],
             resume: None,
             out,
+            force,
             compare_episodes: 10,
             json: false,
         }
@@ -66,9 +72,17 @@ fn git_commit() -> Option<String> {
         .filter(|s| !s.is_empty())
 }
 
-fn remove_previous(dir: &Path) -> Result<(), CliError> {
-    if dir.exists() {
-        eprintln!("replacing the previous run in {}", dir.display());
+/// Makes room for a fresh run in `dirs`: an existing one is an error naming the ways on,
+/// unless `force` (then it is deleted; the caller has validated everything before).
+fn claim_run(name: &str, dirs: &[&Path], force: bool) -> Result<(), CliError> {
+    for dir in dirs.iter().filter(|d| d.exists()) {
+        if !force {
+            return Err(CliError::RunExists {
+                name: name.into(),
+                dir: dir.to_path_buf(),
+            });
+        }
+        eprintln!("--force: deleting the previous run in {}", dir.display());
         std::fs::remove_dir_all(dir).map_err(|source| CliError::Io {
             path: dir.to_path_buf(),
             source,
@@ -115,8 +129,10 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             let step_dir = resolve(dir).map_err(CliError::Checkpoint)?;
             let mut ckpt = Checkpoint::load(&step_dir).map_err(CliError::Checkpoint)?;
             if !args.set.is_empty() {
-                ckpt.config =
+                let changed =
                     TrainConfig::parse(&ckpt.config.to_toml(), "checkpoint config", &args.set)?;
+                changed.check_resumable_from(&ckpt.config)?;
+                ckpt.config = changed;
             }
             let run_dir = step_dir
                 .parent()
@@ -139,8 +155,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 log_dir: args.out.join("runs").join(&cfg.name),
                 checkpoint_dir: args.out.join("checkpoints").join(&cfg.name),
             };
-            remove_previous(&paths.log_dir)?;
-            remove_previous(&paths.checkpoint_dir)?;
+            claim_run(
+                &cfg.name,
+                &[&paths.log_dir, &paths.checkpoint_dir],
+                args.force,
+            )?;
             let steps = match &cfg.emulator {
                 Some(e) if cfg.algorithm == "emulator" => {
                     format!("{} rounds of {} collected steps", e.rounds, e.collect_steps)

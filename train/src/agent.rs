@@ -12,6 +12,7 @@ use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
 
 use crate::flat::{layers_len, push_grad, push_layers, push_mlp_grad, read_layers, values};
 use crate::quaternion::QuaternionMlp;
+use crate::seeds;
 
 /// Layer widths of the agent's two networks.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,7 +54,7 @@ pub struct AgentParams {
 impl AgentParams {
     /// The agent at its initialisation: actor from `PolicyFile::initialise_with(seed)` with
     /// its output layer scaled by `output_gain` (so the `untrained` baseline of the same seed
-    /// and gain is this very actor), critic from `seed + 1`, log-std `init_log_std`.
+    /// and gain is this very actor), critic from the derived stream [`seeds::CRITIC`], log-std `init_log_std`.
     pub fn initialise(
         shape: AgentShape,
         seed: u64,
@@ -69,7 +70,7 @@ impl AgentParams {
         Self {
             actor: actor.layers,
             log_std: vec![init_log_std; shape.act_dim],
-            critic: init(&shape.critic_hidden, 1, seed.wrapping_add(1)).layers,
+            critic: init(&shape.critic_hidden, 1, seeds::derive(seed, seeds::CRITIC)).layers,
             shape,
         }
     }

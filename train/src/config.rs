@@ -221,6 +221,37 @@ impl TrainConfig {
         toml::to_string(self).unwrap_or_default()
     }
 
+    /// Checks that `self` (a checkpoint's config with `--set` applied) may continue the run
+    /// saved with `saved`: the model, the rollout's shape and what seeds the run's streams stay
+    /// as they were (anything else — length, learning rate, evaluation, checkpointing,
+    /// threads — may change). The error names the first field that differs.
+    pub fn check_resumable_from(&self, saved: &TrainConfig) -> Result<(), ConfigError> {
+        let fixed: [(&str, bool); 8] = [
+            ("algorithm", self.algorithm == saved.algorithm),
+            ("name", self.name == saved.name),
+            ("seed", self.seed == saved.seed),
+            ("network", self.network == saved.network),
+            ("env.id", self.env.id == saved.env.id),
+            ("env.set", self.env.set == saved.env.set),
+            ("env.num_envs", self.env.num_envs == saved.env.num_envs),
+            (
+                "ppo.rollout_steps",
+                self.ppo.as_ref().map(|p| p.rollout_steps)
+                    == saved.ppo.as_ref().map(|p| p.rollout_steps),
+            ),
+        ];
+        match fixed.iter().find(|(_, same)| !same) {
+            Some((field, _)) => Err(ConfigError::Override {
+                entry: format!("--resume --set {field}=…"),
+                reason: format!(
+                    "`{field}` shapes the saved model, rollout or random streams and cannot change \
+                     on resume; start a new run (another `name`) instead"
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let missing = |section: &str| ConfigError::Override {

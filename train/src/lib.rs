@@ -14,5 +14,6 @@ pub mod logging;
 pub mod ppo;
 pub mod progress;
 pub mod quaternion;
+pub mod seeds;
 
 pub use error::TrainError;

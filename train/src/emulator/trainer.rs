@@ -27,6 +27,7 @@ use crate::logging::ScalarLog;
 use crate::ppo::{RunOutcome, RunPaths};
 use crate::progress::Progress;
 use crate::quaternion::QuaternionMlp;
+use crate::seeds;
 use crate::TrainError;
 
 /// Accuracy of the emulator on held-out episodes (normalised observation units).
@@ -137,7 +138,7 @@ impl EmulatorTrainer {
             emu_in,
             obs_dim,
             &es.emulator_hidden,
-            cfg.seed.wrapping_add(2),
+            seeds::derive(cfg.seed, seeds::EMULATOR),
             scheme,
         )
         .layers;
@@ -145,14 +146,14 @@ impl EmulatorTrainer {
             .map(|_| HisEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let mut envs = VecEnv::new(envs, cfg.env.threads)?;
-        envs.reset(cfg.seed ^ 0x0065_6d75_6c61_746f); // "emulato"
+        envs.reset(seeds::derive(cfg.seed, seeds::ROADS));
         Ok(Self {
             controller_adam: Adam::new(layers_len(&ctl.layers)),
             emulator_adam: Adam::new(layers_len(&emulator)),
             controller: ctl.layers,
             emulator,
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
-            rng: ChaCha8Rng::seed_from_u64(cfg.seed ^ 0x0073_7065_6369_616c), // "special"
+            rng: ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::SPECIALIZED)),
             norm: RunningMeanVar::new(obs_dim),
             scales: None,
             data: Dataset::new(obs_dim, act_dim),

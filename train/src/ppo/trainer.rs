@@ -31,6 +31,7 @@ use crate::export::{export_policy, Provenance};
 use crate::flat::values;
 use crate::logging::ScalarLog;
 use crate::progress::Progress;
+use crate::seeds;
 use crate::TrainError;
 use hisrl_envs::ConfigError;
 
@@ -84,18 +85,6 @@ pub struct PpoTrainer {
     last_eval: Option<EvalResult>,
 }
 
-/// splitmix64: decorrelates derived seeds.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
-/// Names of the trainer's streams, mixed into the seed.
-const STREAM_TRAINER: u64 = 0x0074_7261_696e_6572; // "trainer"
-const STREAM_ROADS: u64 = 0x0072_6f61_6473; // "roads"
-
 fn rng_state(rng: &ChaCha8Rng) -> RngState {
     RngState {
         seed: rng.get_seed().iter().map(|b| format!("{b:02x}")).collect(),
@@ -144,7 +133,7 @@ impl PpoTrainer {
             cfg.network.actor_output_gain,
             cfg.network.init_log_std,
         );
-        let rng = ChaCha8Rng::seed_from_u64(mix(cfg.seed ^ STREAM_TRAINER));
+        let rng = ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::TRAINER));
         let adam = Adam::new(params.len());
         let obs_dim = params.shape.obs_dim;
         Self::assemble(
@@ -385,8 +374,10 @@ impl PpoTrainer {
         let (n, t_max) = (self.cfg.env.num_envs, self.ppo.rollout_steps);
         let (d, a) = (self.params.shape.obs_dim, self.params.shape.act_dim);
         if self.fresh_process || self.update % self.checkpoint_interval() == 0 {
-            self.envs
-                .reset(mix(self.cfg.seed ^ STREAM_ROADS ^ mix(self.update)));
+            self.envs.reset(seeds::derive(
+                seeds::derive(self.cfg.seed, seeds::ROADS),
+                self.update,
+            ));
             self.prev_done.iter_mut().for_each(|p| *p = false);
             self.ret_acc.iter_mut().for_each(|r| *r = 0.0);
             self.fresh_process = false;
