@@ -19,7 +19,7 @@ fn untrained_policy(id: &str, hidden: &[usize], seed: u64, path: &Path) -> std::
     use hisrl::envs::env::make;
     use hisrl::envs::policy::PolicyFile;
     let env = make(id, &[]).unwrap();
-    let mut f = PolicyFile::initialise(id, &env.config().config_hash(), 12, 2, hidden, seed);
+    let mut f = PolicyFile::initialise(id, &env.config_hash(), 12, 2, hidden, seed);
     f.observation = env.observation_names().to_vec();
     f.save(path).unwrap();
     path.to_path_buf()
@@ -591,6 +591,35 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
     assert!(v["metrics"]["rms_acc_w"]["ci95"][1].is_number());
     assert!(v["improvement_vs_passive"]["rms_acc_w"].is_number());
     assert!(eval_out.join("eval.json").exists());
+
+    // the policy pins its env (overrides included): asking for another one is refused, naming
+    // the first difference, unless --allow-env-mismatch
+    let policy: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("policy.json")).unwrap()).unwrap();
+    assert_eq!(policy["env"]["config"]["episode"]["seconds"], 0.25);
+    assert_eq!(policy["env"]["suspension"]["name"], "passive");
+    let mismatch = [
+        "eval",
+        "--checkpoint",
+        run.to_str().unwrap(),
+        "--episodes",
+        "1",
+        "--set",
+        "action.max_force=3000",
+        "--out",
+        eval_out.to_str().unwrap(),
+    ];
+    let o = hisrl(&mismatch);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("action.max_force") && err.contains("--allow-env-mismatch"),
+        "{err}"
+    );
+    let mut allowed = mismatch.to_vec();
+    allowed.push("--allow-env-mismatch");
+    let o = hisrl(&allowed);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     // resuming a finished run with a longer budget continues from its last checkpoint
     let o = hisrl(&[

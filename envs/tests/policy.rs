@@ -1,7 +1,7 @@
 //! The frozen quaternion policy: Hamilton-product layers, parameter count, initialisation
 //! statistics, file round trip, and bad files as errors (not panics).
 use hisrl_envs::controllers::{Controller, PlantView};
-use hisrl_envs::env::make;
+use hisrl_envs::env::{make, HisEnv};
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};
 
@@ -101,14 +101,7 @@ fn initial_weights_have_e_modulus_squared_four_sigma_squared() {
 #[test]
 fn a_policy_file_round_trips_and_drives_an_environment() {
     let mut env = make("HisPaper-Active-v0", &["episode.seconds=1".into()]).unwrap();
-    let f = PolicyFile::initialise(
-        &env.config().id,
-        &env.config().config_hash(),
-        12,
-        2,
-        &[16],
-        3,
-    );
+    let f = PolicyFile::initialise(&env.config().id, &env.config_hash(), 12, 2, &[16], 3);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("p.json");
     f.save(&path).unwrap();
@@ -176,4 +169,29 @@ fn corrupt_truncated_and_mismatched_files_are_errors_naming_the_file() {
         QnnPolicy::load(&dir.path().join("missing.json")),
         Err(PolicyError::Read { .. })
     ));
+}
+
+#[test]
+fn a_pinned_env_rebuilds_exactly_and_names_what_differs() {
+    let env = make("HisClassic-Active-v0", &[]).unwrap();
+    let pinned = env.pinned(&[]);
+    // rebuilt from the pinned contents even when no preset of that name exists any more
+    let mut renamed = pinned.clone();
+    renamed.config.suspension = "a-preset-removed-since".into();
+    let rebuilt = HisEnv::from_pinned(&renamed).unwrap();
+    assert_eq!(rebuilt.suspension(), env.suspension());
+    assert_eq!(pinned.first_difference(&pinned.clone()), None);
+    // a change of the suspension's contents (same preset name) changes the hash and is named
+    let mut stiffer = pinned.clone();
+    stiffer.suspension.vehicle.body_mass *= 1.1;
+    assert_ne!(stiffer.hash(), pinned.hash());
+    let d = pinned.first_difference(&stiffer).unwrap();
+    assert!(d.starts_with("suspension.vehicle.body_mass:"), "{d}");
+    // so does an env override; the overrides themselves are a record, not hashed
+    let other = make("HisClassic-Active-v0", &["action.max_force=3000".into()]).unwrap();
+    let d = pinned.first_difference(&other.pinned(&[])).unwrap();
+    assert!(d.starts_with("config.action.max_force: 2000"), "{d}");
+    let mut recorded = pinned.clone();
+    recorded.overrides = vec!["episode.seconds=10".into()];
+    assert_eq!(recorded.hash(), pinned.hash());
 }

@@ -25,9 +25,10 @@ use super::CliError;
 /// Arguments of `hisrl compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    /// Environment id (see `hisrl envs`).
-    #[arg(long, default_value = "HisPaper-Active-v0")]
-    env: String,
+    /// Environment id (see `hisrl envs`); default: the env pinned in the first `--policy`,
+    /// else `HisPaper-Active-v0`.
+    #[arg(long)]
+    env: Option<String>,
     /// Controllers to compare, comma separated (passive is always included): passive,
     /// skyhook, groundhook, lqr, untrained.
     #[arg(long, default_value = "passive,skyhook,groundhook,lqr")]
@@ -44,6 +45,9 @@ pub struct CompareArgs {
     /// Overrides of the environment, `key=value` (repeatable).
     #[arg(long = "set")]
     set: Vec<String>,
+    /// Compare on `--env`/`--set` even where they differ from a policy's training env.
+    #[arg(long)]
+    allow_env_mismatch: bool,
     /// Output directory (created).
     #[arg(long, default_value = "out/compare")]
     out: PathBuf,
@@ -57,29 +61,26 @@ pub struct CompareArgs {
 
 impl CompareArgs {
     /// The comparison `hisrl train` ends with: `policy` against passive, LQR and the same
-    /// network untrained, on `env` with the default held-out seeds; `quiet` keeps stdout free
-    /// of the markdown table.
-    pub fn for_policy(
-        env: &str,
-        set: &[String],
-        policy: PathBuf,
-        episodes: usize,
-        out: PathBuf,
-        quiet: bool,
-    ) -> Self {
+    /// network untrained, on the env pinned in the policy, with the default test seeds;
+    /// `quiet` keeps stdout free of the markdown table.
+    pub fn for_policy(policy: PathBuf, episodes: usize, out: PathBuf, quiet: bool) -> Self {
         Self {
-            env: env.into(),
+            env: None,
             baselines: "passive,lqr,untrained".into(),
             policy: vec![policy],
             episodes,
             seed: 1_000_000_000,
-            set: set.to_vec(),
+            set: Vec::new(),
+            allow_env_mismatch: false,
             out,
             json: false,
             quiet,
         }
     }
 }
+
+/// The env compared on when neither `--env` nor a policy names one.
+const DEFAULT_ENV: &str = "HisPaper-Active-v0";
 
 /// Mean and 95 % bootstrap interval of one metric.
 #[derive(Clone, Debug, Serialize)]
@@ -229,8 +230,43 @@ pub fn check_held_out(episodes: usize, seed: u64) -> Result<(), CliError> {
 /// Runs `hisrl compare`; returns compare.json's object.
 pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     check_held_out(args.episodes, args.seed)?;
-    let cfg = env_config(&args.env, &args.set)?;
-    let mut env = HisEnv::new(cfg.clone())?;
+    // `untrained` is the compared policy's own network at its initialisation, when there is one
+    let reference = match args.policy.first() {
+        Some(p) => Some(controllers::load_policy_file(p)?),
+        None => None,
+    };
+    let mut env = match (&reference, args.policy.first()) {
+        (Some(file), Some(path)) => controllers::policy_env(
+            file,
+            &controllers::policy_path(path)?,
+            args.env.as_deref(),
+            &args.set,
+            args.allow_env_mismatch,
+        )?,
+        _ => HisEnv::new(env_config(
+            args.env.as_deref().unwrap_or(DEFAULT_ENV),
+            &args.set,
+        )?)?,
+    };
+    let cfg = env.config().clone();
+    for p in args.policy.iter().skip(1) {
+        let file = controllers::load_policy_file(p)?;
+        if file.env.is_some()
+            && file.env_config_hash != env.config_hash()
+            && !args.allow_env_mismatch
+        {
+            return Err(CliError::EnvMismatch {
+                policy: p.clone(),
+                trained: file.env_id.clone(),
+                difference: format!(
+                    "env hash {} vs {} ({} is the env of the first --policy)",
+                    file.env_config_hash,
+                    env.config_hash(),
+                    cfg.id
+                ),
+            });
+        }
+    }
     let mut names: Vec<String> = vec!["passive".into()];
     for n in args
         .baselines
@@ -245,18 +281,13 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     if cfg.action.mode == ActionMode::SemiActive && names.iter().any(|n| n == "lqr") {
         eprintln!(
             "skipping lqr: state feedback needs active forces, {} drives valves",
-            args.env
+            cfg.id
         );
         names.retain(|n| n != "lqr");
     }
     for p in &args.policy {
         names.push(format!("policy:{}", p.display()));
     }
-    // `untrained` is the compared policy's own network at its initialisation, when there is one
-    let reference = match args.policy.first() {
-        Some(p) => Some(controllers::load_policy_file(p)?),
-        None => None,
-    };
     let mut ctls = names
         .iter()
         .map(|n| match (n.as_str(), &reference) {
@@ -279,7 +310,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     eprintln!(
         "comparing {} on {} ({} held-out episodes, seeds {}..{})",
         labels.join(", "),
-        args.env,
+        cfg.id,
         args.episodes,
         args.seed,
         args.seed + args.episodes as u64 - 1
@@ -309,7 +340,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         scfg.road.lateral_g = sc.lateral_g;
         scfg.episode.seconds = sc.seconds;
         scfg.episode.initial_noise = 0.0;
-        let mut senv = HisEnv::new(scfg)?;
+        let mut senv = HisEnv::with_suspension(scfg, env.suspension().clone())?;
         let spec = EpisodeSpec {
             class: cfg.road.classes[0],
             speed: 15.0,
@@ -355,7 +386,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         improvement.insert(label.clone(), m);
     }
     let report = serde_json::json!({
-        "env": args.env,
+        "env": cfg.id,
         "episodes": args.episodes,
         "seeds": specs.iter().map(|s| s.road_seed).collect::<Vec<_>>(),
         "speeds": specs.iter().map(|s| s.speed).collect::<Vec<_>>(),
@@ -369,7 +400,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     let path = args.out.join("compare.json");
     write_json(&path, &report, "compare")?;
     written.push(path);
-    let md = markdown(&args, &labels, &stats, &improvement, &scenarios);
+    let md = markdown(&args, &cfg.id, &labels, &stats, &improvement, &scenarios);
     let path = args.out.join("compare.md");
     std::fs::write(&path, &md).map_err(|source| CliError::Io {
         path: path.clone(),
@@ -397,6 +428,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
 
 fn markdown(
     args: &CompareArgs,
+    id: &str,
     labels: &[String],
     stats: &BTreeMap<String, BTreeMap<String, Stat>>,
     improvement: &BTreeMap<String, BTreeMap<String, f64>>,
@@ -404,7 +436,7 @@ fn markdown(
 ) -> String {
     let mut s = format!(
         "# compare on {}\n\n{} held-out road episodes per controller (seeds {}..{}); mean [95 % bootstrap CI] and change vs passive (negative = better for every metric here).\n\n",
-        args.env,
+        id,
         args.episodes,
         args.seed,
         args.seed + args.episodes as u64 - 1

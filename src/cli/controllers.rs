@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use hisrl::envs::controllers::{Controller, Groundhook, Lqr, Passive, Skyhook};
-use hisrl::envs::env::{Env, HisEnv};
+use hisrl::envs::env::{env_config, Env, HisEnv};
 use hisrl::envs::policy::{InitScheme, PolicyFile, QnnPolicy};
 use hisrl::envs::ConfigError;
 use hisrl::train::checkpoint;
@@ -28,10 +28,9 @@ pub fn build(name: &str, env: &HisEnv) -> Result<Box<dyn Controller>, CliError> 
             reason: e.to_string(),
         })?),
         "untrained" => {
-            let cfg = env.config();
             let mut file = PolicyFile::initialise(
-                &cfg.id,
-                &cfg.config_hash(),
+                &env.config().id,
+                &env.config_hash(),
                 env.observation_space().dim(),
                 env.action_space().dim(),
                 &DEFAULT_HIDDEN,
@@ -100,4 +99,61 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
     file.observation = trained.observation.clone();
     file.obs_norm = trained.obs_norm.clone();
     Box::new(QnnPolicy::from_file(file, "untrained"))
+}
+
+/// The environment to run the policy `file` (at `path`) on. With no `env`/`set` asked for: the
+/// env pinned in the file, rebuilt exactly (a note when today's preset of that name differs),
+/// or — for a file written before pinning — its id from today's registry, with a warning.
+/// Otherwise the env asked for, which must be the pinned one (same hash) unless
+/// `allow_mismatch`.
+pub fn policy_env(
+    file: &PolicyFile,
+    path: &Path,
+    env: Option<&str>,
+    set: &[String],
+    allow_mismatch: bool,
+) -> Result<HisEnv, CliError> {
+    let asked = env.is_some() || !set.is_empty();
+    let Some(pinned) = &file.env else {
+        if !asked {
+            eprintln!(
+                "warning: {} predates env pinning: evaluating on today's {} (pass --env/--set \
+                 to choose)",
+                path.display(),
+                file.env_id
+            );
+        }
+        return Ok(HisEnv::new(env_config(env.unwrap_or(&file.env_id), set)?)?);
+    };
+    if !asked {
+        let env = HisEnv::from_pinned(pinned)?;
+        let today = env_config(&pinned.config.id, &pinned.overrides)
+            .and_then(HisEnv::new)
+            .map(|e| e.pinned(&pinned.overrides));
+        if let Some(d) = today.ok().and_then(|t| pinned.first_difference(&t)) {
+            eprintln!(
+                "note: {} since training ({d}); evaluating on the env pinned in {}",
+                pinned.config.id,
+                path.display()
+            );
+        }
+        return Ok(env);
+    }
+    let requested = HisEnv::new(env_config(env.unwrap_or(&pinned.config.id), set)?)?;
+    let other = requested.pinned(set);
+    match pinned.first_difference(&other) {
+        Some(difference) if !allow_mismatch => Err(CliError::EnvMismatch {
+            policy: path.to_path_buf(),
+            trained: format!("{} {:?}", pinned.config.id, pinned.overrides),
+            difference,
+        }),
+        Some(difference) => {
+            eprintln!(
+                "warning: evaluating {} off its training env ({difference})",
+                path.display()
+            );
+            Ok(requested)
+        }
+        None => Ok(requested),
+    }
 }

@@ -5,12 +5,11 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::envs::controllers::{Controller, Passive};
-use hisrl::envs::env::{env_config, HisEnv};
 use hisrl::envs::evaluate::{held_out_specs, run_episode};
 use hisrl::envs::policy::QnnPolicy;
 
 use super::compare::{bootstrap, check_held_out, metric_map, Stat, KEY_METRICS};
-use super::controllers::policy_path;
+use super::controllers::{policy_env, policy_path};
 use super::output::{create_dir, to_json, write_json, Written};
 use super::CliError;
 
@@ -20,9 +19,15 @@ pub struct EvalArgs {
     /// A checkpoint directory (run directory or `step_<N>/`) or a policy file.
     #[arg(long)]
     checkpoint: PathBuf,
-    /// Environment id (default: the one the policy was trained on).
+    /// Environment id (default: the env pinned in the policy file, rebuilt exactly).
     #[arg(long)]
     env: Option<String>,
+    /// Overrides of the environment, `key=value` (repeatable).
+    #[arg(long = "set")]
+    set: Vec<String>,
+    /// Evaluate on `--env`/`--set` even where they differ from the policy's training env.
+    #[arg(long)]
+    allow_env_mismatch: bool,
     /// Held-out road episodes.
     #[arg(long, default_value_t = 10)]
     episodes: usize,
@@ -42,12 +47,15 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
     check_held_out(args.episodes, args.seed)?;
     let file = policy_path(&args.checkpoint)?;
     let probe = QnnPolicy::load(&file).map_err(CliError::Policy)?;
-    let id = args
-        .env
-        .clone()
-        .unwrap_or_else(|| probe.file().env_id.clone());
-    let cfg = env_config(&id, &[])?;
-    let mut env = HisEnv::new(cfg.clone())?;
+    let mut env = policy_env(
+        probe.file(),
+        &file,
+        args.env.as_deref(),
+        &args.set,
+        args.allow_env_mismatch,
+    )?;
+    let cfg = env.config().clone();
+    let id = cfg.id.clone();
     let mut policy = QnnPolicy::load_for(&file, &env).map_err(CliError::Policy)?;
     let mut passive = Passive::new(&env);
     let specs = held_out_specs(&cfg, args.episodes, args.seed);

@@ -105,6 +105,19 @@ pub enum CliError {
         /// Its existing directory.
         dir: PathBuf,
     },
+    /// An env asked for that is not the one a policy was trained on (exit code 2).
+    #[error(
+        "{policy:?} was trained on {trained}; the env asked for differs at {difference}. Drop \
+         --env/--set to evaluate on its own env, or pass --allow-env-mismatch"
+    )]
+    EnvMismatch {
+        /// The policy file.
+        policy: PathBuf,
+        /// Its pinned env id and overrides.
+        trained: String,
+        /// The first difference.
+        difference: String,
+    },
     /// A policy file that cannot be used (exit code 2).
     #[error(transparent)]
     Policy(hisrl::envs::policy::PolicyError),
@@ -151,7 +164,11 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_) | Self::Policy(_) | Self::Checkpoint(_) | Self::RunExists { .. } => 2,
+            Self::Config(_)
+            | Self::Policy(_)
+            | Self::Checkpoint(_)
+            | Self::RunExists { .. }
+            | Self::EnvMismatch { .. } => 2,
             Self::Train(e)
                 if matches!(
                     **e,

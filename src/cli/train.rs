@@ -201,8 +201,6 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
     let comparison = if args.compare_episodes > 0 {
         // the run directory (its latest checkpoint holds the final policy): `policy:<name>`
         let cargs = CompareArgs::for_policy(
-            &cfg.env.id,
-            &cfg.env.set,
             run_dir.clone(),
             args.compare_episodes,
             args.out.join("compare").join(&cfg.name),

@@ -1,6 +1,6 @@
 //! The frozen policy a trainer exports: its actor layers with the observation layout, the
 //! normaliser and the metadata that let `untrained` rebuild its starting point.
-use hisrl_envs::env::{EnvConfig, RunningMeanVar};
+use hisrl_envs::env::{PinnedEnv, RunningMeanVar};
 use hisrl_envs::policy::{LayerFile, NormalizerFile, PolicyFile};
 
 use crate::config::TrainConfig;
@@ -15,20 +15,21 @@ pub struct Provenance<'a> {
     pub git_commit: Option<String>,
 }
 
-/// A policy file holding `layers` (driving `act_dim` actions) for `env` (observation entry
-/// names `observation`), inputs normalised by `norm`, with the run's seed, init scheme and
-/// output gain in its metadata.
+/// A policy file holding `layers` (driving `act_dim` actions) for the pinned `env` (stored in
+/// the file; observation entry names `observation`), inputs normalised by `norm`, with the
+/// run's seed, init scheme and output gain in its metadata.
 pub fn export_policy(
     layers: &[LayerFile],
     act_dim: usize,
-    env: &EnvConfig,
+    env: &PinnedEnv,
     observation: &[String],
     norm: &RunningMeanVar,
     cfg: &TrainConfig,
     provenance: Provenance<'_>,
 ) -> PolicyFile {
     let obs_dim = layers.first().map_or(0, |l| l.d_input);
-    let mut f = PolicyFile::initialise(&env.id, &env.config_hash(), obs_dim, act_dim, &[], 0);
+    let mut f = PolicyFile::initialise(&env.config.id, &env.hash(), obs_dim, act_dim, &[], 0);
+    f.env = Some(env.clone());
     f.layers = layers.to_vec();
     f.observation = observation.to_vec();
     f.obs_norm = Some(NormalizerFile {

@@ -260,11 +260,6 @@ impl Default for EpisodeConfig {
 }
 
 impl EnvConfig {
-    /// FNV-1a hash of the resolved configuration (JSON), stored in policy files.
-    pub fn config_hash(&self) -> String {
-        crate::policy::fnv1a(&serde_json::to_string(self).unwrap_or_default())
-    }
-
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let r = &self.road;

@@ -47,12 +47,13 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::config::{ActionMode, EnvConfig, ObservationMode, RoadKind};
+use super::pinned::PinnedEnv;
 use super::spaces::BoxSpace;
 use super::{Env, EnvError, Info, Transition};
 use crate::error::ConfigError;
 use crate::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings};
+use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings, SuspensionConfig};
 use crate::presets;
 
 /// Set in every road seed an environment draws for itself (training): held-out evaluation
@@ -100,13 +101,29 @@ pub struct HisEnv {
     episode_return: f64,
     /// The episode's driver manoeuvre, if any.
     manoeuvre: Option<Manoeuvre>,
+    /// The suspension it was built on.
+    suspension: SuspensionConfig,
 }
 
 impl HisEnv {
-    /// Builds the environment from its configuration.
+    /// Builds the environment from its configuration (the suspension preset it names).
     pub fn new(cfg: EnvConfig) -> Result<Self, ConfigError> {
-        cfg.validate()?;
         let suspension = presets::suspension(&cfg.suspension)?;
+        Self::with_suspension(cfg, suspension)
+    }
+
+    /// Rebuilds a pinned environment exactly (its suspension contents, not today's preset).
+    pub fn from_pinned(pinned: &PinnedEnv) -> Result<Self, ConfigError> {
+        Self::with_suspension(pinned.config.clone(), pinned.suspension.clone())
+    }
+
+    /// Builds the environment of `cfg` on the given suspension (`cfg.suspension` then only
+    /// names it).
+    pub fn with_suspension(
+        cfg: EnvConfig,
+        suspension: SuspensionConfig,
+    ) -> Result<Self, ConfigError> {
+        cfg.validate()?;
         let model = HalfCarModel::new(&suspension)?;
         let n_act = match cfg.action.mode {
             ActionMode::Active => 2,
@@ -164,6 +181,7 @@ impl HisEnv {
             manoeuvre: None,
             sim,
             cfg,
+            suspension,
         };
         env.start_episode(env.episode)?;
         Ok(env)
@@ -172,6 +190,26 @@ impl HisEnv {
     /// The configuration.
     pub fn config(&self) -> &EnvConfig {
         &self.cfg
+    }
+
+    /// The suspension it runs (its contents, whatever preset name the config gives).
+    pub fn suspension(&self) -> &SuspensionConfig {
+        &self.suspension
+    }
+
+    /// This environment pinned (config and suspension contents), recording the overrides
+    /// that gave it.
+    pub fn pinned(&self, overrides: &[String]) -> PinnedEnv {
+        PinnedEnv {
+            config: self.cfg.clone(),
+            suspension: self.suspension.clone(),
+            overrides: overrides.to_vec(),
+        }
+    }
+
+    /// Hash of [`HisEnv::pinned`]: what a policy file's `env_config_hash` is compared with.
+    pub fn config_hash(&self) -> String {
+        self.pinned(&[]).hash()
     }
 
     /// Names (with scale) of the observation entries, in order.

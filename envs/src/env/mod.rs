@@ -6,6 +6,7 @@ pub use config::{
     RewardConfig, RoadKind, RoadSpec,
 };
 pub use his_env::{observation_names, EpisodeSpec, HisEnv, TRAINING_SEED_BIT};
+pub use pinned::PinnedEnv;
 pub use registry::{apply_override, env_config, env_ids, make};
 pub use spaces::BoxSpace;
 pub use vector::VecEnv;
@@ -16,6 +17,7 @@ pub use wrappers::{
 mod check;
 mod config;
 mod his_env;
+mod pinned;
 mod registry;
 mod spaces;
 mod vector;

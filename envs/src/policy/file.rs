@@ -76,8 +76,12 @@ pub struct PolicyFile {
     pub version: u32,
     /// Environment id the policy was trained on.
     pub env_id: String,
-    /// FNV-1a hash of that environment's resolved configuration (JSON).
+    /// FNV-1a hash of that environment pinned (config and suspension contents,
+    /// [`crate::env::PinnedEnv::hash`]).
     pub env_config_hash: String,
+    /// The environment it was trained on, complete (absent in files written before pinning).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub env: Option<crate::env::PinnedEnv>,
     /// Observation size.
     pub obs_dim: usize,
     /// Names of the observation entries it was trained on (the layout check on loading).
@@ -217,6 +221,17 @@ impl PolicyFile {
                 format: self.format.clone(),
                 version: self.version,
             });
+        }
+        if let Some(env) = &self.env {
+            if env.config.id != self.env_id || env.hash() != self.env_config_hash {
+                return Err(shape(format!(
+                    "its pinned env ({}, hash {}) does not match env_id {:?} / env_config_hash {}",
+                    env.config.id,
+                    env.hash(),
+                    self.env_id,
+                    self.env_config_hash
+                )));
+            }
         }
         if self.activation != "tanh" {
             return Err(shape(format!(
@@ -439,6 +454,7 @@ impl PolicyFile {
             version: VERSION,
             env_id: env_id.into(),
             env_config_hash: env_config_hash.into(),
+            env: None,
             obs_dim,
             observation: Vec::new(),
             act_dim,

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use burn::module::Module;
 use burn::tensor::Device;
-use hisrl_envs::env::{env_config, Env, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{env_config, Env, HisEnv, PinnedEnv, RunningMeanVar, VecEnv};
 use hisrl_envs::policy::{LayerFile, PolicyFile, QnnPolicy};
 use hisrl_envs::ConfigError;
 use rand::seq::SliceRandom;
@@ -66,7 +66,7 @@ pub struct EmulatorState {
 pub struct EmulatorTrainer {
     cfg: TrainConfig,
     es: EmulatorSection,
-    env_cfg: EnvConfig,
+    env: PinnedEnv,
     paths: RunPaths,
     git_commit: Option<String>,
     envs: VecEnv<HisEnv>,
@@ -165,7 +165,7 @@ impl EmulatorTrainer {
             obs_dim,
             act_dim,
             envs,
-            env_cfg,
+            env: probe.pinned(&cfg.env.set),
             paths,
             git_commit,
             es,
@@ -198,7 +198,7 @@ impl EmulatorTrainer {
         export_policy(
             &self.controller,
             self.act_dim,
-            &self.env_cfg,
+            &self.env,
             self.evaluator.observation_names(),
             &self.norm,
             &self.cfg,

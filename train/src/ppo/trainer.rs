@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::controllers::{Controller, PlantView};
-use hisrl_envs::env::{env_config, EnvConfig, HisEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{env_config, EnvConfig, HisEnv, PinnedEnv, RunningMeanVar, VecEnv};
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -63,7 +63,7 @@ pub struct RunOutcome {
 pub struct PpoTrainer {
     cfg: TrainConfig,
     ppo: PpoSection,
-    env_cfg: EnvConfig,
+    env: PinnedEnv,
     paths: RunPaths,
     git_commit: Option<String>,
     envs: VecEnv<HisEnv>,
@@ -163,15 +163,15 @@ impl PpoTrainer {
         git_commit: Option<String>,
     ) -> Result<Self, TrainError> {
         let env_cfg = env_config(&ckpt.config.env.id, &ckpt.config.env.set)?;
-        if ckpt.policy.env_config_hash != env_cfg.config_hash() {
+        let hash = HisEnv::new(env_cfg.clone())?.config_hash();
+        if ckpt.policy.env_config_hash != hash {
             return Err(TrainError::Checkpoint(
                 crate::checkpoint::CheckpointError::Invalid {
                     path: ckpt.dir.join("policy.json"),
                     reason: format!(
-                        "trained on a different {} configuration (hash {} ≠ {})",
-                        env_cfg.id,
-                        ckpt.policy.env_config_hash,
-                        env_cfg.config_hash()
+                        "trained on another {} (env hash {} ≠ today's {}: the preset or the env \
+                         changed since, or the checkpoint predates env pinning); start a new run",
+                        env_cfg.id, ckpt.policy.env_config_hash, hash
                     ),
                 },
             ));
@@ -205,6 +205,7 @@ impl PpoTrainer {
         let envs = (0..cfg.env.num_envs)
             .map(|_| HisEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
+        let env = envs[0].pinned(&cfg.env.set);
         let envs = VecEnv::new(envs, cfg.env.threads)?;
         let n = cfg.env.num_envs;
         let ppo = cfg.ppo.clone().ok_or_else(|| ConfigError::Override {
@@ -220,7 +221,7 @@ impl PpoTrainer {
         Ok(Self {
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
             flat: params.to_flat(),
-            env_cfg,
+            env,
             paths,
             git_commit,
             envs,
@@ -277,7 +278,7 @@ impl PpoTrainer {
         export_policy(
             &self.params.actor,
             self.params.shape.act_dim,
-            &self.env_cfg,
+            &self.env,
             self.evaluator.observation_names(),
             &self.obs_rms,
             &self.cfg,

@@ -1,0 +1,63 @@
+//! The environment a policy was trained on, pinned completely: the resolved env config, the
+//! suspension's full contents (not just its preset name: presets change between versions) and
+//! the overrides that produced it. Its hash is what policy files and checkpoints compare.
+use serde::{Deserialize, Serialize};
+
+use super::config::EnvConfig;
+use crate::physics::SuspensionConfig;
+
+/// A complete, rebuildable environment description.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinnedEnv {
+    /// The resolved environment configuration.
+    pub config: EnvConfig,
+    /// The suspension's contents at training time.
+    pub suspension: SuspensionConfig,
+    /// The `key=value` overrides on the registered id that gave `config` (a record only).
+    #[serde(default)]
+    pub overrides: Vec<String>,
+}
+
+impl PinnedEnv {
+    /// FNV-1a hash (16 hex digits) of the config and suspension as JSON; the overrides are
+    /// not hashed (two ways to one environment are the same environment).
+    pub fn hash(&self) -> String {
+        let text = serde_json::to_string(&(&self.config, &self.suspension)).unwrap_or_default();
+        crate::policy::fnv1a(&text)
+    }
+
+    /// The first place where `other` differs from `self`, as a dotted path with both values
+    /// (`None` when they are equal), e.g. `config.action.max_force: 2000.0 vs 3000.0`.
+    pub fn first_difference(&self, other: &Self) -> Option<String> {
+        let as_value = |p: &Self| serde_json::to_value((&p.config, &p.suspension)).ok();
+        let (a, b) = (as_value(self)?, as_value(other)?);
+        difference(&a, &b, "").map(|d| {
+            d.replacen("[0]", "config", 1)
+                .replacen("[1]", "suspension", 1)
+        })
+    }
+}
+
+fn difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<String> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            keys.into_iter().find_map(|k| {
+                let (u, v) = (
+                    x.get(k).unwrap_or(&Value::Null),
+                    y.get(k).unwrap_or(&Value::Null),
+                );
+                difference(u, v, &format!("{at}.{k}"))
+            })
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (u, v))| difference(u, v, &format!("{at}[{i}]"))),
+        _ if a == b => None,
+        _ => Some(format!("{}: {a} vs {b}", at.trim_start_matches('.'))),
+    }
+}
