@@ -381,12 +381,17 @@ fn compare_writes_json_markdown_and_plots_with_cis() {
         lqr["ci95"][1].as_f64().unwrap(),
     );
     assert!(lo <= m && m <= hi);
-    assert!(
-        v["improvement_vs_passive"]["lqr (oracle)"]["rms_acc_w"]
-            .as_f64()
-            .unwrap()
-            > 0.2
+    // the LQR oracle's change against passive, paired over the same roads, with its interval
+    let d = &v["change_vs_passive"]["lqr (oracle)"]["rms_acc_w"];
+    let (m, lo, hi) = (
+        d["mean"].as_f64().unwrap(),
+        d["ci95"][0].as_f64().unwrap(),
+        d["ci95"][1].as_f64().unwrap(),
     );
+    assert!(lo <= m && m <= hi && hi < -0.2, "{d}");
+    assert!(v["change_vs_passive"].get("passive").is_none());
+    assert_eq!(v["roads"]["set"], "test");
+    assert_eq!(v["early_terminations"]["skyhook"], serde_json::json!({}));
     assert!(v["scenarios"]["bump-right"]["skyhook"]["peak_body"].is_number());
     // the manoeuvres: a held 0.4 g turn rolls the body, the fishhook ends back upright
     let corner = &v["scenarios"]["cornering"]["passive"];
@@ -534,7 +539,9 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["steps"], 256);
-    assert!(v["eval"]["improvement_vs_passive"].is_number());
+    assert!(v["validation"]["improvement_vs_passive"].is_number());
+    assert_eq!(v["validation"]["first_seed"], 2_000_000_000u64);
+    assert_eq!(v["compare"]["roads"]["set"], "test");
     let cmp = &v["compare"]["controllers"];
     for name in ["passive", "lqr (oracle)", "untrained", "policy:tiny"] {
         assert!(cmp[name]["rms_acc_w"]["mean"].is_number(), "{name}: {cmp}");
@@ -589,7 +596,8 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["env"], "Passive-Active-v0");
     assert!(v["metrics"]["rms_acc_w"]["ci95"][1].is_number());
-    assert!(v["improvement_vs_passive"]["rms_acc_w"].is_number());
+    assert!(v["change_vs_passive"]["rms_acc_w"]["ci95"][0].is_number());
+    assert_eq!(v["env_overrides"][0], "episode.seconds=0.25");
     assert!(eval_out.join("eval.json").exists());
 
     // the policy pins its env (overrides included): asking for another one is refused, naming
@@ -719,6 +727,22 @@ fn train_refuses_bad_settings_with_exit_code_2_naming_the_field() {
         );
         assert!(!err.contains("replacing"), "{err}");
     }
+    // evaluation during training may not use the test roads
+    let o = hisrl(&["train", "--out", out, "--set", "eval.seed=1000000000"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("eval.seed"));
+    // compare's roads lie inside one seed set
+    let o = hisrl(&[
+        "compare",
+        "--seed",
+        "1999999999",
+        "--episodes",
+        "3",
+        "--out",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--seed"));
     assert!(previous.exists(), "the previous run was deleted");
     let o = hisrl(&["eval", "--checkpoint", "/nonexistent/policy.json"]);
     assert_eq!(o.status.code(), Some(2));

@@ -122,3 +122,46 @@ fn without_manoeuvres_the_lateral_group_stays_zero_and_no_episode_has_one() {
     assert_eq!(obs[12], 0.0);
     assert_eq!(obs[13], 0.0);
 }
+
+/// Runs zero actions from `seed` to the episode's end: (return, steps, last reward, terminated).
+fn to_the_end(overrides: &[String], seed: u64) -> (f64, usize, f64, bool) {
+    let mut env = make("Passive-Active-v0", overrides).unwrap();
+    let mut obs = vec![0.0; env.observation_space().dim()];
+    env.reset_into(Some(seed), &mut obs);
+    let (mut ret, mut steps) = (0.0, 0);
+    loop {
+        let t = env.step_into(&[0.0, 0.0], &mut obs).unwrap();
+        ret += t.reward;
+        steps += 1;
+        if t.terminated || t.truncated {
+            assert_eq!(t.info.episode.unwrap().episode_return, ret);
+            return (ret, steps, t.reward, t.terminated);
+        }
+    }
+}
+
+#[test]
+fn ending_early_never_pays() {
+    // a 4 mm travel limit on a class-E road ends the episode within its first second
+    let mut set: Vec<String> = [
+        "episode.travel_limit=0.004",
+        "road.classes=['E']",
+        "road.speed=[20.0, 20.0]",
+    ]
+    .map(String::from)
+    .to_vec();
+    let (ret, steps, last, terminated) = to_the_end(&set, 3);
+    assert!(terminated && steps < 200, "{steps} steps");
+    // the 10 s episode had 2000 steps: every one left is charged at least w_travel · limit²
+    let floor = 1000.0 * 0.004f64.powi(2);
+    assert!(last <= -floor * (2000 - steps) as f64, "{last}");
+    assert!(ret < -floor * 2000.0 * 0.99, "{ret}");
+    // without the charge, the same termination costs only its own step
+    set.push("reward.charge_remaining=false".into());
+    let (free, steps_free, last_free, _) = to_the_end(&set, 3);
+    assert_eq!(steps_free, steps);
+    assert!(
+        last_free > -floor * 10.0 && free > ret,
+        "{last_free} {free}"
+    );
+}

@@ -1,25 +1,25 @@
 //! `hisrl compare`: every controller on the same held-out roads and the bump scenarios; mean
-//! and 95 % bootstrap CI per metric, improvement vs passive; `compare.json`, `compare.md`, PNGs
-//! (time responses on `bump-right`, PSD of body acceleration, bar chart).
+//! and 95 % bootstrap CI per metric, each controller's change against passive with a *paired*
+//! bootstrap CI (same roads), early terminations per controller; `compare.json`, `compare.md`,
+//! PNGs (time responses on `bump-right`, PSD of body acceleration, bar chart).
 //!
-//! Held-out road seeds are `--seed + i` (default from 1 000 000 000): disjoint from the
-//! environments' own per-episode draws, which training uses.
+//! Road seeds are `--seed + i`, by default the test set (from 10⁹), disjoint from the training
+//! roads (top bit set) and the validation roads (from 2·10⁹) that training evaluates on; a
+//! report on other roads says so.
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind, TRAINING_SEED_BIT};
-use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord};
+use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind};
+use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, SeedSet};
 use hisrl::envs::manoeuvre::ManoeuvreKind;
 use hisrl::envs::roads::spectrum::welch;
 use hisrl::envs::ConfigError;
 use hisrl::plot::{bar_chart, line_chart, Chart, Series};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 
 use super::controllers;
 use super::output::{create_dir, to_json, write_json, Written};
+use super::stats::{bootstrap, paired_change, Stat};
 use super::CliError;
 
 /// Arguments of `hisrl compare`.
@@ -81,36 +81,6 @@ impl CompareArgs {
 
 /// The env compared on when neither `--env` nor a policy names one.
 const DEFAULT_ENV: &str = "HisPaper-Active-v0";
-
-/// Mean and 95 % bootstrap interval of one metric.
-#[derive(Clone, Debug, Serialize)]
-pub struct Stat {
-    /// Mean.
-    pub mean: f64,
-    /// Percentile bootstrap interval.
-    pub ci95: [f64; 2],
-}
-
-/// Percentile bootstrap of the mean (2 000 resamples, seeded).
-pub fn bootstrap(values: &[f64], seed: u64) -> Stat {
-    let n = values.len();
-    let mean = values.iter().sum::<f64>() / n as f64;
-    if n < 2 {
-        return Stat {
-            mean,
-            ci95: [mean, mean],
-        };
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut means: Vec<f64> = (0..2000)
-        .map(|_| (0..n).map(|_| values[rng.random_range(0..n)]).sum::<f64>() / n as f64)
-        .collect();
-    means.sort_by(f64::total_cmp);
-    Stat {
-        mean,
-        ci95: [means[49], means[1949]],
-    }
-}
 
 /// The metrics as a name → value map (absent optional metrics left out).
 pub fn metric_map(m: &hisrl::envs::metrics::Metrics) -> BTreeMap<String, f64> {
@@ -203,9 +173,9 @@ pub const KEY_METRICS: [&str; 9] = [
     "energy_j",
 ];
 
-/// Checks `--episodes` (≥ 1) and `--seed` (the held-out range stays below the training
-/// roads' seeds).
-pub fn check_held_out(episodes: usize, seed: u64) -> Result<(), CliError> {
+/// Checks `--episodes` (≥ 1) and `--seed` (the roads lie in one seed set, not the training
+/// roads); returns the set, warning when it is not the test set.
+pub fn check_held_out(episodes: usize, seed: u64) -> Result<SeedSet, CliError> {
     if episodes == 0 {
         return Err(ConfigError::NotPositive {
             field: "--episodes".into(),
@@ -213,23 +183,50 @@ pub fn check_held_out(episodes: usize, seed: u64) -> Result<(), CliError> {
         }
         .into());
     }
-    if seed
-        .checked_add(episodes as u64)
-        .is_none_or(|end| end > TRAINING_SEED_BIT)
-    {
-        return Err(ConfigError::OutOfRange {
+    match SeedSet::of(seed, episodes as u64) {
+        Some(SeedSet::Test) => Ok(SeedSet::Test),
+        Some(set @ (SeedSet::Validation | SeedSet::Unassigned)) => {
+            eprintln!(
+                "warning: seeds {seed}.. are {} roads, not test roads: figures from them are \
+                 not test figures ({})",
+                if set == SeedSet::Validation {
+                    "validation"
+                } else {
+                    "unassigned"
+                },
+                SeedSet::LEGEND
+            );
+            Ok(set)
+        }
+        _ => Err(ConfigError::OutOfRange {
             field: "--seed".into(),
             value: seed as f64,
-            accepted: "seed + episodes ≤ 2^63 (seeds with the top bit set are training roads)",
+            accepted: "a start whose --episodes roads lie inside one seed set and below 2^63 \
+                       (test 1e9…2e9, validation 2e9…3e9; the top bit marks training roads)",
         }
-        .into());
+        .into()),
     }
-    Ok(())
+}
+
+/// Per-road values of `key` for one controller.
+pub fn column(rows: &[BTreeMap<String, f64>], key: &str) -> Vec<f64> {
+    rows.iter()
+        .map(|r| r.get(key).copied().unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// Why episodes ended early, counted (`{}` when none did).
+pub fn terminations(reasons: &[Option<&'static str>]) -> BTreeMap<String, usize> {
+    let mut m = BTreeMap::new();
+    for r in reasons.iter().flatten() {
+        *m.entry((*r).to_string()).or_insert(0) += 1;
+    }
+    m
 }
 
 /// Runs `hisrl compare`; returns compare.json's object.
 pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
-    check_held_out(args.episodes, args.seed)?;
+    let seed_set = check_held_out(args.episodes, args.seed)?;
     // `untrained` is the compared policy's own network at its initialisation, when there is one
     let reference = match args.policy.first() {
         Some(p) => Some(controllers::load_policy_file(p)?),
@@ -316,17 +313,20 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         args.seed + args.episodes as u64 - 1
     );
     let mut per_ctl: Vec<Vec<BTreeMap<String, f64>>> = Vec::new();
+    let mut ended: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     let mut first: Vec<EpisodeRecord> = Vec::new();
-    for c in ctls.iter_mut() {
-        let mut runs = Vec::new();
+    for (c, label) in ctls.iter_mut().zip(&labels) {
+        let (mut runs, mut reasons) = (Vec::new(), Vec::new());
         for (i, spec) in specs.iter().enumerate() {
             let rec = run_episode(&mut env, c.as_mut(), *spec, i == 0)?;
             runs.push(metric_map(&rec.summary.metrics));
+            reasons.push(rec.reason);
             if i == 0 {
                 first.push(rec);
             }
         }
         per_ctl.push(runs);
+        ended.insert(label.clone(), terminations(&reasons));
     }
 
     // the bump and manoeuvre scenarios on the same suspension and actuators
@@ -358,40 +358,43 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         }
     }
 
-    // statistics
+    // statistics: per controller, and each one's change against passive on the same roads
     let keys: Vec<String> = per_ctl[0][0].keys().cloned().collect();
     let mut stats: BTreeMap<String, BTreeMap<String, Stat>> = BTreeMap::new();
+    let mut change: BTreeMap<String, BTreeMap<String, Stat>> = BTreeMap::new();
     for (ci, label) in labels.iter().enumerate() {
         let mut m = BTreeMap::new();
+        let mut d = BTreeMap::new();
         for (ki, key) in keys.iter().enumerate() {
-            let v: Vec<f64> = per_ctl[ci]
-                .iter()
-                .filter_map(|r| r.get(key).copied())
-                .collect();
-            m.insert(
-                key.clone(),
-                bootstrap(&v, args.seed ^ ((ci * 100 + ki) as u64)),
-            );
+            let v = column(&per_ctl[ci], key);
+            let salt = args.seed ^ ((ci * 100 + ki) as u64);
+            m.insert(key.clone(), bootstrap(&v, salt));
+            if ci > 0 {
+                if let Some(c) = paired_change(&v, &column(&per_ctl[0], key), salt) {
+                    d.insert(key.clone(), c);
+                }
+            }
         }
         stats.insert(label.clone(), m);
-    }
-    let passive = &stats[&labels[0]];
-    let mut improvement: BTreeMap<String, BTreeMap<String, f64>> = BTreeMap::new();
-    for label in &labels {
-        let m = keys
-            .iter()
-            .filter(|k| passive[*k].mean != 0.0)
-            .map(|k| (k.clone(), 1.0 - stats[label][k].mean / passive[k].mean))
-            .collect();
-        improvement.insert(label.clone(), m);
+        if ci > 0 {
+            change.insert(label.clone(), d);
+        }
     }
     let report = serde_json::json!({
         "env": cfg.id,
         "episodes": args.episodes,
+        "roads": {
+            "set": seed_set,
+            "first_seed": args.seed,
+            "last_seed": args.seed + args.episodes as u64 - 1,
+            "legend": SeedSet::LEGEND,
+        },
         "seeds": specs.iter().map(|s| s.road_seed).collect::<Vec<_>>(),
         "speeds": specs.iter().map(|s| s.speed).collect::<Vec<_>>(),
+        "reference": labels[0],
         "controllers": stats,
-        "improvement_vs_passive": improvement,
+        "change_vs_passive": change,
+        "early_terminations": ended,
         "scenarios": scenarios,
     });
 
@@ -400,7 +403,9 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     let path = args.out.join("compare.json");
     write_json(&path, &report, "compare")?;
     written.push(path);
-    let md = markdown(&args, &cfg.id, &labels, &stats, &improvement, &scenarios);
+    let md = markdown(
+        &args, &cfg.id, seed_set, &labels, &stats, &change, &ended, &scenarios,
+    );
     let path = args.out.join("compare.md");
     std::fs::write(&path, &md).map_err(|source| CliError::Io {
         path: path.clone(),
@@ -426,20 +431,29 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     Ok(report)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn markdown(
     args: &CompareArgs,
     id: &str,
+    seed_set: SeedSet,
     labels: &[String],
     stats: &BTreeMap<String, BTreeMap<String, Stat>>,
-    improvement: &BTreeMap<String, BTreeMap<String, f64>>,
+    change: &BTreeMap<String, BTreeMap<String, Stat>>,
+    ended: &BTreeMap<String, BTreeMap<String, usize>>,
     scenarios: &BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>,
 ) -> String {
     let mut s = format!(
-        "# compare on {}\n\n{} held-out road episodes per controller (seeds {}..{}); mean [95 % bootstrap CI] and change vs passive (negative = better for every metric here).\n\n",
-        id,
+        "# compare on {id}\n\n{} road episodes per controller on the **{} set** (seeds {}..{}; {}).\n\
+         Passive: mean [95 % bootstrap CI]. Others: mean (change vs passive [paired 95 % CI]; \
+         negative = lower = better for every metric here).\n\n",
         args.episodes,
+        serde_json::to_value(seed_set)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default(),
         args.seed,
-        args.seed + args.episodes as u64 - 1
+        args.seed + args.episodes as u64 - 1,
+        SeedSet::LEGEND
     );
     s += &format!(
         "| metric | {} |\n|---|{}\n",
@@ -448,19 +462,33 @@ fn markdown(
     );
     for key in KEY_METRICS {
         s += &format!("| `{key}` |");
-        for (i, l) in labels.iter().enumerate() {
+        for l in labels {
             let st = &stats[l][key];
-            let delta = match improvement[l].get(key) {
-                Some(x) if i > 0 => format!(" ({:+.1} %)", -100.0 * x),
-                _ => String::new(),
+            s += &match change.get(l).and_then(|c| c.get(key)) {
+                Some(c) => format!(
+                    " {:.4} ({:+.1} % [{:+.1}, {:+.1}]) |",
+                    st.mean,
+                    100.0 * c.mean,
+                    100.0 * c.ci95[0],
+                    100.0 * c.ci95[1]
+                ),
+                None => format!(" {:.4} [{:.4}, {:.4}] |", st.mean, st.ci95[0], st.ci95[1]),
             };
-            s += &format!(
-                " {:.4} [{:.4}, {:.4}]{} |",
-                st.mean, st.ci95[0], st.ci95[1], delta
-            );
         }
         s += "\n";
     }
+    s += "| early terminations |";
+    for l in labels {
+        let e = &ended[l];
+        let n: usize = e.values().sum();
+        let why: Vec<String> = e.iter().map(|(r, k)| format!("{k} {r}")).collect();
+        s += &if n == 0 {
+            format!(" 0/{} |", args.episodes)
+        } else {
+            format!(" {n}/{} ({}) |", args.episodes, why.join(", "))
+        };
+    }
+    s += "\n";
     for sc in &SCENARIOS {
         let Some(table) = scenarios.get(sc.name) else {
             continue;

@@ -5,12 +5,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::envs::controllers::{Controller, Passive};
-use hisrl::envs::evaluate::{held_out_specs, run_episode};
+use hisrl::envs::evaluate::{held_out_specs, run_episode, SeedSet};
 use hisrl::envs::policy::QnnPolicy;
 
-use super::compare::{bootstrap, check_held_out, metric_map, Stat, KEY_METRICS};
+use super::compare::{check_held_out, column, metric_map, terminations, KEY_METRICS};
 use super::controllers::{policy_env, policy_path};
 use super::output::{create_dir, to_json, write_json, Written};
+use super::stats::{bootstrap, paired_change, Stat};
 use super::CliError;
 
 /// Arguments of `hisrl eval`.
@@ -44,7 +45,7 @@ pub struct EvalArgs {
 
 /// Runs `hisrl eval`.
 pub fn run(args: EvalArgs) -> Result<(), CliError> {
-    check_held_out(args.episodes, args.seed)?;
+    let seed_set = check_held_out(args.episodes, args.seed)?;
     let file = policy_path(&args.checkpoint)?;
     let probe = QnnPolicy::load(&file).map_err(CliError::Policy)?;
     let mut env = policy_env(
@@ -66,43 +67,62 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
         args.seed,
         args.seed + args.episodes as u64 - 1
     );
-    let mut runs = |ctl: &mut dyn Controller| -> Result<Vec<BTreeMap<String, f64>>, CliError> {
-        specs
-            .iter()
-            .map(|s| {
-                Ok(metric_map(
-                    &run_episode(&mut env, ctl, *s, false)?.summary.metrics,
-                ))
-            })
-            .collect()
+    type Runs = (Vec<BTreeMap<String, f64>>, Vec<Option<&'static str>>);
+    let mut runs = |ctl: &mut dyn Controller| -> Result<Runs, CliError> {
+        let (mut rows, mut reasons) = (Vec::new(), Vec::new());
+        for s in &specs {
+            let rec = run_episode(&mut env, ctl, *s, false)?;
+            rows.push(metric_map(&rec.summary.metrics));
+            reasons.push(rec.reason);
+        }
+        Ok((rows, reasons))
     };
-    let trained = runs(&mut policy)?;
-    let base = runs(&mut passive)?;
+    let (trained, trained_ended) = runs(&mut policy)?;
+    let (base, base_ended) = runs(&mut passive)?;
+    let keys: Vec<String> = trained[0].keys().cloned().collect();
     let stats = |rows: &[BTreeMap<String, f64>]| -> BTreeMap<String, Stat> {
-        rows[0]
-            .keys()
+        keys.iter()
             .enumerate()
-            .map(|(i, k)| {
-                let v: Vec<f64> = rows.iter().filter_map(|r| r.get(k).copied()).collect();
-                (k.clone(), bootstrap(&v, args.seed ^ i as u64))
-            })
+            .map(|(i, k)| (k.clone(), bootstrap(&column(rows, k), args.seed ^ i as u64)))
             .collect()
     };
     let (ms, ps) = (stats(&trained), stats(&base));
-    let improvement: BTreeMap<String, f64> = ms
+    let change: BTreeMap<String, Stat> = keys
         .iter()
-        .filter(|(k, _)| ps.get(*k).is_some_and(|p| p.mean != 0.0))
-        .map(|(k, s)| (k.clone(), 1.0 - s.mean / ps[k].mean))
+        .enumerate()
+        .filter_map(|(i, k)| {
+            paired_change(
+                &column(&trained, k),
+                &column(&base, k),
+                args.seed ^ i as u64,
+            )
+            .map(|c| (k.clone(), c))
+        })
         .collect();
     let report = serde_json::json!({
         "checkpoint": args.checkpoint,
         "policy": file,
         "env": id,
+        "env_overrides": if args.env.is_some() || !args.set.is_empty() {
+            Some(args.set.clone())
+        } else {
+            probe.file().env.as_ref().map(|e| e.overrides.clone())
+        },
         "episodes": args.episodes,
+        "roads": {
+            "set": seed_set,
+            "first_seed": args.seed,
+            "last_seed": args.seed + args.episodes as u64 - 1,
+            "legend": SeedSet::LEGEND,
+        },
         "seeds": specs.iter().map(|s| s.road_seed).collect::<Vec<_>>(),
         "metrics": ms,
         "passive": ps,
-        "improvement_vs_passive": improvement,
+        "change_vs_passive": change,
+        "early_terminations": {
+            "policy": terminations(&trained_ended),
+            "passive": terminations(&base_ended),
+        },
     });
     create_dir(&args.out)?;
     let path = args.out.join("eval.json");
@@ -110,19 +130,34 @@ pub fn run(args: EvalArgs) -> Result<(), CliError> {
     if args.json {
         println!("{}", to_json(&report, "eval")?);
     } else {
-        println!("| metric | policy | passive | change |\n|---|---|---|---|");
+        println!(
+            "{} set roads, seeds {}..{}\n\n| metric | policy | passive | change [paired 95 % CI] |\n|---|---|---|---|",
+            report["roads"]["set"].as_str().unwrap_or_default(),
+            args.seed,
+            args.seed + args.episodes as u64 - 1
+        );
         for k in &KEY_METRICS[..6] {
-            if let (Some(m), Some(p)) = (ms.get(*k), ps.get(*k)) {
+            if let (Some(m), Some(p), Some(c)) = (ms.get(*k), ps.get(*k), change.get(*k)) {
                 println!(
-                    "| `{k}` | {:.4} [{:.4}, {:.4}] | {:.4} | {:+.1} % |",
+                    "| `{k}` | {:.4} [{:.4}, {:.4}] | {:.4} | {:+.1} % [{:+.1}, {:+.1}] |",
                     m.mean,
                     m.ci95[0],
                     m.ci95[1],
                     p.mean,
-                    -100.0 * improvement.get(*k).copied().unwrap_or(0.0)
+                    100.0 * c.mean,
+                    100.0 * c.ci95[0],
+                    100.0 * c.ci95[1]
                 );
             }
         }
+        let n = |e: &[Option<&str>]| e.iter().filter(|r| r.is_some()).count();
+        println!(
+            "| early terminations | {}/{} | {}/{} | |",
+            n(&trained_ended),
+            args.episodes,
+            n(&base_ended),
+            args.episodes
+        );
     }
     let mut written = Written::default();
     written.push(path);

@@ -17,6 +17,7 @@ mod paper;
 mod paper_sensitivity;
 mod road;
 mod simulate;
+mod stats;
 mod train;
 
 /// hisrl: roll-plane half car with a hydraulically interconnected suspension (HIS).

@@ -217,7 +217,11 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
             "steps": outcome.global_step,
             "wall_seconds": outcome.wall_seconds,
             "policy": policy_path,
-            "eval": outcome.eval.map(|e| serde_json::json!({
+            // the last evaluation during training: validation roads, not test figures
+            "validation": outcome.eval.map(|e| serde_json::json!({
+                "first_seed": cfg.eval.seed,
+                "episodes": cfg.eval.episodes,
+                "early_terminations": e.early_terminations,
                 "rms_acc_w": e.rms_acc_w,
                 "improvement_vs_passive": e.improvement_vs_passive,
                 "rms_travel": e.rms_travel,

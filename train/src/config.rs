@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use hisrl_envs::env::apply_override;
+use hisrl_envs::evaluate::SeedSet;
 use hisrl_envs::policy::InitScheme;
 use hisrl_envs::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -154,8 +155,8 @@ pub struct EvalSection {
     pub every_steps: u64,
     /// Held-out episodes per evaluation.
     pub episodes: usize,
-    /// First held-out road seed (training roads have the top bit set, so below 2^63 is
-    /// held out).
+    /// First road seed: the validation set, 2·10⁹…3·10⁹ (`hisrl_envs::evaluate::SeedSet`);
+    /// the test set is kept for `compare`/`eval`.
     pub seed: u64,
 }
 
@@ -309,11 +310,12 @@ impl TrainConfig {
                 });
             }
         }
-        if self.eval.seed >= 1 << 63 {
+        if SeedSet::of(self.eval.seed, self.eval.episodes as u64) != Some(SeedSet::Validation) {
             return Err(ConfigError::OutOfRange {
                 field: "eval.seed".into(),
                 value: self.eval.seed as f64,
-                accepted: "[0, 2^63) (training roads use seeds with the top bit set)",
+                accepted: "a start whose eval.episodes roads lie in the validation set \
+                           [2e9, 3e9) (test roads 1e9… are for compare/eval only)",
             });
         }
         // the environment it names, with its overrides, builds: a bad id or override is found

@@ -1,5 +1,6 @@
-//! Held-out evaluation during training: the deterministic policy and the passive controller
-//! on the same held-out roads (seeds below 2^63), mean ISO-weighted comfort and travel.
+//! Evaluation during training: the deterministic policy and the passive controller on the
+//! same validation roads (`eval.seed`…, inside `SeedSet::Validation`: never the test roads that
+//! `compare`/`eval` report), mean ISO-weighted comfort and travel, early terminations.
 use hisrl_envs::controllers::{Controller, Passive};
 use hisrl_envs::env::{EnvConfig, HisEnv};
 use hisrl_envs::evaluate::{held_out_specs, run_episode, EvaluateError};
@@ -18,6 +19,8 @@ pub struct EvalResult {
     pub rms_travel: [f64; 2],
     /// The same for the passive controller [m].
     pub passive_rms_travel: [f64; 2],
+    /// Episodes of the policy that ended early (travel limit, numerical failure).
+    pub early_terminations: usize,
 }
 
 impl EvalResult {
@@ -30,7 +33,12 @@ impl EvalResult {
             step,
         )?;
         log.scalar("eval/rms_travel_l", self.rms_travel[0], step)?;
-        log.scalar("eval/rms_travel_r", self.rms_travel[1], step)
+        log.scalar("eval/rms_travel_r", self.rms_travel[1], step)?;
+        log.scalar(
+            "eval/early_terminations",
+            self.early_terminations as f64,
+            step,
+        )
     }
 }
 
@@ -60,19 +68,20 @@ impl Evaluator {
         self.env.observation_names()
     }
 
-    fn run(&mut self, ctl: &mut dyn Controller) -> Result<(f64, [f64; 2]), EvaluateError> {
+    /// Mean `rms_acc_w`, mean travels and the number of early terminations.
+    fn run(&mut self, ctl: &mut dyn Controller) -> Result<(f64, [f64; 2], usize), EvaluateError> {
         let specs = held_out_specs(&self.cfg, self.episodes, self.seed);
-        let (mut acc, mut travel) = (0.0, [0.0; 2]);
+        let (mut acc, mut travel, mut ended) = (0.0, [0.0; 2], 0);
         for spec in &specs {
-            let m = run_episode(&mut self.env, ctl, *spec, false)?
-                .summary
-                .metrics;
+            let rec = run_episode(&mut self.env, ctl, *spec, false)?;
+            ended += usize::from(rec.reason.is_some());
+            let m = rec.summary.metrics;
             acc += m.rms_acc_w;
             travel[0] += m.rms_travel_l;
             travel[1] += m.rms_travel_r;
         }
         let k = specs.len() as f64;
-        Ok((acc / k, [travel[0] / k, travel[1] / k]))
+        Ok((acc / k, [travel[0] / k, travel[1] / k], ended))
     }
 
     /// Evaluates the frozen `policy` against passive.
@@ -81,18 +90,19 @@ impl Evaluator {
             Some(p) => p,
             None => {
                 let mut ctl = Passive::new(&self.env);
-                let p = self.run(&mut ctl)?;
-                self.passive = Some(p);
-                p
+                let (acc, travel, _) = self.run(&mut ctl)?;
+                self.passive = Some((acc, travel));
+                (acc, travel)
             }
         };
         let mut policy = QnnPolicy::from_file(policy, "policy");
-        let (acc, travel) = self.run(&mut policy)?;
+        let (acc, travel, ended) = self.run(&mut policy)?;
         Ok(EvalResult {
             rms_acc_w: acc,
             improvement_vs_passive: 1.0 - acc / passive.0,
             rms_travel: travel,
             passive_rms_travel: passive.1,
+            early_terminations: ended,
         })
     }
 }

@@ -216,6 +216,10 @@ pub struct RewardConfig {
     pub w_force: f64,
     /// Overall scale [–].
     pub scale: f64,
+    /// On termination, charge the terminating step's cost — at least that of one strut at
+    /// `episode.travel_limit`, `w_travel · limit²` — once more for every step the episode had
+    /// left, so that ending early never pays (all rewards are ≤ 0). Off: termination is free.
+    pub charge_remaining: bool,
 }
 
 impl Default for RewardConfig {
@@ -228,6 +232,7 @@ impl Default for RewardConfig {
             w_tyre: 1.0,
             w_force: 0.1,
             scale: 1.0,
+            charge_remaining: true,
         }
     }
 }

@@ -27,7 +27,9 @@
 //! # Rewards
 //! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_travel Σ s_i² + w_tyre Σ (F_dyn,i/F_t0)² +
 //! w_force Σ (u_i/F_max)²)` with `a_w`, `θ̈_w` the ISO 2631 Wk / We weighted accelerations
-//! (`info.acc_w`, `info.roll_acc_w`); see [`super::RewardConfig`].
+//! (`info.acc_w`, `info.roll_acc_w`); see [`super::RewardConfig`]. A terminating step (travel
+//! limit, numerical failure) is also charged `max(cost, w_travel · limit²)` for every step left
+//! (`reward.charge_remaining`), so that ending early never pays.
 //!
 //! # Starting state
 //! Static equilibrium at x = 0 (random roads start level there), displaced by
@@ -576,10 +578,12 @@ impl Env for HisEnv {
         if self.sim.step(&self.inputs, &mut self.road, speed).is_err() {
             self.over = true;
             self.write_observation(obs);
+            let reward = -self.remaining_charge(0.0);
+            self.episode_return += reward;
             let mut info = self.info(clipped, Some("numerical failure"));
             info.episode = Some(self.summary());
             return Ok(Transition {
-                reward: 0.0,
+                reward,
                 terminated: true,
                 truncated: false,
                 info,
@@ -599,11 +603,16 @@ impl Env for HisEnv {
                 cost += w.w_force * u * u;
             }
         }
-        let reward = -w.scale * cost;
         let terminated = signals
             .travel
             .iter()
             .any(|s| s.abs() > self.cfg.episode.travel_limit);
+        let reward = -w.scale * cost
+            - if terminated {
+                self.remaining_charge(cost)
+            } else {
+                0.0
+            };
         let truncated = !terminated && self.steps >= self.max_steps;
         self.episode_return += reward;
         self.over = terminated || truncated;
@@ -624,6 +633,18 @@ impl Env for HisEnv {
 }
 
 impl HisEnv {
+    /// What ending at this step costs in reward: `scale · max(cost, w_travel · limit²)` per
+    /// step left (0 without `reward.charge_remaining`).
+    fn remaining_charge(&self, cost: f64) -> f64 {
+        let w = &self.cfg.reward;
+        if !w.charge_remaining {
+            return 0.0;
+        }
+        let floor = w.w_travel * self.cfg.episode.travel_limit.powi(2);
+        let left = self.max_steps.saturating_sub(self.steps) as f64;
+        w.scale * cost.max(floor) * left
+    }
+
     fn summary(&self) -> super::EpisodeSummary {
         super::EpisodeSummary {
             episode_return: self.episode_return,

@@ -522,10 +522,10 @@ impl EmulatorTrainer {
             let e = self.evaluator.evaluate(self.policy_file())?;
             e.log(&mut log, step)?;
             progress.note(&format!(
-                "round {}: controller objective {j:.4}; eval rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
+                "round {}: controller objective {j:.4}; validation rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
                 round + 1,
                 e.rms_acc_w,
-                100.0 * e.improvement_vs_passive
+                -100.0 * e.improvement_vs_passive
             ));
             eval = Some(e);
             self.round = round + 1;

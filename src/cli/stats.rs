@@ -1,0 +1,101 @@
+//! Statistics of per-road results: the mean with a percentile bootstrap interval, and the
+//! paired bootstrap of a controller's relative change against a reference on the same roads
+//! (resampling roads, not controllers: the road-to-road spread cancels in the ratio).
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+/// Bootstrap resamples.
+const RESAMPLES: usize = 2000;
+
+/// A mean (or relative change) and its 95 % percentile bootstrap interval.
+#[derive(Clone, Debug, Serialize)]
+pub struct Stat {
+    /// Mean.
+    pub mean: f64,
+    /// Percentile bootstrap interval.
+    pub ci95: [f64; 2],
+}
+
+/// The 2.5 and 97.5 percentiles of `n`-road resamples of `statistic` (seeded), around the
+/// statistic of all roads.
+fn percentile_bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64) -> Stat {
+    let all: Vec<usize> = (0..n).collect();
+    let mean = statistic(&all);
+    if n < 2 {
+        return Stat {
+            mean,
+            ci95: [mean, mean],
+        };
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut idx = vec![0; n];
+    let mut values: Vec<f64> = (0..RESAMPLES)
+        .map(|_| {
+            idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
+            statistic(&idx)
+        })
+        .collect();
+    values.sort_by(f64::total_cmp);
+    Stat {
+        mean,
+        ci95: [
+            values[RESAMPLES / 40 - 1],
+            values[RESAMPLES - RESAMPLES / 40 - 1],
+        ],
+    }
+}
+
+/// Mean of `values` with its bootstrap interval.
+pub fn bootstrap(values: &[f64], seed: u64) -> Stat {
+    percentile_bootstrap(values.len(), seed, |idx| {
+        idx.iter().map(|&i| values[i]).sum::<f64>() / idx.len() as f64
+    })
+}
+
+/// Relative change of the mean of `x` against the mean of `reference` over the same roads,
+/// `Σ x / Σ ref − 1` (negative: lower than the reference), with the paired bootstrap interval;
+/// `None` when the lengths differ or the reference sums to 0.
+pub fn paired_change(x: &[f64], reference: &[f64], seed: u64) -> Option<Stat> {
+    if x.len() != reference.len() || reference.iter().sum::<f64>() == 0.0 {
+        return None;
+    }
+    let s = percentile_bootstrap(x.len(), seed, |idx| {
+        let den: f64 = idx.iter().map(|&i| reference[i]).sum();
+        idx.iter().map(|&i| x[i]).sum::<f64>() / den - 1.0
+    });
+    s.mean.is_finite().then_some(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairing_removes_the_road_to_road_spread() {
+        // roads differ tenfold; the controller is 20 % lower on every road ± 1 %
+        let reference: Vec<f64> = (0..10).map(|i| 1.0 + i as f64).collect();
+        let x: Vec<f64> = reference
+            .iter()
+            .enumerate()
+            .map(|(i, r)| r * (0.8 + if i % 2 == 0 { 0.01 } else { -0.01 }))
+            .collect();
+        let paired = paired_change(&x, &reference, 1).unwrap();
+        assert!((paired.mean + 0.2).abs() < 0.01, "{paired:?}");
+        assert!(
+            paired.ci95[0] > -0.22 && paired.ci95[1] < -0.18,
+            "{paired:?}"
+        );
+        // unpaired, the two means' intervals overlap: the difference would look uncertain
+        let (a, b) = (bootstrap(&x, 1), bootstrap(&reference, 2));
+        assert!(a.ci95[1] > b.ci95[0], "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn degenerate_inputs_give_none_or_a_point() {
+        assert!(paired_change(&[1.0], &[0.0], 1).is_none());
+        assert!(paired_change(&[1.0, 2.0], &[1.0], 1).is_none());
+        let one = paired_change(&[2.0], &[1.0], 1).unwrap();
+        assert_eq!((one.mean, one.ci95), (1.0, [1.0, 1.0]));
+    }
+}
