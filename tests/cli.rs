@@ -765,8 +765,18 @@ fn paper_writes_the_report_table_and_figures() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let peaks = v["paper_peaks"].as_array().unwrap();
     assert_eq!(peaks.len(), 5);
-    // anchored on the passive bump-both peaks
-    assert!((peaks[0]["ours_absolute"][0].as_f64().unwrap() - 0.73).abs() < 1e-12);
+    // the table's columns are the simulated peaks: on one anchor, HIS minus passive in the
+    // table is HIS minus passive in the results
+    let col = |c: usize| peaks[0]["ours_absolute"][c].as_f64().unwrap();
+    let peak = |cfg: &str| {
+        v["results"]["bump-both"][cfg]["peak_body"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        ((col(1) - col(0)) - (peak("HIS") - peak("passive"))).abs() < 1e-9,
+        "{peaks:?}"
+    );
     assert!(
         v["results"]["road-C"]["HIS + QNN"]["rms_acc_w"]
             .as_f64()
@@ -785,13 +795,25 @@ fn paper_writes_the_report_table_and_figures() {
     ] {
         assert!(is_png(&out.join(png)), "{png}");
     }
-    // a policy for another observation layout is refused
-    let o = hisrl(&[
-        "paper",
-        "--policy",
-        "/nonexistent.json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
+    // a policy for another observation layout (16 observations, the lateral group on) is
+    // refused, naming both sizes; so is a missing file
+    let wide = dir.path().join("wide.json");
+    hisrl::envs::policy::PolicyFile::initialise("HisPaper-Active-v0", "0", 16, 2, &[8], 1)
+        .save(&wide)
+        .unwrap();
+    for (policy, says) in [
+        (wide.as_path(), "obs 16"),
+        (Path::new("/nonexistent.json"), "nonexistent"),
+    ] {
+        let o = hisrl(&[
+            "paper",
+            "--policy",
+            policy.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(says), "{err}");
+    }
 }

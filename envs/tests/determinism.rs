@@ -34,23 +34,37 @@ fn vec_env_is_bit_identical_across_thread_counts_and_runs() {
 
 #[test]
 fn vec_env_autoresets_on_the_step_after_an_episode_ends() {
+    use hisrl_envs::env::Env;
+    let set = ["episode.seconds=0.05".to_string()];
     let envs: Vec<HisEnv> = (0..2)
-        .map(|_| make("Passive-Active-v0", &["episode.seconds=0.05".to_string()]).unwrap())
+        .map(|_| make("Passive-Active-v0", &set).unwrap())
         .collect();
     let mut v = VecEnv::new(envs, 2).unwrap();
     v.reset(0);
-    let zeros = vec![0.0; 4];
-    for _ in 0..9 {
-        v.step(&zeros).unwrap();
-        assert!(!v.truncated[0]);
+    // env 1 of the vector is seeded 0 + 1: a single env of that seed, stepped alongside
+    let mut single = make("Passive-Active-v0", &set).unwrap();
+    let d = v.obs_dim();
+    let mut obs = vec![0.0; d];
+    single.reset_into(Some(1), &mut obs);
+    assert_eq!(&v.obs[d..], &obs[..], "the first observation");
+    let push = [0.3, -0.2, 0.5, -0.4];
+    for k in 0..10 {
+        v.step(&push).unwrap();
+        let t = single.step_into(&push[2..], &mut obs).unwrap();
+        assert_eq!(v.truncated[1], k == 9, "10 steps of 5 ms end the episode");
+        assert_eq!(v.rewards[1].to_bits(), t.reward.to_bits(), "step {k}");
+        // on the done step too, the observation is the episode's own (its final one)
+        assert_eq!(&v.obs[d..], &obs[..], "step {k}");
     }
-    v.step(&zeros).unwrap();
-    assert!(
-        v.truncated.iter().all(|&t| t),
-        "10 steps of 5 ms end the episode"
-    );
-    assert!(v.infos[0].episode.is_some());
-    v.step(&zeros).unwrap();
+    assert!(v.infos[1].episode.is_some());
+    // the step after: the action is ignored, reward 0, the next episode's first observation
+    v.step(&[1.0, 1.0, 1.0, 1.0]).unwrap();
     assert_eq!(v.rewards, vec![0.0, 0.0], "the reset step returns reward 0");
     assert!(!v.truncated[0] && !v.terminated[0]);
+    single.reset_into(None, &mut obs);
+    assert_eq!(
+        &v.obs[d..],
+        &obs[..],
+        "the reset step's observation is the new episode's"
+    );
 }

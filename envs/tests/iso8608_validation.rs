@@ -172,13 +172,21 @@ fn the_same_seed_gives_the_same_road_at_any_speed_and_step() {
             assert_eq!(a.height[t].to_bits(), c.height[t].to_bits(), "point {i}");
         }
     }
-    let other = Iso8608Road::new(config(Iso8608Class::E, 43))
-        .unwrap()
-        .sample(100.0);
-    assert_ne!(
-        other.height, direct[137].height,
-        "another seed, another road"
-    );
+    // another seed, another road: at the same 2000 points, uncorrelated with this one
+    let mut other = Iso8608Road::new(config(Iso8608Class::E, 43)).unwrap();
+    let (a, b): (Vec<f64>, Vec<f64>) = probe
+        .iter()
+        .zip(&direct)
+        .map(|(&x, d)| (d.height[0], other.sample(x).height[0]))
+        .unzip();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (ma, mb) = (mean(&a), mean(&b));
+    let cov: f64 = a.iter().zip(&b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let var = |v: &[f64], m: f64| v.iter().map(|x| (x - m).powi(2)).sum::<f64>();
+    let rho = cov / (var(&a, ma) * var(&b, mb)).sqrt();
+    // points 0.73 m apart on a 1.46 km stretch: the long waves give ~35 independent lengths, so
+    // |ρ| of two independent roads stays well under 0.5; the same seed gives 1
+    assert!(rho.abs() < 0.5, "another seed, ρ = {rho}");
 }
 
 #[test]

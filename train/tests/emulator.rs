@@ -14,11 +14,11 @@ fn small() -> TrainConfig {
             "env.set=['episode.seconds=0.5']".into(),
             "env.num_envs=2".into(),
             "emulator.rounds=1".into(),
-            "emulator.collect_steps=800".into(),
-            "emulator.emulator_epochs=3".into(),
-            "emulator.emulator_hidden=[16]".into(),
+            "emulator.collect_steps=20000".into(),
+            "emulator.emulator_epochs=25".into(),
+            "emulator.emulator_hidden=[32, 32]".into(),
             "emulator.minibatch_size=64".into(),
-            "emulator.controller_steps=20".into(),
+            "emulator.controller_steps=100".into(),
             "emulator.horizon=3".into(),
             "network.actor_hidden=[8]".into(),
             "eval.episodes=1".into(),
@@ -41,10 +41,24 @@ fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
     let mut t = trainer(dir.path());
     let mut log = ScalarLog::open(&dir.path().join("runs")).unwrap();
     t.collect_round().unwrap();
-    let emu0 = t.emulator_params();
+    let before = t.measure_accuracy().unwrap();
     let loss = t.fit_emulator(&mut log).unwrap();
     assert!(loss.is_finite());
-    assert_ne!(t.emulator_params(), emu0, "fitting changes the emulator");
+    // fitting lowers the held-out one-step error, below persistence (ô' = o)
+    let after = t.measure_accuracy().unwrap();
+    // (measured: one step 0.078 → 0.021 against persistence 0.058; 20 steps 0.34 against 1.09)
+    assert!(
+        after.one_step_mse < 0.5 * before.one_step_mse,
+        "{before:?} → {after:?}"
+    );
+    assert!(
+        after.one_step_mse < 0.5 * after.one_step_persistence_mse,
+        "{after:?}"
+    );
+    assert!(
+        after.multi_step_mse < 0.5 * after.multi_step_persistence_mse,
+        "{after:?}"
+    );
 
     let (emu, ctl) = (t.emulator_params(), t.controller_params());
     let j = t.train_controller(&mut log).unwrap();
@@ -54,11 +68,19 @@ fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
         emu,
         "controller training leaves the emulator as it was"
     );
-    assert_ne!(
-        t.controller_params(),
-        ctl,
-        "the controller's parameters change"
-    );
+    // and the objective through the emulator falls: its first logged value (step 0) against
+    // the mean of the last tenth
+    log.flush().unwrap();
+    let csv = std::fs::read_to_string(dir.path().join("runs/scalars.csv")).unwrap();
+    let first: f32 = csv
+        .lines()
+        .find_map(|l| {
+            l.split_once(",controller/objective,")
+                .map(|(_, v)| v.parse().unwrap())
+        })
+        .unwrap();
+    assert!(j < first, "objective {first} → {j}");
+    assert_ne!(t.controller_params(), ctl);
 }
 
 #[test]

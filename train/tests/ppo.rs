@@ -247,3 +247,122 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         stats.approx_kl
     );
 }
+
+/// Mean return of `policy` (deterministic) on `n` validation roads of `cfg`'s env.
+fn validation_return(cfg: &TrainConfig, policy: PolicyFile, n: usize) -> f64 {
+    use hisrl_envs::env::{env_config, HisEnv};
+    use hisrl_envs::evaluate::{held_out_specs, run_episode};
+    let env_cfg = env_config(&cfg.env.id, &cfg.env.set).unwrap();
+    let mut env = HisEnv::new(env_cfg.clone()).unwrap();
+    let mut ctl = hisrl_envs::policy::QnnPolicy::from_file(policy, "p");
+    let specs = held_out_specs(&env_cfg, n, cfg.eval.seed);
+    specs
+        .iter()
+        .map(|s| {
+            run_episode(&mut env, &mut ctl, *s, false)
+                .unwrap()
+                .summary
+                .episode_return
+        })
+        .sum::<f64>()
+        / n as f64
+}
+
+#[test]
+fn ppo_improves_the_return_it_optimises() {
+    // the default recipe for 16 × 128 × 32 steps (≈ 2.5 s) on a comfort-only reward (travel and
+    // tyre weights 0, 2 s episodes) with a small initial noise (std e^-2.5 = 8 % of the force
+    // range): the deterministic policy's return on validation roads it never trained on rises
+    // by more than a fifth (measured: −174 → −112). With the default noise (std 37 %) the mean
+    // policy first gets worse before it improves (see the checkpoints README): not a test here.
+    let cfg = TrainConfig::load(
+        None,
+        &[
+            "total_steps=65536".into(),
+            "env.set=['episode.seconds=2','reward.w_travel=0','reward.w_tyre=0']".into(),
+            "network.init_log_std=-2.5".into(),
+            "eval.every_steps=0".into(),
+            "checkpoint.every_steps=0".into(),
+        ],
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let start = PpoTrainer::new(cfg.clone(), paths(dir.path()), None)
+        .unwrap()
+        .policy_file();
+    let trained = train(cfg.clone(), dir.path());
+    let (before, after) = (
+        validation_return(&cfg, start, 4),
+        validation_return(&cfg, trained, 4),
+    );
+    // returns are negative: improving means a smaller magnitude
+    assert!(after > 0.8 * before, "return {before:.1} → {after:.1}");
+}
+
+/// Every parameter (actor, log-std, critic) at the end of `cfg`'s run, and its learning rates
+/// as logged.
+fn final_params(cfg: TrainConfig) -> (Vec<f32>, Vec<f64>) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = PpoTrainer::new(cfg, paths(dir.path()), None)
+        .unwrap()
+        .run(None)
+        .unwrap();
+    let params = Checkpoint::load(&out.checkpoint.unwrap())
+        .unwrap()
+        .params
+        .to_flat();
+    let csv = std::fs::read_to_string(dir.path().join("runs/scalars.csv")).unwrap();
+    let lrs = csv
+        .lines()
+        .filter_map(|l| l.split_once(",charts/learning_rate,"))
+        .map(|(_, v)| v.parse().unwrap())
+        .collect();
+    (params, lrs)
+}
+
+#[test]
+fn every_ppo_setting_reaches_the_update() {
+    let with_all = |entries: &[&str]| {
+        let entries: Vec<String> = entries.iter().map(|e| e.to_string()).collect();
+        TrainConfig::parse(&small(1).to_toml(), "small", &entries).unwrap()
+    };
+    let with = |entry: &str| with_all(&[entry]);
+    let (base, lrs) = final_params(small(1));
+    // annealed: 1e-3 · (1 − u/4) for updates u = 0…3
+    let expect = [1e-3, 7.5e-4, 5e-4, 2.5e-4];
+    assert_eq!(lrs.len(), 4);
+    for (got, want) in lrs.iter().zip(expect) {
+        assert!((got - want).abs() < 1e-9, "{lrs:?}");
+    }
+    let (_, flat) = final_params(with("ppo.anneal_lr=false"));
+    assert!(flat.iter().all(|&l| (l - 1e-3).abs() < 1e-9), "{flat:?}");
+    for entry in [
+        "ppo.anneal_lr=false",
+        "ppo.learning_rate=1e-4",
+        "ppo.gamma=0.9",
+        "ppo.gae_lambda=0.5",
+        "ppo.clip_coef=0.01",
+        "ppo.epochs=1",
+        "ppo.minibatch_size=32",
+        "ppo.ent_coef=0.1",
+        "ppo.vf_coef=2.0",
+        "ppo.max_grad_norm=0.01",
+        "ppo.target_kl=1e-6",
+        "ppo.normalize_advantages=false",
+        "ppo.normalize_rewards=false",
+        "network.init_log_std=-2.0",
+        "network.actor_output_gain=1.0",
+        "network.he_init=true",
+    ] {
+        let (p, _) = final_params(with(entry));
+        assert_ne!(p, base, "{entry} changed nothing");
+    }
+    // value clipping acts once a value moves more than clip_coef from the rollout's: in this
+    // short run the values move less than the default 0.2, so test it at 0.001
+    let (tight, _) = final_params(with("ppo.clip_coef=0.001"));
+    let (clipped, _) = final_params(with_all(&[
+        "ppo.clip_coef=0.001",
+        "ppo.clip_value_loss=true",
+    ]));
+    assert_ne!(clipped, tight, "ppo.clip_value_loss=true changed nothing");
+}
