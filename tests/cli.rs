@@ -17,9 +17,12 @@ fn is_png(path: &Path) -> bool {
 /// Writes an untrained policy for env `id` (hidden widths, init seed) to `path`.
 fn untrained_policy(id: &str, hidden: &[usize], seed: u64, path: &Path) -> std::path::PathBuf {
     use hisrl::envs::env::make;
-    use hisrl::envs::policy::PolicyFile;
+    use hisrl::train::quaternion::QuaternionMlpConfig;
     let env = make(id, &[]).unwrap();
-    let mut f = PolicyFile::initialise(id, &env.config_hash(), 12, 2, hidden, seed);
+    let mut f = QuaternionMlpConfig::new(12, hidden.to_vec(), 2)
+        .with_seed(seed)
+        .init(&burn::tensor::Device::flex())
+        .to_policy_file(id, &env.config_hash(), 2);
     f.observation = env.observation_names().to_vec();
     f.save(path).unwrap();
     path.to_path_buf()
@@ -509,15 +512,15 @@ const TINY: [&str; 22] = [
     "--set",
     "ppo.minibatch_size=16",
     "--set",
-    "total_steps=256",
+    "ppo.total_steps=256",
     "--set",
     "network.actor_hidden=[8]",
     "--set",
     "eval.episodes=1",
     "--set",
-    "checkpoint.every_steps=128",
+    "ppo.checkpoint_every_steps=128",
     "--set",
-    "eval.every_steps=128",
+    "ppo.eval_every_steps=128",
     "--set",
     "name=tiny",
 ];
@@ -635,7 +638,7 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
         "--resume",
         run.to_str().unwrap(),
         "--set",
-        "total_steps=384",
+        "ppo.total_steps=384",
         "--compare-episodes",
         "0",
         "--out",
@@ -798,7 +801,7 @@ fn paper_writes_the_report_table_and_figures() {
     // a policy for another observation layout (16 observations, the lateral group on) is
     // refused, naming both sizes; so is a missing file
     let wide = dir.path().join("wide.json");
-    hisrl::envs::policy::PolicyFile::initialise("HisPaper-Active-v0", "0", 16, 2, &[8], 1)
+    hisrl::envs::policy::PolicyFile::zeros("HisPaper-Active-v0", "0", 16, 2, &[8])
         .save(&wide)
         .unwrap();
     for (policy, says) in [

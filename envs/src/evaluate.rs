@@ -1,7 +1,7 @@
 //! Running a controller in an environment over one episode, recording its trajectory and
 //! metrics: the loop behind `simulate --controller`, `compare` and evaluation.
 use crate::controllers::{Controller, PlantView};
-use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HisEnv};
+use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HalfCarEnv};
 use crate::error::ConfigError;
 use crate::scenario::TrajectoryRow;
 
@@ -94,7 +94,7 @@ pub fn held_out_specs(cfg: &EnvConfig, episodes: usize, seed: u64) -> Vec<Episod
         .collect()
 }
 
-fn row(env: &HisEnv) -> TrajectoryRow {
+fn row(env: &HalfCarEnv) -> TrajectoryRow {
     let sim = env.simulator();
     let x = sim.state();
     TrajectoryRow {
@@ -106,7 +106,7 @@ fn row(env: &HisEnv) -> TrajectoryRow {
 
 /// Runs `controller` on `env` over the episode `spec` to its end; `record` keeps every step.
 pub fn run_episode(
-    env: &mut HisEnv,
+    env: &mut HalfCarEnv,
     controller: &mut dyn Controller,
     spec: EpisodeSpec,
     record: bool,

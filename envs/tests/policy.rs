@@ -1,13 +1,13 @@
-//! The frozen quaternion policy: Hamilton-product layers, parameter count, initialisation
-//! statistics, file round trip, and bad files as errors (not panics).
+//! The frozen quaternion policy: Hamilton-product layers, parameter count, file round trip,
+//! pinned environments, and bad files as errors (not panics).
 use hisrl_envs::controllers::{Controller, PlantView};
-use hisrl_envs::env::{make, HisEnv};
+use hisrl_envs::env::{make, HalfCarEnv};
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};
 
 /// A 4 → 4 policy with one quaternion weight `w` and zero bias.
 fn single(w: [f32; 4]) -> QnnPolicy {
-    let mut f = PolicyFile::initialise("test", "0", 4, 4, &[], 1);
+    let mut f = PolicyFile::zeros("test", "0", 4, 4, &[]);
     let l = &mut f.layers[0];
     l.r = vec![vec![w[0]]];
     l.i = vec![vec![w[1]]];
@@ -65,7 +65,7 @@ fn the_layer_preserves_norms_as_the_hamilton_product_does() {
 
 #[test]
 fn a_qnn_has_about_four_times_fewer_weights_than_the_real_mlp() {
-    let f = PolicyFile::initialise("x", "0", 16, 4, &[64, 64], 0);
+    let f = PolicyFile::zeros("x", "0", 16, 4, &[64, 64]);
     assert_eq!(
         f.parameter_count(),
         16 * 64 / 4 + 64 + 64 * 64 / 4 + 64 + 64 * 4 / 4 + 4
@@ -80,28 +80,19 @@ fn a_qnn_has_about_four_times_fewer_weights_than_the_real_mlp() {
 }
 
 #[test]
-fn initial_weights_have_e_modulus_squared_four_sigma_squared() {
-    let f = PolicyFile::initialise("x", "0", 256, 256, &[], 9);
-    let l = &f.layers[0];
-    let mut sum = 0.0f64;
-    let mut n = 0;
-    for a in 0..64 {
-        for o in 0..64 {
-            let q = [l.r[a][o], l.i[a][o], l.j[a][o], l.k[a][o]];
-            sum += q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>();
-            n += 1;
-        }
-    }
-    let sigma2 = 1.0 / (2.0 * 128.0);
-    // 4 096 χ²₄ draws: relative standard error 1.1 %; 5 % is four of them
-    assert!((sum / n as f64 / (4.0 * sigma2) - 1.0).abs() < 0.05);
-    assert!(l.bias.iter().all(|b| *b == 0.0));
-}
-
-#[test]
 fn a_policy_file_round_trips_and_drives_an_environment() {
     let mut env = make("HisPaper-Active-v0", &["episode.seconds=1".into()]).unwrap();
-    let f = PolicyFile::initialise(&env.config().id, &env.config_hash(), 12, 2, &[16], 3);
+    let mut f = PolicyFile::zeros(&env.config().id, &env.config_hash(), 12, 2, &[16]);
+    // distinct, non-round values, so the round trip checks every digit of every weight
+    let mut x = 0.1f32;
+    for l in &mut f.layers {
+        for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
+            for w in m.iter_mut().flatten() {
+                x = (x * 7.13).sin();
+                *w = x / 3.0;
+            }
+        }
+    }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("p.json");
     f.save(&path).unwrap();
@@ -128,7 +119,7 @@ fn a_policy_file_round_trips_and_drives_an_environment() {
 fn corrupt_truncated_and_mismatched_files_are_errors_naming_the_file() {
     let env = make("HisPaper-Active-v0", &[]).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let good = PolicyFile::initialise("HisPaper-Active-v0", "0", 12, 2, &[16], 3);
+    let good = PolicyFile::zeros("HisPaper-Active-v0", "0", 12, 2, &[16]);
     let text = serde_json::to_string(&good).unwrap();
     let truncated = dir.path().join("truncated.json");
     std::fs::write(&truncated, &text[..text.len() / 2]).unwrap();
@@ -159,7 +150,7 @@ fn corrupt_truncated_and_mismatched_files_are_errors_naming_the_file() {
         QnnPolicy::load_for(&renamed_path, &env),
         Err(PolicyError::EnvMismatch { .. })
     ));
-    let other = PolicyFile::initialise("Passive-Active-v0", "0", 20, 2, &[16], 3);
+    let other = PolicyFile::zeros("Passive-Active-v0", "0", 20, 2, &[16]);
     let other_path = dir.path().join("other.json");
     other.save(&other_path).unwrap();
     let e = QnnPolicy::load_for(&other_path, &env).unwrap_err();
@@ -178,7 +169,7 @@ fn a_pinned_env_rebuilds_exactly_and_names_what_differs() {
     // rebuilt from the pinned contents even when no preset of that name exists any more
     let mut renamed = pinned.clone();
     renamed.config.suspension = "a-preset-removed-since".into();
-    let rebuilt = HisEnv::from_pinned(&renamed).unwrap();
+    let rebuilt = HalfCarEnv::from_pinned(&renamed).unwrap();
     assert_eq!(rebuilt.suspension(), env.suspension());
     assert_eq!(pinned.first_difference(&pinned.clone()), None);
     // a change of the suspension's contents (same preset name) changes the hash and is named

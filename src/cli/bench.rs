@@ -8,7 +8,7 @@ use std::time::Instant;
 use burn::tensor::{Device, Tensor, TensorData};
 use clap::Args;
 use hisrl::envs::controllers::{Controller, PlantView};
-use hisrl::envs::env::{make, Env, HisEnv, VecEnv};
+use hisrl::envs::env::{make, Env, HalfCarEnv, VecEnv};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::ConfigError;
 use hisrl::train::config::TrainConfig;
@@ -36,7 +36,7 @@ pub struct BenchArgs {
 }
 
 /// Steps `env` with a fixed action pattern for about `seconds`; steps per second.
-fn single(env: &mut HisEnv, seconds: f64) -> f64 {
+fn single(env: &mut HalfCarEnv, seconds: f64) -> f64 {
     let n = env.action_space().dim();
     let mut obs = vec![0.0; env.observation_space().dim()];
     env.reset_into(Some(0), &mut obs);
@@ -129,10 +129,7 @@ fn ppo_figure(seconds: f64) -> Result<f64, CliError> {
     let mut trainer = PpoTrainer::new(cfg.clone(), paths, None)?;
     // one warm-up update, then as many as fit the time at the 20 000 steps/s goal
     trainer.run(Some(1))?;
-    let batch = cfg
-        .ppo
-        .as_ref()
-        .map_or(1, |p| p.batch_size(cfg.env.num_envs)) as f64;
+    let batch = cfg.ppo().map_or(1, |p| p.batch_size(cfg.env.num_envs)) as f64;
     let updates = ((seconds * 20_000.0 / batch).ceil() as u64).max(2);
     let start = Instant::now();
     trainer.run(Some(1 + updates))?;

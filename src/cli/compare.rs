@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HisEnv, RoadKind};
+use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, SeedSet};
 use hisrl::envs::manoeuvre::ManoeuvreKind;
 use hisrl::envs::roads::spectrum::welch;
@@ -240,7 +240,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
             &args.set,
             args.allow_env_mismatch,
         )?,
-        _ => HisEnv::new(env_config(
+        _ => HalfCarEnv::new(env_config(
             args.env.as_deref().unwrap_or(DEFAULT_ENV),
             &args.set,
         )?)?,
@@ -340,7 +340,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         scfg.road.lateral_g = sc.lateral_g;
         scfg.episode.seconds = sc.seconds;
         scfg.episode.initial_noise = 0.0;
-        let mut senv = HisEnv::with_suspension(scfg, env.suspension().clone())?;
+        let mut senv = HalfCarEnv::with_suspension(scfg, env.suspension().clone())?;
         let spec = EpisodeSpec {
             class: cfg.road.classes[0],
             speed: 15.0,

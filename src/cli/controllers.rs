@@ -3,11 +3,13 @@
 //! and `policy:FILE` (a frozen policy file, or a checkpoint directory holding one).
 use std::path::{Path, PathBuf};
 
+use burn::tensor::Device;
 use hisrl::envs::controllers::{Controller, Groundhook, Lqr, Passive, Skyhook};
-use hisrl::envs::env::{env_config, Env, HisEnv};
+use hisrl::envs::env::{env_config, Env, HalfCarEnv};
 use hisrl::envs::policy::{InitScheme, PolicyFile, QnnPolicy};
 use hisrl::envs::ConfigError;
 use hisrl::train::checkpoint;
+use hisrl::train::quaternion::QuaternionMlpConfig;
 
 use super::CliError;
 
@@ -18,7 +20,7 @@ pub const NAMES: &str = "passive, skyhook, groundhook, lqr, untrained, policy:FI
 pub const DEFAULT_HIDDEN: [usize; 2] = [64, 64];
 
 /// Builds the controller `name` for `env`.
-pub fn build(name: &str, env: &HisEnv) -> Result<Box<dyn Controller>, CliError> {
+pub fn build(name: &str, env: &HalfCarEnv) -> Result<Box<dyn Controller>, CliError> {
     Ok(match name {
         "passive" => Box::new(Passive::new(env)),
         "skyhook" => Box::new(Skyhook::new(env, 3000.0)),
@@ -28,14 +30,10 @@ pub fn build(name: &str, env: &HisEnv) -> Result<Box<dyn Controller>, CliError> 
             reason: e.to_string(),
         })?),
         "untrained" => {
-            let mut file = PolicyFile::initialise(
-                &env.config().id,
-                &env.config_hash(),
-                env.observation_space().dim(),
-                env.action_space().dim(),
-                &DEFAULT_HIDDEN,
-                0,
-            );
+            let (d, a) = (env.observation_space().dim(), env.action_space().dim());
+            let mut file = QuaternionMlpConfig::new(d, DEFAULT_HIDDEN.to_vec(), a)
+                .init(&Device::flex())
+                .to_policy_file(&env.config().id, &env.config_hash(), a);
             file.observation = env.observation_names().to_vec();
             Box::new(QnnPolicy::from_file(file, "untrained"))
         }
@@ -84,18 +82,13 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
         .iter()
         .map(|l| l.d_output)
         .collect();
-    let mut file = PolicyFile::initialise_with(
-        &trained.env_id,
-        &trained.env_config_hash,
-        trained.obs_dim,
-        trained.act_dim,
-        &hidden,
-        trained.metadata.seed,
-        trained.metadata.init_scheme.unwrap_or(InitScheme::Glorot),
-    );
-    if let Some(gain) = trained.metadata.init_output_gain {
-        file.scale_output_layer(gain);
-    }
+    let scheme = trained.metadata.init_scheme.unwrap_or(InitScheme::Glorot);
+    let mut file = QuaternionMlpConfig::new(trained.obs_dim, hidden, trained.act_dim)
+        .with_seed(trained.metadata.seed)
+        .with_scheme(scheme)
+        .with_output_gain(trained.metadata.init_output_gain.unwrap_or(1.0))
+        .init(&Device::flex())
+        .to_policy_file(&trained.env_id, &trained.env_config_hash, trained.act_dim);
     file.observation = trained.observation.clone();
     file.obs_norm = trained.obs_norm.clone();
     Box::new(QnnPolicy::from_file(file, "untrained"))
@@ -112,7 +105,7 @@ pub fn policy_env(
     env: Option<&str>,
     set: &[String],
     allow_mismatch: bool,
-) -> Result<HisEnv, CliError> {
+) -> Result<HalfCarEnv, CliError> {
     let asked = env.is_some() || !set.is_empty();
     let Some(pinned) = &file.env else {
         if !asked {
@@ -123,12 +116,15 @@ pub fn policy_env(
                 file.env_id
             );
         }
-        return Ok(HisEnv::new(env_config(env.unwrap_or(&file.env_id), set)?)?);
+        return Ok(HalfCarEnv::new(env_config(
+            env.unwrap_or(&file.env_id),
+            set,
+        )?)?);
     };
     if !asked {
-        let env = HisEnv::from_pinned(pinned)?;
+        let env = HalfCarEnv::from_pinned(pinned)?;
         let today = env_config(&pinned.config.id, &pinned.overrides)
-            .and_then(HisEnv::new)
+            .and_then(HalfCarEnv::new)
             .map(|e| e.pinned(&pinned.overrides));
         if let Some(d) = today.ok().and_then(|t| pinned.first_difference(&t)) {
             eprintln!(
@@ -139,7 +135,7 @@ pub fn policy_env(
         }
         return Ok(env);
     }
-    let requested = HisEnv::new(env_config(env.unwrap_or(&pinned.config.id), set)?)?;
+    let requested = HalfCarEnv::new(env_config(env.unwrap_or(&pinned.config.id), set)?)?;
     let other = requested.pinned(set);
     match pinned.first_difference(&other) {
         Some(difference) if !allow_mismatch => Err(CliError::EnvMismatch {

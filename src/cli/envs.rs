@@ -1,7 +1,7 @@
 //! `hisrl envs`: the registered environment ids, or one described: spaces, observation layout
 //! in quaternion groups, action meaning, reward terms.
 use clap::Args;
-use hisrl::envs::env::{env_config, env_ids, observation_names, ActionMode, Env, HisEnv};
+use hisrl::envs::env::{env_config, env_ids, observation_names, ActionMode, Env, HalfCarEnv};
 
 use super::output::to_json;
 use super::CliError;
@@ -41,7 +41,7 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
         return Ok(());
     };
     let cfg = env_config(&id, &[])?;
-    let env = HisEnv::new(cfg.clone())?;
+    let env = HalfCarEnv::new(cfg.clone())?;
     let names = observation_names(&cfg);
     let actions: Vec<String> = match cfg.action.mode {
         ActionMode::Active => vec![

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::envs::controllers::{Controller, Passive};
-use hisrl::envs::env::{env_config, EpisodeSpec, HisEnv, RoadKind};
+use hisrl::envs::env::{env_config, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl::envs::evaluate::{run_episode, EpisodeRecord};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::roads::Iso8608Class;
@@ -312,7 +312,7 @@ fn run_with(
         cfg.road.bump_height = 0.1;
         cfg.road.bump_time = 0.5;
     }
-    let mut env = HisEnv::new(cfg)?;
+    let mut env = HalfCarEnv::new(cfg)?;
     let spec = EpisodeSpec {
         class: Iso8608Class::C,
         speed: 15.0,
@@ -331,9 +331,9 @@ pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
         args.policy.clone()
     };
     let file = policy_path(&policy_arg)?;
-    let his_env = HisEnv::new(env_config("HisPaper-Active-v0", &[])?)?;
+    let his_env = HalfCarEnv::new(env_config("HisPaper-Active-v0", &[])?)?;
     let mut qnn = QnnPolicy::load_for(&file, &his_env).map_err(CliError::Policy)?;
-    let passive_env = HisEnv::new(env_config("Passive-Active-v0", &[])?)?;
+    let passive_env = HalfCarEnv::new(env_config("Passive-Active-v0", &[])?)?;
     let mut results: Results = BTreeMap::new();
     let mut records: BTreeMap<String, Vec<EpisodeRecord>> = BTreeMap::new();
     for (kind, name) in [

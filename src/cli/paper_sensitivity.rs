@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use hisrl::envs::controllers::Passive;
-use hisrl::envs::env::{HisEnv, RoadKind};
+use hisrl::envs::env::{HalfCarEnv, RoadKind};
 use hisrl::envs::physics::{AccumulatorConfig, SuspensionConfig};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::presets;
@@ -139,7 +139,7 @@ fn variants() -> Vec<Variant> {
 /// simulated, and a user can rerun any of them with `--suspension FILE`).
 pub fn run_sensitivity(
     out: &Path,
-    his_env: &HisEnv,
+    his_env: &HalfCarEnv,
     qnn: &mut QnnPolicy,
     results: &Results,
 ) -> Result<Vec<SensitivityRow>, CliError> {

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use hisrl::envs::env::{
-    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HisEnv, ObservationConfig, RewardConfig,
-    RoadKind, RoadSpec,
+    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
+    RewardConfig, RoadKind, RoadSpec,
 };
 use hisrl::envs::evaluate::run_episode;
 use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind, G};
@@ -330,7 +330,7 @@ fn controlled_run(
             ..EpisodeConfig::default()
         },
     };
-    let mut env = HisEnv::new(cfg)?;
+    let mut env = HalfCarEnv::new(cfg)?;
     let mut c = controllers::build(controller, &env)?;
     let rec = run_episode(&mut env, c.as_mut(), spec, true)?;
     Ok(Trajectory {

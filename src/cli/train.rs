@@ -8,7 +8,7 @@ use std::process::Command;
 use clap::Args;
 use hisrl::envs::ConfigError;
 use hisrl::train::checkpoint::{resolve, Checkpoint};
-use hisrl::train::config::TrainConfig;
+use hisrl::train::config::{Algorithm, TrainConfig};
 use hisrl::train::emulator::EmulatorTrainer;
 use hisrl::train::ppo::{PpoTrainer, RunOutcome, RunPaths};
 
@@ -160,20 +160,25 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 &[&paths.log_dir, &paths.checkpoint_dir],
                 args.force,
             )?;
-            let steps = match &cfg.emulator {
-                Some(e) if cfg.algorithm == "emulator" => {
+            let steps = match &cfg.algorithm {
+                Algorithm::Emulator(e) => {
                     format!("{} rounds of {} collected steps", e.rounds, e.collect_steps)
                 }
-                _ => format!("{} steps", cfg.total_steps),
+                Algorithm::Ppo(p) => format!("{} steps", p.total_steps),
             };
             eprintln!(
                 "training {} ({}) on {}: {steps}, {} envs on {} threads",
-                cfg.name, cfg.algorithm, cfg.env.id, cfg.env.num_envs, cfg.env.threads
+                cfg.name,
+                cfg.algorithm.name(),
+                cfg.env.id,
+                cfg.env.num_envs,
+                cfg.env.threads
             );
-            if cfg.algorithm == "emulator" {
-                Trainer::Emulator(Box::new(EmulatorTrainer::new(cfg, paths, commit)?))
-            } else {
-                Trainer::Ppo(Box::new(PpoTrainer::new(cfg, paths, commit)?))
+            match cfg.algorithm {
+                Algorithm::Emulator(_) => {
+                    Trainer::Emulator(Box::new(EmulatorTrainer::new(cfg, paths, commit)?))
+                }
+                Algorithm::Ppo(_) => Trainer::Ppo(Box::new(PpoTrainer::new(cfg, paths, commit)?)),
             }
         }
     };

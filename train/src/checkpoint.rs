@@ -1,5 +1,5 @@
 //! Checkpoints: `checkpoints/<run>/step_<N>/` holding the agent (`agent.bpk`, burn), the
-//! optimiser (`optimizer.json`), the trainer state (`state.json`: counters, observation and
+//! optimiser (`optimizer.json`: Adam's moments keyed by parameter path), the trainer state (`state.json`: counters, observation and
 //! return normalisers, RNG position), the resolved config (`config.toml`) and the frozen
 //! actor (`policy.json`); plus `latest` naming the newest complete one.
 //!
@@ -16,7 +16,7 @@ use hisrl_envs::policy::PolicyFile;
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
-use crate::agent::{AgentParams, AgentShape};
+use crate::agent::{Agent, AgentConfig};
 use crate::config::TrainConfig;
 
 /// Format tag of `state.json`.
@@ -85,8 +85,8 @@ pub struct Checkpoint {
     pub dir: PathBuf,
     /// Resolved config.
     pub config: TrainConfig,
-    /// Parameters.
-    pub params: AgentParams,
+    /// The agent (on the training device).
+    pub agent: Agent,
     /// Optimiser.
     pub adam: Adam,
     /// Counters and statistics.
@@ -126,8 +126,8 @@ impl Checkpoint {
     pub fn save(&self, run_dir: &Path, keep_last: usize) -> Result<PathBuf, CheckpointError> {
         write_step_dir(run_dir, self.state.global_step, keep_last, |tmp| {
             let bpk = tmp.join("agent.bpk");
-            self.params
-                .module(&Device::flex())
+            self.agent
+                .clone()
                 .save_file(&bpk)
                 .map_err(|e| invalid(&bpk, format!("{e:?}")))?;
             write_json(&tmp.join("optimizer.json"), &self.adam)?;
@@ -145,15 +145,15 @@ impl Checkpoint {
         let config = TrainConfig::parse(&text, &cfg_path.display().to_string(), &[])
             .map_err(|e| invalid(&cfg_path, e))?;
         let state_path = dir.join("state.json");
-        if config.algorithm != "ppo" {
+        let Some(ppo) = config.ppo() else {
             return Err(invalid(
                 &state_path,
                 format!(
                     "a checkpoint of an {:?} run: resuming is for PPO runs (its policy.json evaluates like any other)",
-                    config.algorithm
+                    config.algorithm.name()
                 ),
             ));
-        }
+        };
         let state: TrainerState = read_json(&state_path)?;
         if state.format != STATE_FORMAT || state.version != STATE_VERSION {
             return Err(invalid(
@@ -166,41 +166,24 @@ impl Checkpoint {
         }
         let policy_path = dir.join("policy.json");
         let policy = PolicyFile::load(&policy_path).map_err(|e| invalid(&policy_path, e))?;
-        let shape = AgentShape {
-            obs_dim: policy.obs_dim,
-            act_dim: policy.act_dim,
-            actor_hidden: config.network.actor_hidden.clone(),
-            critic_hidden: config.network.critic_hidden.clone(),
-        };
-        let template = AgentParams::initialise(
-            shape.clone(),
+        let template = AgentConfig::new(
+            policy.obs_dim,
+            policy.act_dim,
+            config.network.actor_hidden.clone(),
+            ppo.critic_hidden.clone(),
             0,
-            hisrl_envs::policy::InitScheme::Glorot,
-            1.0,
-            0.0,
         );
         let bpk = dir.join("agent.bpk");
-        let module = template
-            .module(&Device::flex())
+        let agent = template
+            .init(&Device::flex().autodiff())
             .try_load_file(&bpk)
             .map_err(|e| invalid(&bpk, format!("does not hold this run's agent: {e:?}")))?;
-        let params = AgentParams::from_module(shape, &module);
-        if params.to_flat().iter().any(|v| !v.is_finite()) {
+        if !agent.is_finite() {
             return Err(invalid(&bpk, "a parameter is not finite"));
         }
         let opt_path = dir.join("optimizer.json");
         let adam: Adam = read_json(&opt_path)?;
-        let n = params.len();
-        if adam.m.len() != n || adam.v.len() != n {
-            return Err(invalid(
-                &opt_path,
-                format!(
-                    "moments for {} / {} parameters, the agent has {n}",
-                    adam.m.len(),
-                    adam.v.len()
-                ),
-            ));
-        }
+        adam.check_fits(&agent).map_err(|e| invalid(&opt_path, e))?;
         let d = policy.obs_dim;
         if state.obs_rms.mean.len() != d || state.obs_rms.var.len() != d {
             return Err(invalid(
@@ -214,7 +197,7 @@ impl Checkpoint {
         Ok(Self {
             dir,
             config,
-            params,
+            agent,
             adam,
             state,
             policy,

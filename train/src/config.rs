@@ -16,31 +16,108 @@ pub const DEFAULT_EMULATOR: &str = include_str!("../configs/emulator.toml");
 
 /// A complete, resolved training configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "ConfigFile", into = "ConfigFile")]
 pub struct TrainConfig {
-    /// Training algorithm: `ppo` or `emulator`.
-    pub algorithm: String,
     /// Run name: directories `runs/<name>/` and `checkpoints/<name>/`.
     pub name: String,
     /// Master seed: network initialisation, action noise, minibatch order, training roads.
     pub seed: u64,
-    /// Environment steps to train for (summed over the vector of environments; PPO).
-    #[serde(default)]
-    pub total_steps: u64,
     /// The environments trained on.
     pub env: EnvSection,
     /// Network widths and initialisation.
     pub network: NetworkSection,
-    /// PPO hyperparameters (algorithm `ppo`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ppo: Option<PpoSection>,
-    /// Specialized-learning hyperparameters (algorithm `emulator`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub emulator: Option<EmulatorSection>,
-    /// Periodic evaluation on held-out roads.
+    /// The trainer and its hyperparameters.
+    pub algorithm: Algorithm,
+    /// Evaluation on validation roads.
     pub eval: EvalSection,
     /// Checkpointing.
     pub checkpoint: CheckpointSection,
+}
+
+/// The training algorithm with its own section (`algorithm = "ppo"` and `[ppo]` in the file).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Algorithm {
+    /// PPO (`[ppo]`).
+    Ppo(PpoSection),
+    /// The paper's specialized learning through a plant emulator (`[emulator]`).
+    Emulator(EmulatorSection),
+}
+
+impl Algorithm {
+    /// The name in the file: `ppo` or `emulator`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Ppo(_) => "ppo",
+            Self::Emulator(_) => "emulator",
+        }
+    }
+}
+
+/// The file's layout: `algorithm` names which one of the sections is present.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConfigFile {
+    algorithm: String,
+    name: String,
+    seed: u64,
+    env: EnvSection,
+    network: NetworkSection,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ppo: Option<PpoSection>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    emulator: Option<EmulatorSection>,
+    eval: EvalSection,
+    checkpoint: CheckpointSection,
+}
+
+impl TryFrom<ConfigFile> for TrainConfig {
+    type Error = String;
+    fn try_from(f: ConfigFile) -> Result<Self, String> {
+        let algorithm = match (f.algorithm.as_str(), f.ppo, f.emulator) {
+            ("ppo", Some(p), None) => Algorithm::Ppo(p),
+            ("emulator", None, Some(e)) => Algorithm::Emulator(e),
+            ("ppo" | "emulator", _, _) => {
+                return Err(format!(
+                    "algorithm = {:?} takes exactly its own [{}] section (and not the other's)",
+                    f.algorithm, f.algorithm
+                ))
+            }
+            (other, _, _) => {
+                return Err(format!(
+                    "algorithm = {other:?} is unknown; accepted: \"ppo\", \"emulator\""
+                ))
+            }
+        };
+        Ok(Self {
+            name: f.name,
+            seed: f.seed,
+            env: f.env,
+            network: f.network,
+            algorithm,
+            eval: f.eval,
+            checkpoint: f.checkpoint,
+        })
+    }
+}
+
+impl From<TrainConfig> for ConfigFile {
+    fn from(c: TrainConfig) -> Self {
+        let (ppo, emulator) = match c.algorithm.clone() {
+            Algorithm::Ppo(p) => (Some(p), None),
+            Algorithm::Emulator(e) => (None, Some(e)),
+        };
+        Self {
+            algorithm: c.algorithm.name().into(),
+            name: c.name,
+            seed: c.seed,
+            env: c.env,
+            network: c.network,
+            ppo,
+            emulator,
+            eval: c.eval,
+            checkpoint: c.checkpoint,
+        }
+    }
 }
 
 /// Which environment, how many copies, on how many threads.
@@ -58,26 +135,35 @@ pub struct EnvSection {
     pub threads: usize,
 }
 
-/// Network widths and initialisation.
+/// The actor's (controller's) widths and initialisation, shared by both trainers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetworkSection {
     /// Actor hidden widths (multiples of 4).
     pub actor_hidden: Vec<usize>,
-    /// Critic hidden widths (multiples of 4).
-    pub critic_hidden: Vec<usize>,
     /// He instead of Glorot initialisation.
     pub he_init: bool,
     /// Factor on the actor's initial output-layer weights (small: start near zero force).
     pub actor_output_gain: f32,
-    /// Initial log standard deviation of the actions (in action units, [-1, 1] = ±max force).
-    pub init_log_std: f32,
 }
 
 /// PPO hyperparameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PpoSection {
+    /// Environment steps to train for (summed over the vector of environments; whole
+    /// rollouts: the run ends at the first multiple of the rollout size ≥ this).
+    pub total_steps: u64,
+    /// Evaluate every this many environment steps (absent: only at the end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eval_every_steps: Option<u64>,
+    /// Write a checkpoint every this many environment steps (absent: only at the end).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every_steps: Option<u64>,
+    /// Critic hidden widths (multiples of 4).
+    pub critic_hidden: Vec<usize>,
+    /// Initial log standard deviation of the actions (in action units, [-1, 1] = ±max force).
+    pub init_log_std: f32,
     /// Steps per environment per rollout.
     pub rollout_steps: usize,
     /// Adam learning rate.
@@ -102,8 +188,10 @@ pub struct PpoSection {
     pub vf_coef: f32,
     /// Global L2 norm the gradient is clipped to.
     pub max_grad_norm: f32,
-    /// Stop a rollout's epochs once the approximate KL exceeds this (0 = never).
-    pub target_kl: f32,
+    /// Stop a rollout's epochs once the mean approximate KL of an epoch exceeds this
+    /// (absent: never).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_kl: Option<f32>,
     /// Normalise advantages per minibatch.
     pub normalize_advantages: bool,
     /// Scale rewards by the running standard deviation of the discounted return.
@@ -147,25 +235,23 @@ pub struct EmulatorSection {
     pub max_grad_norm: f32,
 }
 
-/// Periodic evaluation of the deterministic policy on held-out roads.
+/// Evaluation of the deterministic policy on validation roads (PPO: every
+/// `ppo.eval_every_steps`; the emulator trainer: after every round).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EvalSection {
-    /// Evaluate every this many environment steps (0 = only at the end).
-    pub every_steps: u64,
-    /// Held-out episodes per evaluation.
+    /// Validation episodes per evaluation.
     pub episodes: usize,
     /// First road seed: the validation set, 2·10⁹…3·10⁹ (`hisrl_envs::evaluate::SeedSet`);
     /// the test set is kept for `compare`/`eval`.
     pub seed: u64,
 }
 
-/// Checkpointing.
+/// Checkpointing (PPO: every `ppo.checkpoint_every_steps`; the emulator trainer: after every
+/// round).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CheckpointSection {
-    /// Write a checkpoint every this many environment steps (0 = only at the end).
-    pub every_steps: u64,
     /// Checkpoints kept (older ones are deleted; ≥ 1).
     pub keep_last: usize,
 }
@@ -227,8 +313,8 @@ impl TrainConfig {
     /// as they were (anything else — length, learning rate, evaluation, checkpointing,
     /// threads — may change). The error names the first field that differs.
     pub fn check_resumable_from(&self, saved: &TrainConfig) -> Result<(), ConfigError> {
-        let fixed: [(&str, bool); 8] = [
-            ("algorithm", self.algorithm == saved.algorithm),
+        let fixed: [(&str, bool); 9] = [
+            ("algorithm", self.algorithm.name() == saved.algorithm.name()),
             ("name", self.name == saved.name),
             ("seed", self.seed == saved.seed),
             ("network", self.network == saved.network),
@@ -236,9 +322,12 @@ impl TrainConfig {
             ("env.set", self.env.set == saved.env.set),
             ("env.num_envs", self.env.num_envs == saved.env.num_envs),
             (
+                "ppo.critic_hidden",
+                self.ppo().map(|p| &p.critic_hidden) == saved.ppo().map(|p| &p.critic_hidden),
+            ),
+            (
                 "ppo.rollout_steps",
-                self.ppo.as_ref().map(|p| p.rollout_steps)
-                    == saved.ppo.as_ref().map(|p| p.rollout_steps),
+                self.ppo().map(|p| p.rollout_steps) == saved.ppo().map(|p| p.rollout_steps),
             ),
         ];
         match fixed.iter().find(|(_, same)| !same) {
@@ -255,22 +344,9 @@ impl TrainConfig {
 
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let missing = |section: &str| ConfigError::Override {
-            entry: format!("algorithm={:?}", self.algorithm),
-            reason: format!("needs a [{section}] section"),
-        };
-        match self.algorithm.as_str() {
-            "ppo" => self.validate_ppo(self.ppo.as_ref().ok_or_else(|| missing("ppo"))?)?,
-            "emulator" => {
-                self.validate_emulator(self.emulator.as_ref().ok_or_else(|| missing("emulator"))?)?
-            }
-            other => {
-                return Err(ConfigError::UnknownName {
-                    field: "algorithm".into(),
-                    value: other.into(),
-                    accepted: "ppo, emulator".into(),
-                })
-            }
+        match &self.algorithm {
+            Algorithm::Ppo(p) => validate_ppo(p)?,
+            Algorithm::Emulator(e) => validate_emulator(e)?,
         }
         if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
             return Err(ConfigError::Override {
@@ -291,25 +367,7 @@ impl TrainConfig {
                 accepted: "(0, 1]",
             });
         }
-        if !self.network.init_log_std.is_finite() || self.network.init_log_std.abs() > 5.0 {
-            return Err(ConfigError::OutOfRange {
-                field: "network.init_log_std".into(),
-                value: f64::from(self.network.init_log_std),
-                accepted: "[-5, 5]",
-            });
-        }
-        for (field, widths) in [
-            ("network.actor_hidden", &self.network.actor_hidden),
-            ("network.critic_hidden", &self.network.critic_hidden),
-        ] {
-            if let Some(&w) = widths.iter().find(|w| **w == 0 || **w % 4 != 0) {
-                return Err(ConfigError::OutOfRange {
-                    field: field.into(),
-                    value: w as f64,
-                    accepted: "positive multiples of 4",
-                });
-            }
-        }
+        widths("network.actor_hidden", &self.network.actor_hidden)?;
         if SeedSet::of(self.eval.seed, self.eval.episodes as u64) != Some(SeedSet::Validation) {
             return Err(ConfigError::OutOfRange {
                 field: "eval.seed".into(),
@@ -320,80 +378,117 @@ impl TrainConfig {
         }
         // the environment it names, with its overrides, builds: a bad id or override is found
         // here, before a caller acts on the config (e.g. replaces a previous run)
-        hisrl_envs::env::HisEnv::new(hisrl_envs::env::env_config(&self.env.id, &self.env.set)?)?;
+        hisrl_envs::env::HalfCarEnv::new(hisrl_envs::env::env_config(
+            &self.env.id,
+            &self.env.set,
+        )?)?;
         Ok(())
     }
 
-    fn validate_ppo(&self, p: &PpoSection) -> Result<(), ConfigError> {
-        positive(&[
-            ("total_steps", self.total_steps as f64),
-            ("ppo.rollout_steps", p.rollout_steps as f64),
-            ("ppo.learning_rate", f64::from(p.learning_rate)),
-            ("ppo.clip_coef", f64::from(p.clip_coef)),
-            ("ppo.epochs", p.epochs as f64),
-            ("ppo.minibatch_size", p.minibatch_size as f64),
-            ("ppo.max_grad_norm", f64::from(p.max_grad_norm)),
-        ])?;
-        non_negative(&[
-            ("ppo.ent_coef", p.ent_coef),
-            ("ppo.vf_coef", p.vf_coef),
-            ("ppo.target_kl", p.target_kl),
-        ])?;
-        for (field, value) in [("ppo.gamma", p.gamma), ("ppo.gae_lambda", p.gae_lambda)] {
-            if !(0.0..=1.0).contains(&value) {
-                return Err(ConfigError::OutOfRange {
-                    field: field.into(),
-                    value,
-                    accepted: "[0, 1]",
-                });
-            }
+    /// The PPO section, for a PPO run.
+    pub fn ppo(&self) -> Option<&PpoSection> {
+        match &self.algorithm {
+            Algorithm::Ppo(p) => Some(p),
+            Algorithm::Emulator(_) => None,
         }
-        Ok(())
     }
 
-    fn validate_emulator(&self, e: &EmulatorSection) -> Result<(), ConfigError> {
-        positive(&[
-            ("emulator.rounds", e.rounds as f64),
-            ("emulator.collect_steps", e.collect_steps as f64),
-            ("emulator.explore_hold", e.explore_hold as f64),
-            ("emulator.emulator_epochs", e.emulator_epochs as f64),
-            ("emulator.emulator_lr", f64::from(e.emulator_lr)),
-            ("emulator.minibatch_size", e.minibatch_size as f64),
-            ("emulator.horizon", e.horizon as f64),
-            ("emulator.controller_steps", e.controller_steps as f64),
-            ("emulator.controller_lr", f64::from(e.controller_lr)),
-            ("emulator.max_grad_norm", f64::from(e.max_grad_norm)),
-        ])?;
-        non_negative(&[
-            ("emulator.explore_std", e.explore_std),
-            ("emulator.action_penalty", e.action_penalty),
-        ])?;
-        if let Some(w) = e
-            .cost_weights
-            .iter()
-            .find(|w| !(**w >= 0.0 && w.is_finite()))
-        {
-            return Err(ConfigError::Negative {
-                field: "emulator.cost_weights".into(),
-                value: f64::from(*w),
-            });
+    /// The emulator section, for a specialized-learning run.
+    pub fn emulator(&self) -> Option<&EmulatorSection> {
+        match &self.algorithm {
+            Algorithm::Emulator(e) => Some(e),
+            Algorithm::Ppo(_) => None,
         }
-        if !(0.0..0.9).contains(&e.holdout_fraction) {
-            return Err(ConfigError::OutOfRange {
-                field: "emulator.holdout_fraction".into(),
-                value: e.holdout_fraction,
-                accepted: "[0, 0.9)",
-            });
-        }
-        if let Some(&w) = e.emulator_hidden.iter().find(|w| **w == 0 || **w % 4 != 0) {
-            return Err(ConfigError::OutOfRange {
-                field: "emulator.emulator_hidden".into(),
-                value: w as f64,
-                accepted: "positive multiples of 4",
-            });
-        }
-        Ok(())
     }
+}
+
+fn validate_ppo(p: &PpoSection) -> Result<(), ConfigError> {
+    widths("ppo.critic_hidden", &p.critic_hidden)?;
+    if !p.init_log_std.is_finite() || p.init_log_std.abs() > 5.0 {
+        return Err(ConfigError::OutOfRange {
+            field: "ppo.init_log_std".into(),
+            value: f64::from(p.init_log_std),
+            accepted: "[-5, 5]",
+        });
+    }
+    positive(&[
+        ("ppo.total_steps", p.total_steps as f64),
+        ("ppo.rollout_steps", p.rollout_steps as f64),
+        ("ppo.learning_rate", f64::from(p.learning_rate)),
+        ("ppo.clip_coef", f64::from(p.clip_coef)),
+        ("ppo.epochs", p.epochs as f64),
+        ("ppo.minibatch_size", p.minibatch_size as f64),
+        ("ppo.max_grad_norm", f64::from(p.max_grad_norm)),
+    ])?;
+    non_negative(&[("ppo.ent_coef", p.ent_coef), ("ppo.vf_coef", p.vf_coef)])?;
+    for (field, every) in [
+        ("ppo.eval_every_steps", p.eval_every_steps),
+        ("ppo.checkpoint_every_steps", p.checkpoint_every_steps),
+    ] {
+        if every == Some(0) {
+            return Err(ConfigError::NotPositive {
+                field: field.into(),
+                value: 0.0,
+            });
+        }
+    }
+    if let Some(kl) = p.target_kl {
+        positive(&[("ppo.target_kl", f64::from(kl))])?;
+    }
+    for (field, value) in [("ppo.gamma", p.gamma), ("ppo.gae_lambda", p.gae_lambda)] {
+        if !(0.0..=1.0).contains(&value) {
+            return Err(ConfigError::OutOfRange {
+                field: field.into(),
+                value,
+                accepted: "[0, 1]",
+            });
+        }
+    }
+    Ok(())
+}
+
+fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
+    positive(&[
+        ("emulator.rounds", e.rounds as f64),
+        ("emulator.collect_steps", e.collect_steps as f64),
+        ("emulator.explore_hold", e.explore_hold as f64),
+        ("emulator.emulator_epochs", e.emulator_epochs as f64),
+        ("emulator.emulator_lr", f64::from(e.emulator_lr)),
+        ("emulator.minibatch_size", e.minibatch_size as f64),
+        ("emulator.horizon", e.horizon as f64),
+        ("emulator.controller_steps", e.controller_steps as f64),
+        ("emulator.controller_lr", f64::from(e.controller_lr)),
+        ("emulator.max_grad_norm", f64::from(e.max_grad_norm)),
+    ])?;
+    non_negative(&[
+        ("emulator.explore_std", e.explore_std),
+        ("emulator.action_penalty", e.action_penalty),
+    ])?;
+    if let Some(w) = e
+        .cost_weights
+        .iter()
+        .find(|w| !(**w >= 0.0 && w.is_finite()))
+    {
+        return Err(ConfigError::Negative {
+            field: "emulator.cost_weights".into(),
+            value: f64::from(*w),
+        });
+    }
+    if !(0.0..0.9).contains(&e.holdout_fraction) {
+        return Err(ConfigError::OutOfRange {
+            field: "emulator.holdout_fraction".into(),
+            value: e.holdout_fraction,
+            accepted: "[0, 0.9)",
+        });
+    }
+    if let Some(&w) = e.emulator_hidden.iter().find(|w| **w == 0 || **w % 4 != 0) {
+        return Err(ConfigError::OutOfRange {
+            field: "emulator.emulator_hidden".into(),
+            value: w as f64,
+            accepted: "positive multiples of 4",
+        });
+    }
+    Ok(())
 }
 
 impl NetworkSection {
@@ -411,6 +506,18 @@ impl PpoSection {
     /// Steps of one rollout over `num_envs` environments.
     pub fn batch_size(&self, num_envs: usize) -> usize {
         num_envs * self.rollout_steps
+    }
+}
+
+/// Hidden widths: positive multiples of 4.
+fn widths(field: &str, widths: &[usize]) -> Result<(), ConfigError> {
+    match widths.iter().find(|w| **w == 0 || **w % 4 != 0) {
+        Some(&w) => Err(ConfigError::OutOfRange {
+            field: field.into(),
+            value: w as f64,
+            accepted: "positive multiples of 4",
+        }),
+        None => Ok(()),
     }
 }
 

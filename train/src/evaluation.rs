@@ -2,7 +2,7 @@
 //! same validation roads (`eval.seed`…, inside `SeedSet::Validation`: never the test roads that
 //! `compare`/`eval` report), mean ISO-weighted comfort and travel, early terminations.
 use hisrl_envs::controllers::{Controller, Passive};
-use hisrl_envs::env::{EnvConfig, HisEnv};
+use hisrl_envs::env::{EnvConfig, HalfCarEnv};
 use hisrl_envs::evaluate::{held_out_specs, run_episode, EvaluateError};
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 
@@ -44,7 +44,7 @@ impl EvalResult {
 
 /// An evaluator with its own environment; the passive figures are computed once.
 pub struct Evaluator {
-    env: HisEnv,
+    env: HalfCarEnv,
     cfg: EnvConfig,
     episodes: usize,
     seed: u64,
@@ -55,7 +55,7 @@ impl Evaluator {
     /// `episodes` held-out roads from `seed` on `cfg`.
     pub fn new(cfg: &EnvConfig, episodes: usize, seed: u64) -> Result<Self, EvaluateError> {
         Ok(Self {
-            env: HisEnv::new(cfg.clone())?,
+            env: HalfCarEnv::new(cfg.clone())?,
             cfg: cfg.clone(),
             episodes,
             seed,

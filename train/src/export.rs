@@ -28,7 +28,7 @@ pub fn export_policy(
     provenance: Provenance<'_>,
 ) -> PolicyFile {
     let obs_dim = layers.first().map_or(0, |l| l.d_input);
-    let mut f = PolicyFile::initialise(&env.config.id, &env.hash(), obs_dim, act_dim, &[], 0);
+    let mut f = PolicyFile::zeros(&env.config.id, &env.hash(), obs_dim, act_dim, &[]);
     f.env = Some(env.clone());
     f.layers = layers.to_vec();
     f.observation = observation.to_vec();

@@ -9,7 +9,6 @@ pub mod emulator;
 mod error;
 pub mod evaluation;
 pub mod export;
-pub mod flat;
 pub mod logging;
 pub mod ppo;
 pub mod progress;

@@ -1,9 +1,7 @@
 //! The specialized-learning trainer at a small size: data collection, the emulator's fit, and
 //! the gradient path (the controller learns through the emulator; the emulator stays frozen).
 use hisrl_train::config::TrainConfig;
-use hisrl_train::emulator::{
-    emulator_grad_on_objective, ControllerObjective, EmulatorTrainer, Scales,
-};
+use hisrl_train::emulator::{grads_on_objective, ControllerObjective, EmulatorTrainer, Scales};
 use hisrl_train::logging::ScalarLog;
 use hisrl_train::ppo::RunPaths;
 
@@ -86,10 +84,14 @@ fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
 #[test]
 fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulator() {
     use burn::tensor::Device;
-    use hisrl_envs::policy::PolicyFile;
+    use hisrl_train::quaternion::QuaternionMlpConfig;
     let device = Device::flex().autodiff();
-    let emulator = PolicyFile::initialise("", "", 16, 12, &[8], 3).layers;
-    let controller = PolicyFile::initialise("", "", 12, 2, &[8], 4).layers;
+    let emulator = QuaternionMlpConfig::new(16, vec![8], 12)
+        .with_seed(3)
+        .init(&device);
+    let controller = QuaternionMlpConfig::new(12, vec![8], 2)
+        .with_seed(4)
+        .init(&device);
     let scales = Scales {
         obs_mean: vec![0.0; 12],
         obs_std: vec![1.0; 12],
@@ -107,13 +109,15 @@ fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulato
     let obs: Vec<f32> = (0..4 * 12)
         .map(|k| ((k * 37 % 11) as f32 - 5.0) / 5.0)
         .collect();
-    let (j, g) = obj.loss_and_grad(&controller, &obs, 4, &device);
+    let (j, grads) = obj.loss_and_grad(&controller, &obs, 4, &device);
     assert!(j.is_finite() && j > 0.0);
+    let g = hisrl_train::adam::gradient_values(&controller, &grads);
     assert!(
         g.iter().any(|x| x.abs() > 1e-9),
         "the controller gets a gradient"
     );
-    let ge = emulator_grad_on_objective(&obj, &controller, &obs, 4, &device);
+    let (ge, gc) = grads_on_objective(&obj, &controller, &obs, 4, &device);
+    assert!(gc.iter().any(|x| x.abs() > 1e-9));
     assert!(
         ge.iter().all(|x| *x == 0.0),
         "the frozen emulator gets none"

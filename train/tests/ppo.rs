@@ -21,12 +21,12 @@ fn small(threads: usize) -> TrainConfig {
             "ppo.rollout_steps=32".into(),
             "ppo.minibatch_size=16".into(),
             "ppo.epochs=2".into(),
-            "total_steps=256".into(),
+            "ppo.total_steps=256".into(),
             "network.actor_hidden=[8]".into(),
-            "network.critic_hidden=[8]".into(),
-            "eval.every_steps=128".into(),
+            "ppo.critic_hidden=[8]".into(),
+            "ppo.eval_every_steps=128".into(),
             "eval.episodes=1".into(),
-            "checkpoint.every_steps=128".into(),
+            "ppo.checkpoint_every_steps=128".into(),
             "checkpoint.keep_last=2".into(),
         ],
     )
@@ -140,7 +140,7 @@ fn damaged_checkpoints_are_errors_naming_the_file() {
     let c = fresh();
     std::fs::write(
         c.path().join("optimizer.json"),
-        br#"{"beta1":0.9,"beta2":0.999,"eps":1e-5,"m":[0.0],"v":[0.0],"t":1}"#,
+        br#"{"beta1":0.9,"beta2":0.999,"eps":1e-5,"t":1,"moments":{"actor.layers.0.r":{"m":[0.0],"v":[0.0]}}}"#,
     )
     .unwrap();
     expect_err(c.path(), "optimizer.json");
@@ -156,10 +156,16 @@ fn damaged_checkpoints_are_errors_naming_the_file() {
 
 #[test]
 fn config_errors_name_the_field() {
+    // the message and its causes, as the CLI prints them
     let err = |set: &str| {
-        TrainConfig::load(None, &[set.to_string()])
-            .unwrap_err()
-            .to_string()
+        let e = TrainConfig::load(None, &[set.to_string()]).unwrap_err();
+        let mut text = e.to_string();
+        let mut cause = std::error::Error::source(&e);
+        while let Some(c) = cause {
+            text += &format!(": {c}");
+            cause = c.source();
+        }
+        text
     };
     assert!(err("ppo.gamma=1.5").contains("ppo.gamma"));
     assert!(err("network.actor_hidden=[6]").contains("network.actor_hidden"));
@@ -167,6 +173,10 @@ fn config_errors_name_the_field() {
     assert!(err("algorithm=sac").contains("algorithm"));
     assert!(err("ppo.learning_rat=1").contains("learning_rat"));
     assert!(err("eval.seed=9223372036854775808").contains("eval.seed"));
+    assert!(err("ppo.eval_every_steps=0").contains("ppo.eval_every_steps"));
+    assert!(err("total_steps=5").contains("total_steps"));
+    // the tagged algorithm takes its own section only
+    assert!(err("algorithm='emulator'").contains("[emulator]"));
 }
 
 #[test]
@@ -176,17 +186,17 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
     // old log-probability moves approx_kl by the expected amount.
     use burn::tensor::Device;
     use hisrl_envs::controllers::{Controller, PlantView};
-    use hisrl_envs::policy::{InitScheme, QnnPolicy};
-    use hisrl_train::agent::{AgentParams, AgentShape};
+    use hisrl_envs::policy::{PolicyFile, QnnPolicy};
+    use hisrl_train::agent::AgentConfig;
     use hisrl_train::ppo::{ppo_loss, LossCoefficients, Minibatch};
-    let shape = AgentShape {
-        obs_dim: 12,
-        act_dim: 2,
-        actor_hidden: vec![8],
-        critic_hidden: vec![8],
-    };
-    let params = AgentParams::initialise(shape, 3, InitScheme::Glorot, 1.0, -0.7);
-    let mut actor = QnnPolicy::from_file(params.actor_file("", ""), "actor");
+    let device = Device::flex().autodiff();
+    let agent = AgentConfig::new(12, 2, vec![8], vec![8], 3)
+        .with_init_log_std(-0.7)
+        .init(&device);
+    let log_std = agent.log_std_values();
+    let mut file = PolicyFile::zeros("", "", 12, 2, &[]);
+    file.layers = agent.actor_layers();
+    let mut actor = QnnPolicy::from_file(file, "actor");
     let plant = PlantView {
         state: &[],
         road: [0.0; 2],
@@ -196,7 +206,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         size: b,
         ..Minibatch::default()
     };
-    let std: Vec<f32> = params.log_std.iter().map(|l| l.exp()).collect();
+    let std: Vec<f32> = log_std.iter().map(|l| l.exp()).collect();
     for s in 0..b {
         let obs: Vec<f32> = (0..12)
             .map(|k| (((s * 12 + k) * 7919 % 23) as f32 - 11.0) / 6.0)
@@ -207,7 +217,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         let mut lp = 0.0;
         for j in 0..2 {
             mb.actions.push(mu[j] + std[j] * eps[j]);
-            lp += -0.5 * eps[j] * eps[j] - params.log_std[j] - 0.918_938_5;
+            lp += -0.5 * eps[j] * eps[j] - log_std[j] - 0.918_938_5;
         }
         mb.obs.extend(obs);
         mb.old_log_probs.push(lp);
@@ -221,8 +231,6 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         ent: 0.0,
         clip_value: false,
     };
-    let device = Device::flex().autodiff();
-    let agent = params.module(&device);
     let (_, stats) = ppo_loss(&agent, &mb, c, &device);
     // burn vs frozen forward agree to 1e-5 (parity test), so log-ratios are ≲ 1e-4 and the
     // KL estimate ≈ ½ l² ≲ 1e-8
@@ -235,7 +243,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         stats.policy_loss
     );
     // entropy of a diagonal Gaussian: Σ (ln σ + ½ ln 2πe)
-    let h: f32 = params.log_std.iter().map(|l| l + 1.418_938_5).sum();
+    let h: f32 = log_std.iter().map(|l| l + 1.418_938_5).sum();
     assert!((stats.entropy - h).abs() < 1e-5);
     // old log-probabilities 0.1 higher: log ratio −0.1 everywhere, KL ≈ e^−0.1 − 1 + 0.1
     mb.old_log_probs.iter_mut().for_each(|l| *l += 0.1);
@@ -250,10 +258,10 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
 
 /// Mean return of `policy` (deterministic) on `n` validation roads of `cfg`'s env.
 fn validation_return(cfg: &TrainConfig, policy: PolicyFile, n: usize) -> f64 {
-    use hisrl_envs::env::{env_config, HisEnv};
+    use hisrl_envs::env::{env_config, HalfCarEnv};
     use hisrl_envs::evaluate::{held_out_specs, run_episode};
     let env_cfg = env_config(&cfg.env.id, &cfg.env.set).unwrap();
-    let mut env = HisEnv::new(env_cfg.clone()).unwrap();
+    let mut env = HalfCarEnv::new(env_cfg.clone()).unwrap();
     let mut ctl = hisrl_envs::policy::QnnPolicy::from_file(policy, "p");
     let specs = held_out_specs(&env_cfg, n, cfg.eval.seed);
     specs
@@ -278,11 +286,9 @@ fn ppo_improves_the_return_it_optimises() {
     let cfg = TrainConfig::load(
         None,
         &[
-            "total_steps=65536".into(),
+            "ppo.total_steps=65536".into(),
             "env.set=['episode.seconds=2','reward.w_travel=0','reward.w_tyre=0']".into(),
-            "network.init_log_std=-2.5".into(),
-            "eval.every_steps=0".into(),
-            "checkpoint.every_steps=0".into(),
+            "ppo.init_log_std=-2.5".into(),
         ],
     )
     .unwrap();
@@ -307,10 +313,9 @@ fn final_params(cfg: TrainConfig) -> (Vec<f32>, Vec<f64>) {
         .unwrap()
         .run(None)
         .unwrap();
-    let params = Checkpoint::load(&out.checkpoint.unwrap())
-        .unwrap()
-        .params
-        .to_flat();
+    let params = hisrl_train::adam::parameter_values(
+        &Checkpoint::load(&out.checkpoint.unwrap()).unwrap().agent,
+    );
     let csv = std::fs::read_to_string(dir.path().join("runs/scalars.csv")).unwrap();
     let lrs = csv
         .lines()
@@ -348,9 +353,10 @@ fn every_ppo_setting_reaches_the_update() {
         "ppo.vf_coef=2.0",
         "ppo.max_grad_norm=0.01",
         "ppo.target_kl=1e-6",
+        "ppo.critic_hidden=[12]",
         "ppo.normalize_advantages=false",
         "ppo.normalize_rewards=false",
-        "network.init_log_std=-2.0",
+        "ppo.init_log_std=-2.0",
         "network.actor_output_gain=1.0",
         "network.he_init=true",
     ] {

@@ -29,7 +29,7 @@ fn random(rng: &mut ChaCha8Rng, n: usize) -> Vec<f32> {
 
 /// A 4 → 4 layer with one quaternion weight.
 fn single(w: [f32; 4], device: &Device) -> QuaternionLinear {
-    let mut f = PolicyFile::initialise("", "", 4, 4, &[], 0);
+    let mut f = PolicyFile::zeros("", "", 4, 4, &[]);
     let l = &mut f.layers[0];
     (l.r, l.i, l.j, l.k) = (
         vec![vec![w[0]]],
@@ -95,6 +95,36 @@ fn the_single_matmul_weight_equals_the_cat_weight_exactly() {
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x, y, "±1 × one component plus zeros is exact");
     }
+}
+
+#[test]
+fn initial_weights_have_e_modulus_squared_four_sigma_squared_and_zero_bias() {
+    let cfg = QuaternionMlpConfig::new(256, vec![], 256).with_seed(9);
+    let l = &cfg.init(&device()).to_policy_file("", "", 256).layers[0];
+    let mut sum = 0.0f64;
+    for a in 0..64 {
+        for o in 0..64 {
+            let q = [l.r[a][o], l.i[a][o], l.j[a][o], l.k[a][o]];
+            sum += q.iter().map(|v| f64::from(*v).powi(2)).sum::<f64>();
+        }
+    }
+    let sigma2 = 1.0 / (2.0 * 128.0);
+    // 4 096 χ²₄ draws: relative standard error 1.1 %; 5 % is four of them
+    assert!((sum / 4096.0 / (4.0 * sigma2) - 1.0).abs() < 0.05);
+    assert!(l.bias.iter().all(|b| *b == 0.0));
+    // the same config gives the same bits; the output gain scales the last layer only
+    let again = cfg.init(&device()).to_policy_file("", "", 256);
+    assert_eq!(&again.layers[0], l);
+    let two = QuaternionMlpConfig::new(8, vec![8], 4).with_seed(3);
+    let (one, small) = (
+        two.init(&device()).to_layers(),
+        two.clone()
+            .with_output_gain(0.01)
+            .init(&device())
+            .to_layers(),
+    );
+    assert_eq!(one[0], small[0]);
+    assert!((small[1].r[0][0] - 0.01 * one[1].r[0][0]).abs() < 1e-9);
 }
 
 #[test]

@@ -8,7 +8,7 @@
 //! - `groundhook`: `u_i = c_gnd ẋ_ui`, a damper between wheel and ground (reaction on the
 //!   body), `c_gnd` = 1 500 N·s/m, the passive damper.
 use super::{Controller, CornerVelocities, PlantView};
-use crate::env::{ActionMode, HisEnv};
+use crate::env::{ActionMode, HalfCarEnv};
 
 /// The suspension alone.
 #[derive(Clone, Debug, Default)]
@@ -18,7 +18,7 @@ pub struct Passive {
 
 impl Passive {
     /// Zero force for active environments, fully open valves for semi-active ones.
-    pub fn new(env: &HisEnv) -> Self {
+    pub fn new(env: &HalfCarEnv) -> Self {
         Self {
             value: match env.config().action.mode {
                 ActionMode::Active => 0.0,
@@ -91,7 +91,7 @@ pub struct Skyhook(HookLaw);
 
 impl Skyhook {
     /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000).
-    pub fn new(env: &HisEnv, c_sky: f64) -> Self {
+    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Self {
         Self(HookLaw {
             hook: Hook::Sky,
             gain: c_sky,
@@ -118,7 +118,7 @@ pub struct Groundhook(HookLaw);
 
 impl Groundhook {
     /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500).
-    pub fn new(env: &HisEnv, c_gnd: f64) -> Self {
+    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Self {
         Self(HookLaw {
             hook: Hook::Ground,
             gain: c_gnd,

@@ -11,7 +11,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::{Controller, PlantView};
-use crate::env::{ActionMode, HisEnv};
+use crate::env::{ActionMode, HalfCarEnv};
 
 /// Why an LQR could not be designed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,7 +48,7 @@ const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
 
 impl Lqr {
     /// Designs the LQR for `env` (its suspension, reward weights and control interval).
-    pub fn new(env: &HisEnv) -> Result<Self, LqrError> {
+    pub fn new(env: &HalfCarEnv) -> Result<Self, LqrError> {
         let cfg = env.config();
         if cfg.action.mode != ActionMode::Active {
             return Err(LqrError::NotActive);

@@ -6,7 +6,7 @@ pub use lqr::{Lqr, LqrError};
 mod baselines;
 mod lqr;
 
-use crate::env::{HisEnv, ObservationMode};
+use crate::env::{HalfCarEnv, ObservationMode};
 
 /// What a controller may read besides the observation: the true plant (oracles only).
 #[derive(Clone, Copy, Debug)]
@@ -40,7 +40,7 @@ pub(crate) struct CornerVelocities {
 }
 
 impl CornerVelocities {
-    pub fn new(env: &HisEnv) -> Self {
+    pub fn new(env: &HalfCarEnv) -> Self {
         let v = &env.simulator().model().config().vehicle;
         Self {
             mode: env.config().observation.mode,

@@ -1,11 +1,11 @@
-//! The Gymnasium-shaped environment: the [`Env`] contract, box spaces, the HIS environment,
+//! The Gymnasium-shaped environment: the [`Env`] contract, box spaces, the half-car environment,
 //! the registry of ids, the vectorised environment, wrappers and the environment checker.
 pub use check::{check_env, CheckError};
 pub use config::{
     ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
     RewardConfig, RoadKind, RoadSpec,
 };
-pub use his_env::{observation_names, EpisodeSpec, HisEnv, TRAINING_SEED_BIT};
+pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
 pub use pinned::PinnedEnv;
 pub use registry::{apply_override, env_config, env_ids, make};
 pub use spaces::BoxSpace;
@@ -16,7 +16,7 @@ pub use wrappers::{
 
 mod check;
 mod config;
-mod his_env;
+mod half_car_env;
 mod pinned;
 mod registry;
 mod spaces;

@@ -1,7 +1,7 @@
 //! The registry: environment ids, each a TOML preset under `envs/presets/envs/` embedded in
 //! the binary, and `make(id, overrides)` with `key=value` overrides on the preset's fields.
 use super::config::EnvConfig;
-use super::his_env::HisEnv;
+use super::half_car_env::HalfCarEnv;
 use crate::error::ConfigError;
 
 /// The registered environments: id and TOML source.
@@ -93,6 +93,6 @@ pub fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), Config
 }
 
 /// Builds the environment `id` with `overrides`.
-pub fn make(id: &str, overrides: &[String]) -> Result<HisEnv, ConfigError> {
-    HisEnv::new(env_config(id, overrides)?)
+pub fn make(id: &str, overrides: &[String]) -> Result<HalfCarEnv, ConfigError> {
+    HalfCarEnv::new(env_config(id, overrides)?)
 }

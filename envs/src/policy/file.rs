@@ -324,17 +324,6 @@ impl PolicyFile {
         Ok(())
     }
 
-    /// Scales the output layer's weights by `gain` (a small gain starts a policy near zero
-    /// action, as is usual for PPO actors) and records it in the metadata.
-    pub fn scale_output_layer(&mut self, gain: f32) {
-        if let Some(l) = self.layers.last_mut() {
-            for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
-                m.iter_mut().flatten().for_each(|w| *w *= gain);
-            }
-        }
-        self.metadata.init_output_gain = Some(gain);
-    }
-
     /// Number of trainable parameters: `in·out/4 + out` per layer.
     pub fn parameter_count(&self) -> usize {
         self.layers
@@ -374,77 +363,30 @@ pub enum InitScheme {
 }
 
 impl PolicyFile {
-    /// A policy at its initialisation (Parcollet et al. 2019, Glorot scheme); see
-    /// [`PolicyFile::initialise_with`].
-    pub fn initialise(
+    /// A policy of widths `obs_dim → hidden… → 4⌈act_dim/4⌉` with every weight and bias zero:
+    /// the template an exporter fills in (the random initialisation is the trainer's,
+    /// `hisrl_train::quaternion`), and a neutral controller for tests.
+    pub fn zeros(
         env_id: &str,
         env_config_hash: &str,
         obs_dim: usize,
         act_dim: usize,
         hidden: &[usize],
-        seed: u64,
     ) -> Self {
-        Self::initialise_with(
-            env_id,
-            env_config_hash,
-            obs_dim,
-            act_dim,
-            hidden,
-            seed,
-            InitScheme::Glorot,
-        )
-    }
-
-    /// A policy at its initialisation: modulus `χ₄ σ`, random unit pure axis, phase
-    /// U(−π, π) per quaternion weight, zero bias; widths `obs_dim → hidden… → 4⌈act_dim/4⌉`;
-    /// every number from one ChaCha8 stream of `seed` (the trainer starts from the same
-    /// values, so `untrained` is exactly the trainer's initial network).
-    pub fn initialise_with(
-        env_id: &str,
-        env_config_hash: &str,
-        obs_dim: usize,
-        act_dim: usize,
-        hidden: &[usize],
-        seed: u64,
-        scheme: InitScheme,
-    ) -> Self {
-        use rand::{Rng, SeedableRng};
-        use rand_distr::{Distribution, StandardNormal};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let mut widths = vec![obs_dim];
         widths.extend_from_slice(hidden);
         widths.push(act_dim.div_ceil(4) * 4);
         let layers = widths
             .windows(2)
             .map(|w| {
-                let (ni, no) = (w[0] / 4, w[1] / 4);
-                let sigma = match scheme {
-                    InitScheme::Glorot => 1.0 / (2.0 * (ni + no) as f64).sqrt(),
-                    InitScheme::He => 1.0 / (2.0 * ni as f64).sqrt(),
-                };
-                let mut m = vec![vec![vec![0.0f32; no]; ni]; 4];
-                for a in 0..ni {
-                    for o in 0..no {
-                        let n: [f64; 7] = std::array::from_fn(|_| StandardNormal.sample(&mut rng));
-                        let modulus =
-                            sigma * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]).sqrt();
-                        let norm = (n[4] * n[4] + n[5] * n[5] + n[6] * n[6]).sqrt().max(1e-12);
-                        let theta = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-                        let (c, s) = (theta.cos(), theta.sin());
-                        m[0][a][o] = (modulus * c) as f32;
-                        for q in 0..3 {
-                            m[q + 1][a][o] = (modulus * s * n[4 + q] / norm) as f32;
-                        }
-                    }
-                }
-                let mut m = m.into_iter();
+                let zero = vec![vec![0.0f32; w[1] / 4]; w[0] / 4];
                 LayerFile {
                     d_input: w[0],
                     d_output: w[1],
-                    r: m.next().unwrap_or_default(),
-                    i: m.next().unwrap_or_default(),
-                    j: m.next().unwrap_or_default(),
-                    k: m.next().unwrap_or_default(),
+                    r: zero.clone(),
+                    i: zero.clone(),
+                    j: zero.clone(),
+                    k: zero,
                     bias: vec![0.0; w[1]],
                 }
             })
@@ -463,14 +405,7 @@ impl PolicyFile {
             obs_norm: None,
             action_scale: vec![1.0; act_dim],
             action_bias: vec![0.0; act_dim],
-            metadata: PolicyMetadata {
-                algorithm: "untrained".into(),
-                steps: 0,
-                seed,
-                git_commit: None,
-                init_scheme: Some(scheme),
-                init_output_gain: None,
-            },
+            metadata: PolicyMetadata::default(),
         }
     }
 }

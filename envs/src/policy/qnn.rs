@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::file::{PolicyError, PolicyFile};
 use crate::controllers::{Controller, PlantView};
-use crate::env::{Env, HisEnv};
+use crate::env::{Env, HalfCarEnv};
 
 /// One layer, component matrices row-major `[n_in][n_out]` (quaternion units).
 #[derive(Clone, Debug)]
@@ -113,7 +113,7 @@ impl QnnPolicy {
 
     /// Loads `path` and checks it fits `env`: the same observation layout (entry names, when
     /// the file records them) and sizes, and the same number of actions.
-    pub fn load_for(path: &Path, env: &HisEnv) -> Result<Self, PolicyError> {
+    pub fn load_for(path: &Path, env: &HalfCarEnv) -> Result<Self, PolicyError> {
         let p = Self::load(path)?;
         let (obs, act) = (env.observation_space().dim(), env.action_space().dim());
         let layout_differs =

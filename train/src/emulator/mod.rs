@@ -2,8 +2,7 @@
 //! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{
-    emulator_grad_on_objective, emulator_loss_and_grad, emulator_predict, ControllerObjective,
-    Scales,
+    emulator_loss_and_grad, emulator_predict, grads_on_objective, ControllerObjective, Scales,
 };
 pub use trainer::{EmulatorAccuracy, EmulatorState, EmulatorTrainer};
 

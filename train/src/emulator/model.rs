@@ -15,10 +15,9 @@
 //! The emulator supplies ∂ô/∂u — the paper's "Jacobian of the system"; its own parameters are
 //! frozen (`no_grad`), so only the controller learns.
 use burn::module::Module;
-use burn::tensor::{Device, Tensor, TensorData};
-use hisrl_envs::policy::LayerFile;
+use burn::tensor::{Device, Gradients, Tensor, TensorData};
 
-use crate::flat::{push_mlp_grad, values};
+use crate::adam::{gradient_values, values};
 use crate::quaternion::QuaternionMlp;
 
 /// Observation normalisation and one-step spread, as constants of the graphs.
@@ -64,45 +63,39 @@ fn predict(
     obs + out * delta_std
 }
 
-/// Mean squared error of the emulator's scaled residual on one minibatch, and its gradient
-/// (flat order of the emulator's layers).
+/// Mean squared error of the emulator's scaled residual on one minibatch, and its gradients.
 pub fn emulator_loss_and_grad(
-    emulator: &[LayerFile],
+    emulator: &QuaternionMlp,
     obs: &[f32],
     actions: &[f32],
     next_obs: &[f32],
     scales: &Scales,
     batch: usize,
     device: &Device,
-) -> (f32, Vec<f32>) {
-    let net = QuaternionMlp::from_layers(emulator, device);
+) -> (f32, Gradients) {
     let o = matrix(obs, batch, device);
     let target = (matrix(next_obs, batch, device) - o.clone()) / row(&scales.delta_std, device);
-    let out = net.forward_linear_output(emulator_input(o, matrix(actions, batch, device)));
+    let out = emulator.forward_linear_output(emulator_input(o, matrix(actions, batch, device)));
     let loss = (out - target).powi_scalar(2).mean();
     let value = values(loss.clone().detach())
         .first()
         .copied()
         .unwrap_or(f32::NAN);
-    let grads = loss.backward();
-    let mut g = Vec::new();
-    push_mlp_grad(&net, &grads, &mut g);
-    (value, g)
+    (value, loss.backward())
 }
 
 /// Next normalised observations predicted for `[B, d]` normalised observations and actions
 /// (no gradient; accuracy reports).
 pub fn emulator_predict(
-    emulator: &[LayerFile],
+    emulator: &QuaternionMlp,
     obs: &[f32],
     actions: &[f32],
     scales: &Scales,
     batch: usize,
     device: &Device,
 ) -> Vec<f32> {
-    let net = QuaternionMlp::from_layers(emulator, device);
     values(predict(
-        &net,
+        &emulator.valid(),
         matrix(obs, batch, device),
         matrix(actions, batch, device),
         row(&scales.delta_std, device),
@@ -113,7 +106,7 @@ pub fn emulator_predict(
 #[derive(Clone, Debug)]
 pub struct ControllerObjective<'a> {
     /// The frozen emulator.
-    pub emulator: &'a [LayerFile],
+    pub emulator: &'a QuaternionMlp,
     /// Normalisation.
     pub scales: &'a Scales,
     /// `w_k` per observation entry (raw units).
@@ -127,17 +120,16 @@ pub struct ControllerObjective<'a> {
 }
 
 impl ControllerObjective<'_> {
-    /// `J` on a minibatch of normalised start observations, and its gradient with respect to
-    /// the controller's parameters (flat order). The emulator takes no gradient.
+    /// `J` on a minibatch of normalised start observations, and its gradients (the
+    /// controller's: the emulator takes none).
     pub fn loss_and_grad(
         &self,
-        controller: &[LayerFile],
+        ctl: &QuaternionMlp,
         obs0: &[f32],
         batch: usize,
         device: &Device,
-    ) -> (f32, Vec<f32>) {
-        let ctl = QuaternionMlp::from_layers(controller, device);
-        let emu = QuaternionMlp::from_layers(self.emulator, device).no_grad();
+    ) -> (f32, Gradients) {
+        let emu = self.emulator.clone().no_grad();
         let (mean, std) = (
             row(&self.scales.obs_mean, device),
             row(&self.scales.obs_std, device),
@@ -168,28 +160,23 @@ impl ControllerObjective<'_> {
             .first()
             .copied()
             .unwrap_or(f32::NAN);
-        let grads = j.backward();
-        let mut g = Vec::new();
-        push_mlp_grad(&ctl, &grads, &mut g);
-        (value, g)
+        (value, j.backward())
     }
 }
 
-/// The emulator's gradient on the controller objective (all zeros: it is frozen); for tests.
-pub fn emulator_grad_on_objective(
+/// The emulator's gradient on the controller objective (all zeros: it is frozen) and the
+/// controller's; for tests.
+pub fn grads_on_objective(
     obj: &ControllerObjective<'_>,
-    controller: &[LayerFile],
+    ctl: &QuaternionMlp,
     obs0: &[f32],
     batch: usize,
     device: &Device,
-) -> Vec<f32> {
-    let ctl = QuaternionMlp::from_layers(controller, device);
-    let emu = QuaternionMlp::from_layers(obj.emulator, device).no_grad();
+) -> (Vec<f32>, Vec<f32>) {
+    let emu = obj.emulator.clone().no_grad();
     let o = matrix(obs0, batch, device);
     let u = ctl.forward(o.clone()).slice([0..batch, 0..obj.act_dim]);
     let next = predict(&emu, o, u, row(&obj.scales.delta_std, device));
     let grads = next.powi_scalar(2).sum().backward();
-    let mut g = Vec::new();
-    push_mlp_grad(&emu, &grads, &mut g);
-    g
+    (gradient_values(&emu, &grads), gradient_values(ctl, &grads))
 }

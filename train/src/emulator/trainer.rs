@@ -7,8 +7,8 @@ use std::time::Instant;
 
 use burn::module::Module;
 use burn::tensor::Device;
-use hisrl_envs::env::{env_config, Env, HisEnv, PinnedEnv, RunningMeanVar, VecEnv};
-use hisrl_envs::policy::{LayerFile, PolicyFile, QnnPolicy};
+use hisrl_envs::env::{env_config, Env, HalfCarEnv, PinnedEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use hisrl_envs::ConfigError;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -17,16 +17,15 @@ use serde::{Deserialize, Serialize};
 
 use super::dataset::{collect, Dataset};
 use super::model::{emulator_loss_and_grad, emulator_predict, ControllerObjective, Scales};
-use crate::adam::Adam;
+use crate::adam::{parameter_values, Adam};
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
 use crate::config::{EmulatorSection, TrainConfig};
 use crate::evaluation::{EvalResult, Evaluator};
 use crate::export::{export_policy, Provenance};
-use crate::flat::{layers_len, push_layers, read_layers};
 use crate::logging::ScalarLog;
 use crate::ppo::{RunOutcome, RunPaths};
 use crate::progress::Progress;
-use crate::quaternion::QuaternionMlp;
+use crate::quaternion::{QuaternionMlp, QuaternionMlpConfig};
 use crate::seeds;
 use crate::TrainError;
 
@@ -69,12 +68,14 @@ pub struct EmulatorTrainer {
     env: PinnedEnv,
     paths: RunPaths,
     git_commit: Option<String>,
-    envs: VecEnv<HisEnv>,
+    envs: VecEnv<HalfCarEnv>,
     obs_dim: usize,
     act_dim: usize,
-    controller: Vec<LayerFile>,
+    /// The controller (the policy), on the autodiff device.
+    controller: QuaternionMlp,
     controller_adam: Adam,
-    emulator: Vec<LayerFile>,
+    /// The plant emulator, on the autodiff device.
+    emulator: QuaternionMlp,
     emulator_adam: Adam,
     norm: RunningMeanVar,
     scales: Option<Scales>,
@@ -88,12 +89,6 @@ pub struct EmulatorTrainer {
     accuracy: EmulatorAccuracy,
 }
 
-fn flat(layers: &[LayerFile]) -> Vec<f32> {
-    let mut v = Vec::with_capacity(layers_len(layers));
-    push_layers(layers, &mut v);
-    v
-}
-
 impl EmulatorTrainer {
     /// A fresh run of `cfg` (algorithm `emulator`).
     pub fn new(
@@ -101,12 +96,15 @@ impl EmulatorTrainer {
         paths: RunPaths,
         git_commit: Option<String>,
     ) -> Result<Self, TrainError> {
-        let es = cfg.emulator.clone().ok_or_else(|| ConfigError::Override {
-            entry: format!("algorithm={:?}", cfg.algorithm),
-            reason: "the emulator trainer needs an [emulator] section".into(),
-        })?;
+        let es = cfg
+            .emulator()
+            .cloned()
+            .ok_or_else(|| ConfigError::Override {
+                entry: format!("algorithm={:?}", cfg.algorithm.name()),
+                reason: "the emulator trainer needs an [emulator] section".into(),
+            })?;
         let env_cfg = env_config(&cfg.env.id, &cfg.env.set)?;
-        let probe = HisEnv::new(env_cfg.clone())?;
+        let probe = HalfCarEnv::new(env_cfg.clone())?;
         let (obs_dim, act_dim) = (probe.observation_space().dim(), probe.action_space().dim());
         if es.cost_weights.len() != obs_dim {
             return Err(ConfigError::Override {
@@ -120,37 +118,28 @@ impl EmulatorTrainer {
             }
             .into());
         }
+        let device = Device::flex().autodiff();
         let scheme = cfg.network.init_scheme();
-        let mut ctl = PolicyFile::initialise_with(
-            "",
-            "",
-            obs_dim,
-            act_dim,
-            &cfg.network.actor_hidden,
-            cfg.seed,
-            scheme,
-        );
-        ctl.scale_output_layer(cfg.network.actor_output_gain);
+        let controller =
+            QuaternionMlpConfig::new(obs_dim, cfg.network.actor_hidden.clone(), act_dim)
+                .with_seed(cfg.seed)
+                .with_scheme(scheme)
+                .with_output_gain(cfg.network.actor_output_gain)
+                .init(&device);
         let emu_in = obs_dim + 4 * act_dim.div_ceil(4);
-        let emulator = PolicyFile::initialise_with(
-            "",
-            "",
-            emu_in,
-            obs_dim,
-            &es.emulator_hidden,
-            seeds::derive(cfg.seed, seeds::EMULATOR),
-            scheme,
-        )
-        .layers;
+        let emulator = QuaternionMlpConfig::new(emu_in, es.emulator_hidden.clone(), obs_dim)
+            .with_seed(seeds::derive(cfg.seed, seeds::EMULATOR))
+            .with_scheme(scheme)
+            .init(&device);
         let envs = (0..cfg.env.num_envs)
-            .map(|_| HisEnv::new(env_cfg.clone()))
+            .map(|_| HalfCarEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let mut envs = VecEnv::new(envs, cfg.env.threads)?;
         envs.reset(seeds::derive(cfg.seed, seeds::ROADS));
         Ok(Self {
-            controller_adam: Adam::new(layers_len(&ctl.layers)),
-            emulator_adam: Adam::new(layers_len(&emulator)),
-            controller: ctl.layers,
+            controller_adam: Adam::new(),
+            emulator_adam: Adam::new(),
+            controller,
             emulator,
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
             rng: ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::SPECIALIZED)),
@@ -178,14 +167,14 @@ impl EmulatorTrainer {
         &self.cfg
     }
 
-    /// The controller's parameters (flat order).
+    /// The controller's parameter values (visiting order).
     pub fn controller_params(&self) -> Vec<f32> {
-        flat(&self.controller)
+        parameter_values(&self.controller)
     }
 
-    /// The emulator's parameters (flat order).
+    /// The emulator's parameter values (visiting order).
     pub fn emulator_params(&self) -> Vec<f32> {
-        flat(&self.emulator)
+        parameter_values(&self.emulator)
     }
 
     /// The last emulator accuracy report.
@@ -196,7 +185,7 @@ impl EmulatorTrainer {
     /// The frozen controller with the normaliser and metadata.
     pub fn policy_file(&self) -> PolicyFile {
         export_policy(
-            &self.controller,
+            &self.controller.to_layers(),
             self.act_dim,
             &self.env,
             self.evaluator.observation_names(),
@@ -290,7 +279,6 @@ impl EmulatorTrainer {
         let device = Device::flex().autodiff();
         let (d, a) = (self.obs_dim, self.act_dim);
         let mut starts = self.data.starts(1);
-        let mut params = flat(&self.emulator);
         let mut last = 0.0;
         for _ in 0..self.es.emulator_epochs {
             starts.shuffle(&mut self.rng);
@@ -304,7 +292,7 @@ impl EmulatorTrainer {
                     u.extend_from_slice(&s.actions[t * a..(t + 1) * a]);
                 }
                 let (o, o1) = (self.normalised(&o), self.normalised(&o1));
-                let (loss, mut g) = emulator_loss_and_grad(
+                let (loss, grads) = emulator_loss_and_grad(
                     &self.emulator,
                     &o,
                     &u,
@@ -313,13 +301,12 @@ impl EmulatorTrainer {
                     chunk.len(),
                     &device,
                 );
-                self.emulator_adam.step(
-                    &mut params,
-                    &mut g,
+                (self.emulator, _) = self.emulator_adam.step(
+                    self.emulator.clone(),
+                    &grads,
                     self.es.emulator_lr,
                     self.es.max_grad_norm,
                 );
-                read_layers(&mut self.emulator, &params);
                 sum += loss;
                 n += 1;
             }
@@ -403,7 +390,6 @@ impl EmulatorTrainer {
             horizon: self.es.horizon,
             act_dim: self.act_dim,
         };
-        let mut params = flat(&self.controller);
         let tail = (self.es.controller_steps / 10).max(1);
         let mut recent = 0.0;
         for step in 0..self.es.controller_steps {
@@ -413,15 +399,14 @@ impl EmulatorTrainer {
                 o.extend_from_slice(&self.data.segments[si].obs[t * d..(t + 1) * d]);
             }
             let o = self.normalised(&o);
-            let (j, mut g) =
+            let (j, grads) =
                 obj.loss_and_grad(&self.controller, &o, self.es.minibatch_size, &device);
-            self.controller_adam.step(
-                &mut params,
-                &mut g,
+            (self.controller, _) = self.controller_adam.step(
+                self.controller.clone(),
+                &grads,
                 self.es.controller_lr,
                 self.es.max_grad_norm,
             );
-            read_layers(&mut self.controller, &params);
             self.grad_step += 1;
             if step % 20 == 0 {
                 log.scalar("controller/objective", f64::from(j), self.grad_step)?;
@@ -451,13 +436,13 @@ impl EmulatorTrainer {
             self.global_step,
             self.cfg.checkpoint.keep_last,
             |tmp| {
-                let cpu = Device::flex();
                 for (name, layers) in [
                     ("controller.bpk", &self.controller),
                     ("emulator.bpk", &self.emulator),
                 ] {
                     let p = tmp.join(name);
-                    QuaternionMlp::from_layers(layers, &cpu)
+                    layers
+                        .clone()
                         .save_file(&p)
                         .map_err(|e| crate::checkpoint::invalid(&p, format!("{e:?}")))?;
                 }

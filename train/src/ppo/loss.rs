@@ -9,8 +9,9 @@
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
 
+use super::rollout::Rollout;
+use crate::adam::values;
 use crate::agent::Agent;
-use crate::flat::values;
 
 /// One minibatch, gathered from the rollout.
 #[derive(Clone, Debug, Default)]
@@ -29,6 +30,34 @@ pub struct Minibatch {
     pub returns: Vec<f32>,
     /// Values under the acting critic.
     pub old_values: Vec<f32>,
+}
+
+impl Minibatch {
+    /// The samples `indices` of `r`, advantages normalised over the minibatch when
+    /// `normalize_advantages` (and it holds more than one sample).
+    pub fn gather(r: &Rollout, indices: &[usize], normalize_advantages: bool) -> Self {
+        let (d, a) = (r.obs_dim, r.act_dim);
+        let mut mb = Self {
+            size: indices.len(),
+            ..Self::default()
+        };
+        for &k in indices {
+            mb.obs.extend_from_slice(&r.obs[k * d..(k + 1) * d]);
+            mb.actions.extend_from_slice(&r.actions[k * a..(k + 1) * a]);
+            mb.old_log_probs.push(r.log_probs[k]);
+            mb.advantages.push(r.advantages[k]);
+            mb.returns.push(r.returns[k]);
+            mb.old_values.push(r.values[k]);
+        }
+        let n = indices.len();
+        if normalize_advantages && n > 1 {
+            let m = mb.advantages.iter().sum::<f32>() / n as f32;
+            let var = mb.advantages.iter().map(|x| (x - m).powi(2)).sum::<f32>() / (n - 1) as f32;
+            let s = var.sqrt() + 1e-8;
+            mb.advantages.iter_mut().for_each(|x| *x = (*x - m) / s);
+        }
+        mb
+    }
 }
 
 /// Coefficients of the objective.
@@ -57,6 +86,29 @@ pub struct LossStats {
     pub approx_kl: f32,
     /// Fraction of samples with `|ρ − 1| > ε`.
     pub clipfrac: f32,
+}
+
+impl LossStats {
+    /// Adds `o` (for a mean over minibatches).
+    pub fn add(&mut self, o: &Self) {
+        self.policy_loss += o.policy_loss;
+        self.value_loss += o.value_loss;
+        self.entropy += o.entropy;
+        self.approx_kl += o.approx_kl;
+        self.clipfrac += o.clipfrac;
+    }
+
+    /// The sum divided by `count` minibatches.
+    pub fn mean(&self, count: usize) -> Self {
+        let c = count.max(1) as f32;
+        Self {
+            policy_loss: self.policy_loss / c,
+            value_loss: self.value_loss / c,
+            entropy: self.entropy / c,
+            approx_kl: self.approx_kl / c,
+            clipfrac: self.clipfrac / c,
+        }
+    }
 }
 
 const HALF_LN_2PI: f32 = 0.918_938_5;

@@ -1,9 +1,14 @@
 //! Trainer 1 (`learning.md`): clipped PPO with GAE(λ), a QNN actor and critic, observation
-//! normalisation, reward scaling, Adam with global-norm clipping and LR annealing.
+//! normalisation, reward scaling, Adam with global-norm clipping and LR annealing — one small
+//! module per step of the loop.
 pub use loss::{ppo_loss, LossCoefficients, LossStats, Minibatch};
 pub use rollout::Rollout;
-pub use trainer::{PpoTrainer, RunOutcome, RunPaths};
+pub use trainer::{agent_config, PpoTrainer, RunOutcome, RunPaths};
 
+mod acting;
+mod episodes;
+mod gae;
 mod loss;
+mod normalize;
 mod rollout;
 mod trainer;

@@ -5,9 +5,11 @@ use burn::config::Config;
 use burn::module::{Module, Param};
 use burn::tensor::module::linear;
 use burn::tensor::{Device, Tensor, TensorData};
-use hisrl_envs::policy::LayerFile;
+use hisrl_envs::policy::{InitScheme, LayerFile};
+use rand_chacha::ChaCha8Rng;
 
 use super::hamilton::{hamilton_weight, selection_matrix};
+use super::init::parcollet;
 
 /// Configuration of a [`QuaternionLinear`].
 #[derive(Config, Debug)]
@@ -16,6 +18,12 @@ pub struct QuaternionLinearConfig {
     pub d_input: usize,
     /// Output width (a multiple of 4).
     pub d_output: usize,
+    /// Fan rule of the initialisation.
+    #[config(default = "InitScheme::Glorot")]
+    pub scheme: InitScheme,
+    /// Factor on the initial weights (small for an output layer that should start near 0).
+    #[config(default = 1.0)]
+    pub gain: f32,
 }
 
 /// A quaternion dense layer.
@@ -39,15 +47,21 @@ fn matrix(m: &[Vec<f32>], device: &Device) -> Tensor<2> {
 }
 
 impl QuaternionLinearConfig {
-    /// A layer with zero weights (use [`QuaternionLinear::from_layer_file`] for values).
-    pub fn init(&self, device: &Device) -> QuaternionLinear {
-        let (ni, no) = (self.d_input / 4, self.d_output / 4);
-        let zeros = || Param::from_tensor(Tensor::zeros([ni, no], device));
+    /// The layer at its Parcollet initialisation (`init::parcollet`), drawn from `rng`; zero bias.
+    pub fn init(&self, rng: &mut ChaCha8Rng, device: &Device) -> QuaternionLinear {
+        let [r, i, j, k] = parcollet(
+            rng,
+            self.d_input / 4,
+            self.d_output / 4,
+            self.scheme,
+            self.gain,
+        );
+        let param = |m: Vec<Vec<f32>>| Param::from_tensor(matrix(&m, device));
         QuaternionLinear {
-            r: zeros(),
-            i: zeros(),
-            j: zeros(),
-            k: zeros(),
+            r: param(r),
+            i: param(i),
+            j: param(j),
+            k: param(k),
             bias: Param::from_tensor(Tensor::zeros([self.d_output], device)),
         }
     }

@@ -5,8 +5,10 @@ use burn::config::Config;
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor, TensorData};
 use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
-use super::linear::QuaternionLinear;
+use super::linear::{QuaternionLinear, QuaternionLinearConfig};
 
 /// Configuration of a [`QuaternionMlp`].
 #[derive(Config, Debug)]
@@ -15,14 +17,17 @@ pub struct QuaternionMlpConfig {
     pub d_input: usize,
     /// Hidden widths (multiples of 4).
     pub d_hidden: Vec<usize>,
-    /// Action size (the network's output is `4⌈d_output/4⌉` wide).
+    /// Output size (the network's output is `4⌈d_output/4⌉` wide).
     pub d_output: usize,
-    /// Initialisation seed (ChaCha8).
+    /// Initialisation seed (one ChaCha8 stream, layer by layer).
     #[config(default = 0)]
     pub seed: u64,
-    /// He instead of Glorot initialisation.
-    #[config(default = false)]
-    pub he_init: bool,
+    /// Fan rule of the initialisation.
+    #[config(default = "InitScheme::Glorot")]
+    pub scheme: InitScheme,
+    /// Factor on the output layer's initial weights (small: start near zero action).
+    #[config(default = 1.0)]
+    pub output_gain: f32,
 }
 
 /// A quaternion MLP.
@@ -33,25 +38,28 @@ pub struct QuaternionMlp {
 }
 
 impl QuaternionMlpConfig {
-    /// The network at its Parcollet initialisation: the very values of
-    /// `PolicyFile::initialise_with` for the same seed, so an exported untrained network and
-    /// the frozen `untrained` baseline are one and the same.
+    /// The network at its Parcollet initialisation: every layer drawn in turn from one ChaCha8
+    /// stream of `seed`, the output layer scaled by `output_gain`. The same config gives the same
+    /// bits, so an `untrained` baseline rebuilt from a policy file's metadata is exactly the
+    /// network its trainer started from.
     pub fn init(&self, device: &Device) -> QuaternionMlp {
-        let scheme = if self.he_init {
-            InitScheme::He
-        } else {
-            InitScheme::Glorot
-        };
-        let file = PolicyFile::initialise_with(
-            "",
-            "",
-            self.d_input,
-            self.d_output,
-            &self.d_hidden,
-            self.seed,
-            scheme,
-        );
-        QuaternionMlp::from_policy_file(&file, device)
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let mut widths = vec![self.d_input];
+        widths.extend_from_slice(&self.d_hidden);
+        widths.push(self.d_output.div_ceil(4) * 4);
+        let last = widths.len() - 2;
+        QuaternionMlp {
+            layers: widths
+                .windows(2)
+                .enumerate()
+                .map(|(l, w)| {
+                    QuaternionLinearConfig::new(w[0], w[1])
+                        .with_scheme(self.scheme)
+                        .with_gain(if l == last { self.output_gain } else { 1.0 })
+                        .init(&mut rng, device)
+                })
+                .collect(),
+        }
     }
 }
 
@@ -105,23 +113,17 @@ impl QuaternionMlp {
         self.num_params()
     }
 
-    /// The frozen export: a policy file for `env_id` (obs normaliser and metadata to be set
-    /// by the caller).
+    /// The frozen export: a policy file for `env_id` driving `act_dim` actions (obs normaliser,
+    /// observation names and metadata to be set by the caller).
     pub fn to_policy_file(
         &self,
         env_id: &str,
         env_config_hash: &str,
         act_dim: usize,
     ) -> PolicyFile {
-        let layers: Vec<_> = self
-            .layers
-            .iter()
-            .map(QuaternionLinear::to_layer_file)
-            .collect();
-        let mut f =
-            PolicyFile::initialise(env_id, env_config_hash, layers[0].d_input, act_dim, &[], 0);
+        let layers = self.to_layers();
+        let mut f = PolicyFile::zeros(env_id, env_config_hash, layers[0].d_input, act_dim, &[]);
         f.layers = layers;
-        f.metadata.algorithm = "export".into();
         f
     }
 }

@@ -1,4 +1,4 @@
-//! The HIS suspension-control environment.
+//! The half-car suspension-control environment (the passive car and every HIS layout).
 //!
 //! # Description
 //! A roll-plane half car (passive or HIS suspension, `physics.md`) drives over an ISO 8608
@@ -80,7 +80,7 @@ pub struct EpisodeSpec {
 
 /// The environment.
 #[derive(Clone, Debug)]
-pub struct HisEnv {
+pub struct HalfCarEnv {
     cfg: EnvConfig,
     sim: Simulator,
     obs_space: BoxSpace,
@@ -107,7 +107,7 @@ pub struct HisEnv {
     suspension: SuspensionConfig,
 }
 
-impl HisEnv {
+impl HalfCarEnv {
     /// Builds the environment from its configuration (the suspension preset it names).
     pub fn new(cfg: EnvConfig) -> Result<Self, ConfigError> {
         let suspension = presets::suspension(&cfg.suspension)?;
@@ -209,7 +209,7 @@ impl HisEnv {
         }
     }
 
-    /// Hash of [`HisEnv::pinned`]: what a policy file's `env_config_hash` is compared with.
+    /// Hash of [`HalfCarEnv::pinned`]: what a policy file's `env_config_hash` is compared with.
     pub fn config_hash(&self) -> String {
         self.pinned(&[]).hash()
     }
@@ -508,7 +508,7 @@ pub fn observation_names(cfg: &EnvConfig) -> Vec<String> {
     names
 }
 
-impl Env for HisEnv {
+impl Env for HalfCarEnv {
     fn observation_space(&self) -> &BoxSpace {
         &self.obs_space
     }
@@ -632,7 +632,7 @@ impl Env for HisEnv {
     }
 }
 
-impl HisEnv {
+impl HalfCarEnv {
     /// What ending at this step costs in reward: `scale · max(cost, w_travel · limit²)` per
     /// step left (0 without `reward.charge_remaining`).
     fn remaining_charge(&self, cost: f64) -> f64 {
