@@ -77,6 +77,15 @@ pub enum ConfigError {
         #[source]
         source: std::io::Error,
     },
+    /// A worker thread could not be started.
+    #[error("cannot start a worker thread (threads = {threads})")]
+    Spawn {
+        /// Threads asked for.
+        threads: usize,
+        /// The operating system's cause.
+        #[source]
+        source: std::io::Error,
+    },
 }
 
 /// A failure while simulating.

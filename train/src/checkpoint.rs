@@ -36,6 +36,17 @@ pub enum CheckpointError {
         #[source]
         source: std::io::Error,
     },
+    /// A burn record (`.bpk`) that cannot be written or read.
+    #[error("checkpoint file {path:?}: {what}")]
+    Record {
+        /// The file.
+        path: PathBuf,
+        /// What was being done.
+        what: &'static str,
+        /// burn's cause.
+        #[source]
+        source: burn::store::RecordError,
+    },
     /// A file that is corrupt, truncated or does not fit the run.
     #[error("checkpoint file {path:?}: {reason}")]
     Invalid {
@@ -129,7 +140,11 @@ impl Checkpoint {
             self.agent
                 .clone()
                 .save_file(&bpk)
-                .map_err(|e| invalid(&bpk, format!("{e:?}")))?;
+                .map_err(|source| CheckpointError::Record {
+                    path: bpk.clone(),
+                    what: "cannot write the agent",
+                    source,
+                })?;
             write_json(&tmp.join("optimizer.json"), &self.adam)?;
             write_json(&tmp.join("state.json"), &self.state)?;
             write_config(&tmp.join("config.toml"), &self.config)?;
@@ -177,7 +192,11 @@ impl Checkpoint {
         let agent = template
             .init(&Device::flex().autodiff())
             .try_load_file(&bpk)
-            .map_err(|e| invalid(&bpk, format!("does not hold this run's agent: {e:?}")))?;
+            .map_err(|source| CheckpointError::Record {
+                path: bpk.clone(),
+                what: "does not hold this run's agent",
+                source,
+            })?;
         if !agent.is_finite() {
             return Err(invalid(&bpk, "a parameter is not finite"));
         }

@@ -294,9 +294,9 @@ impl TrainConfig {
                 overrides,
             ),
             Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| ConfigError::Override {
-                    entry: format!("--config {}", p.display()),
-                    reason: e.to_string(),
+                let text = std::fs::read_to_string(p).map_err(|source| ConfigError::Read {
+                    path: p.to_path_buf(),
+                    source,
                 })?;
                 Self::parse(&text, &p.display().to_string(), overrides)
             }

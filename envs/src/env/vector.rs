@@ -205,10 +205,7 @@ impl<E: Env + Send + 'static> VecEnv<E> {
             let handle = std::thread::Builder::new()
                 .name("hisrl-vec-env".into())
                 .spawn(move || worker(worker_ch, obs_dim, act_dim))
-                .map_err(|e| ConfigError::Override {
-                    entry: format!("threads={threads}"),
-                    reason: e.to_string(),
-                })?;
+                .map_err(|source| ConfigError::Spawn { threads, source })?;
             remote.push(ch);
             handles.push(handle);
         }

@@ -444,7 +444,11 @@ impl EmulatorTrainer {
                     layers
                         .clone()
                         .save_file(&p)
-                        .map_err(|e| crate::checkpoint::invalid(&p, format!("{e:?}")))?;
+                        .map_err(|source| crate::checkpoint::CheckpointError::Record {
+                            path: p.clone(),
+                            what: "cannot write the network",
+                            source,
+                        })?;
                 }
                 write_json(&tmp.join("state.json"), &state)?;
                 write_config(&tmp.join("config.toml"), &self.cfg)?;
