@@ -441,14 +441,13 @@ impl EmulatorTrainer {
                     ("emulator.bpk", &self.emulator),
                 ] {
                     let p = tmp.join(name);
-                    layers
-                        .clone()
-                        .save_file(&p)
-                        .map_err(|source| crate::checkpoint::CheckpointError::Record {
+                    layers.clone().save_file(&p).map_err(|source| {
+                        crate::checkpoint::CheckpointError::Record {
                             path: p.clone(),
                             what: "cannot write the network",
                             source,
-                        })?;
+                        }
+                    })?;
                 }
                 write_json(&tmp.join("state.json"), &state)?;
                 write_config(&tmp.join("config.toml"), &self.cfg)?;
