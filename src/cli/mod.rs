@@ -97,14 +97,16 @@ pub enum CliError {
     },
     /// A fresh run whose name is taken (exit code 2).
     #[error(
-        "run {name:?} already exists in {dir:?}: continue it with `--resume {dir:?}`, replace it \
-         with `--force`, or name a new one with `--set name=<other>`"
+        "run {name:?} already exists in {dir:?}: continue it with `--resume {checkpoints:?}`, \
+         replace it with `--force`, or name a new one with `--set name=<other>`"
     )]
     RunExists {
         /// The run name.
         name: String,
         /// Its existing directory.
         dir: PathBuf,
+        /// Its checkpoint directory (what `--resume` takes).
+        checkpoints: PathBuf,
     },
     /// An env asked for that is not the one a policy was trained on (exit code 2).
     #[error(

@@ -72,19 +72,23 @@ fn git_commit() -> Option<String> {
         .filter(|s| !s.is_empty())
 }
 
-/// Makes room for a fresh run in `dirs`: an existing one is an error naming the ways on,
+/// Makes room for a fresh run in `paths`: an existing one is an error naming the ways on,
 /// unless `force` (then it is deleted; the caller has validated everything before).
-fn claim_run(name: &str, dirs: &[&Path], force: bool) -> Result<(), CliError> {
-    for dir in dirs.iter().filter(|d| d.exists()) {
+fn claim_run(name: &str, paths: &RunPaths, force: bool) -> Result<(), CliError> {
+    for dir in [&paths.log_dir, &paths.checkpoint_dir] {
+        if !dir.exists() {
+            continue;
+        }
         if !force {
             return Err(CliError::RunExists {
                 name: name.into(),
-                dir: dir.to_path_buf(),
+                dir: dir.clone(),
+                checkpoints: paths.checkpoint_dir.clone(),
             });
         }
         eprintln!("--force: deleting the previous run in {}", dir.display());
         std::fs::remove_dir_all(dir).map_err(|source| CliError::Io {
-            path: dir.to_path_buf(),
+            path: dir.clone(),
             source,
         })?;
     }
@@ -155,11 +159,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 log_dir: args.out.join("runs").join(&cfg.name),
                 checkpoint_dir: args.out.join("checkpoints").join(&cfg.name),
             };
-            claim_run(
-                &cfg.name,
-                &[&paths.log_dir, &paths.checkpoint_dir],
-                args.force,
-            )?;
+            claim_run(&cfg.name, &paths, args.force)?;
             let steps = match &cfg.algorithm {
                 Algorithm::Emulator(e) => {
                     format!("{} rounds of {} collected steps", e.rounds, e.collect_steps)
