@@ -171,6 +171,42 @@ impl WeightingFilter {
     }
 }
 
+/// A second-order Butterworth high-pass (`Q = 1/√2`, bilinear with pre-warping, the same
+/// biquad as the weightings): the band above `fc` of a signal sampled at `fs`, e.g. the chatter
+/// of an actuator force.
+#[derive(Clone, Debug)]
+pub struct HighPass {
+    stage: Biquad,
+    fs: f64,
+}
+
+impl HighPass {
+    /// The filter with corner `fc` [Hz] at sample rate `fs` [Hz] (`fc < fs/2`).
+    pub fn new(fc: f64, fs: f64) -> Self {
+        let w = 2.0 * PI * fc;
+        let section = AnalogSection {
+            b: [0.0, 0.0, 1.0],
+            a: [w * w, w / FRAC_1_SQRT_2, 1.0],
+            warp: w,
+        };
+        Self {
+            stage: Biquad::bilinear(&section, fs),
+            fs,
+        }
+    }
+
+    /// Filters one sample.
+    #[inline]
+    pub fn process(&mut self, x: f64) -> f64 {
+        self.stage.process(x)
+    }
+
+    /// |H| of the digital filter at `f` [Hz].
+    pub fn gain(&self, f: f64) -> f64 {
+        self.stage.response(f, self.fs).norm()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -234,5 +270,31 @@ mod tests {
                 "{w:?} {f} Hz: {rms} vs {expected}"
             );
         }
+    }
+
+    #[test]
+    fn the_high_pass_keeps_the_band_above_its_corner() {
+        let h = HighPass::new(20.0, 200.0);
+        // Butterworth: −3 dB at the (pre-warped) corner, −40 dB/decade below, 1 near Nyquist
+        assert!(
+            (h.gain(20.0) - FRAC_1_SQRT_2).abs() < 1e-9,
+            "{}",
+            h.gain(20.0)
+        );
+        assert!(
+            h.gain(2.0) < 0.011 && h.gain(90.0) > 0.99,
+            "{} {}",
+            h.gain(2.0),
+            h.gain(90.0)
+        );
+        // a 1 Hz sine of amplitude 1 leaves almost nothing, a 60 Hz one passes
+        let rms = |f: f64| {
+            let mut h = HighPass::new(20.0, 200.0);
+            let y: Vec<f64> = (0..4000)
+                .map(|k| h.process((2.0 * PI * f * k as f64 / 200.0).sin()))
+                .collect();
+            (y[2000..].iter().map(|v| v * v).sum::<f64>() / 2000.0).sqrt()
+        };
+        assert!(rms(1.0) < 2e-3 && (rms(60.0) - FRAC_1_SQRT_2).abs() < 0.02);
     }
 }

@@ -4,7 +4,7 @@
 //! peak roll, the peak roll rate and the load transfer ratio.
 use serde::Serialize;
 
-use crate::iso2631::{Weighting, WeightingFilter};
+use crate::iso2631::{HighPass, Weighting, WeightingFilter};
 use crate::physics::Signals;
 
 /// Running accumulator of one run's metrics.
@@ -39,7 +39,14 @@ pub struct MetricsAccumulator {
     recent_roll: Vec<f64>,
     /// Steps in one second.
     recent_len: usize,
+    /// The actuator forces above [`CHATTER_HZ`], per strut.
+    force_hf: [HighPass; 2],
+    sum_force_hf2: f64,
 }
+
+/// Lower edge of the band counted as actuator chatter [Hz]: above the wheel hop (≈ 10–15 Hz),
+/// where a suspension force only shakes the body and wears the actuator.
+pub const CHATTER_HZ: f64 = 20.0;
 
 /// The summary metrics of one run (JSON keys of `road.md`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -82,6 +89,9 @@ pub struct Metrics {
     pub min_pressure: Option<f64>,
     /// Actuator energy `∫ |P_actuator| dt` [J].
     pub energy_j: f64,
+    /// RMS over both struts of the actuator force above 20 Hz ([`CHATTER_HZ`], 2nd-order
+    /// Butterworth high-pass; at control rates below 50 Hz from 0.4 × the rate): chatter [N].
+    pub rms_force_hf: f64,
     /// |Mean roll| over the last second of the run [rad]: the steady roll of a held turn.
     pub steady_roll: f64,
     /// Peak |roll rate| [rad/s].
@@ -123,6 +133,8 @@ impl MetricsAccumulator {
             peak_ltr: 0.0,
             recent_roll: Vec::new(),
             recent_len: (1.0 / dt).round().max(1.0) as usize,
+            force_hf: std::array::from_fn(|_| HighPass::new(CHATTER_HZ.min(0.4 / dt), 1.0 / dt)),
+            sum_force_hf2: 0.0,
         }
     }
 
@@ -162,6 +174,10 @@ impl MetricsAccumulator {
             self.min_pressure = self.min_pressure.min(p);
         }
         self.energy += s.actuator_power.abs() * self.dt;
+        for i in 0..2 {
+            let hf = self.force_hf[i].process(s.force[i]);
+            self.sum_force_hf2 += hf * hf;
+        }
         self.peak_roll_rate = self.peak_roll_rate.max(s.roll_rate.abs());
         let total = s.tyre_load[0] + s.tyre_load[1];
         if total > 0.0 {
@@ -200,6 +216,7 @@ impl MetricsAccumulator {
             peak_pressure: self.has_pressure.then_some(self.peak_pressure),
             min_pressure: self.has_pressure.then_some(self.min_pressure),
             energy_j: self.energy,
+            rms_force_hf: (self.sum_force_hf2 / (2.0 * n)).sqrt(),
             steady_roll: if self.recent_roll.is_empty() {
                 0.0
             } else {

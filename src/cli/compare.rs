@@ -10,9 +10,11 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
-use hisrl::envs::env::{env_config, ActionMode, EpisodeSpec, HalfCarEnv, RoadKind};
+use hisrl::envs::controllers::{Controller, Passive};
+use hisrl::envs::env::{env_config, ActionMode, EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, SeedSet};
 use hisrl::envs::manoeuvre::ManoeuvreKind;
+use hisrl::envs::presets;
 use hisrl::envs::roads::spectrum::welch;
 use hisrl::envs::ConfigError;
 use hisrl::plot::{bar_chart, line_chart, Chart, Series};
@@ -29,9 +31,10 @@ pub struct CompareArgs {
     /// else `HisPaper-Active-v0`.
     #[arg(long)]
     env: Option<String>,
-    /// Controllers to compare, comma separated (passive is always included): passive,
-    /// skyhook, groundhook, lqr, untrained.
-    #[arg(long, default_value = "passive,skyhook,groundhook,lqr")]
+    /// Controllers to compare, comma separated (passive — no force on this env's suspension,
+    /// i.e. the uncontrolled HIS on an HIS env — is always included): passive, passive-car (the
+    /// passive car of Table 1 on the same roads), skyhook, groundhook, lqr, untrained.
+    #[arg(long, default_value = "passive,passive-car,skyhook,groundhook,lqr")]
     baselines: String,
     /// A frozen policy file to compare (repeatable); reported as `policy:<file stem>`.
     #[arg(long)]
@@ -66,7 +69,7 @@ impl CompareArgs {
     pub fn for_policy(policy: PathBuf, episodes: usize, out: PathBuf, quiet: bool) -> Self {
         Self {
             env: None,
-            baselines: "passive,lqr,untrained".into(),
+            baselines: "passive,passive-car,skyhook,lqr,untrained".into(),
             policy: vec![policy],
             episodes,
             seed: 1_000_000_000,
@@ -77,6 +80,21 @@ impl CompareArgs {
             quiet,
         }
     }
+}
+
+/// The baseline that runs the passive car (not the env's suspension) on the same roads.
+const PASSIVE_CAR: &str = "passive-car";
+
+/// The passive car of Table 1 under `cfg`'s roads, episodes and actuators (active: a car
+/// without valves has nothing to drive semi-actively).
+fn passive_car(cfg: &EnvConfig) -> Result<HalfCarEnv, CliError> {
+    let mut car = cfg.clone();
+    car.suspension = "passive".into();
+    car.action.mode = ActionMode::Active;
+    Ok(HalfCarEnv::with_suspension(
+        car,
+        presets::suspension("passive")?,
+    )?)
 }
 
 /// The env compared on when neither `--env` nor a policy names one.
@@ -161,7 +179,7 @@ const SCENARIOS: [FixedScenario; 4] = [
 ];
 
 /// Metrics shown in the markdown table and the bar chart, in this order.
-pub const KEY_METRICS: [&str; 9] = [
+pub const KEY_METRICS: [&str; 11] = [
     "rms_acc_w",
     "rms_roll_acc_w",
     "vdv_w",
@@ -171,6 +189,8 @@ pub const KEY_METRICS: [&str; 9] = [
     "contact_loss_frac",
     "cavitation_frac",
     "energy_j",
+    "rms_force_hf",
+    "rms_roll",
 ];
 
 /// Checks `--episodes` (≥ 1) and `--seed` (the roads lie in one seed set, not the training
@@ -285,17 +305,32 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     for p in &args.policy {
         names.push(format!("policy:{}", p.display()));
     }
+    // `passive-car`: the passive car of Table 1 on the same roads, for an env on another
+    // suspension (the `passive` controller there is that suspension uncontrolled)
+    let mut car_env = passive_car(&cfg)?;
+    if cfg.suspension == "passive" && names.iter().any(|n| n == PASSIVE_CAR) {
+        eprintln!(
+            "skipping {PASSIVE_CAR}: {} is the passive car already",
+            cfg.id
+        );
+        names.retain(|n| n != PASSIVE_CAR);
+    }
+    let on_car: Vec<bool> = names.iter().map(|n| n == PASSIVE_CAR).collect();
     let mut ctls = names
         .iter()
         .map(|n| match (n.as_str(), &reference) {
             ("untrained", Some(file)) => Ok(controllers::untrained_like(file)),
+            (PASSIVE_CAR, _) => Ok(Box::new(Passive::new(&car_env)) as Box<dyn Controller>),
             _ => controllers::build(n, &env),
         })
         .collect::<Result<Vec<_>, _>>()?;
     let labels: Vec<String> = ctls
         .iter()
-        .map(|c| {
-            if c.is_oracle() {
+        .zip(&on_car)
+        .map(|(c, &car)| {
+            if car {
+                PASSIVE_CAR.to_string()
+            } else if c.is_oracle() {
                 format!("{} (oracle)", c.name())
             } else {
                 c.name()
@@ -315,10 +350,11 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     let mut per_ctl: Vec<Vec<BTreeMap<String, f64>>> = Vec::new();
     let mut ended: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
     let mut first: Vec<EpisodeRecord> = Vec::new();
-    for (c, label) in ctls.iter_mut().zip(&labels) {
+    for ((c, label), &car) in ctls.iter_mut().zip(&labels).zip(&on_car) {
         let (mut runs, mut reasons) = (Vec::new(), Vec::new());
+        let plant = if car { &mut car_env } else { &mut env };
         for (i, spec) in specs.iter().enumerate() {
-            let rec = run_episode(&mut env, c.as_mut(), *spec, i == 0)?;
+            let rec = run_episode(plant, c.as_mut(), *spec, i == 0)?;
             runs.push(metric_map(&rec.summary.metrics));
             reasons.push(rec.reason);
             if i == 0 {
@@ -340,14 +376,16 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         scfg.road.lateral_g = sc.lateral_g;
         scfg.episode.seconds = sc.seconds;
         scfg.episode.initial_noise = 0.0;
+        let mut car_senv = passive_car(&scfg)?;
         let mut senv = HalfCarEnv::with_suspension(scfg, env.suspension().clone())?;
         let spec = EpisodeSpec {
             class: cfg.road.classes[0],
             speed: 15.0,
             road_seed: args.seed,
         };
-        for (c, label) in ctls.iter_mut().zip(&labels) {
-            let rec = run_episode(&mut senv, c.as_mut(), spec, true)?;
+        for ((c, label), &car) in ctls.iter_mut().zip(&labels).zip(&on_car) {
+            let plant = if car { &mut car_senv } else { &mut senv };
+            let rec = run_episode(plant, c.as_mut(), spec, true)?;
             scenarios
                 .entry(name.into())
                 .or_default()
@@ -444,8 +482,10 @@ fn markdown(
 ) -> String {
     let mut s = format!(
         "# compare on {id}\n\n{} road episodes per controller on the **{} set** (seeds {}..{}; {}).\n\
-         Passive: mean [95 % bootstrap CI]. Others: mean (change vs passive [paired 95 % CI]; \
-         negative = lower = better for every metric here).\n\n",
+         `passive` (no active force on this env's suspension: on an HIS env the uncontrolled HIS) \
+         is the reference: mean [95 % bootstrap CI]; `passive-car` is the passive car of Table 1 \
+         on the same roads. Others: mean (change vs passive [paired 95 % CI]; negative = lower = \
+         better for every metric here).\n\n",
         args.episodes,
         serde_json::to_value(seed_set)
             .ok()

@@ -6,8 +6,10 @@
 //! `ξ = [δx; x_g]` with the road heights as slowly decaying states (`ẋ_g = −ε x_g`,
 //! ε = 2π·0.05 rad/s: unknown, measured disturbances), and each closed circuit's total content
 //! leaking at ε (it is conserved in the plant, so its zero root is left undriven). Cost per step
-//! `Σ_k w_acc ẍ_s² + w_roll (k_rx θ̈)² + w_travel Σ s_i² + w_tyre Σ (k_t (x_gi − x_ui)/F_t0)² +
-//! w_force Σ (u_i/F_max)²` — the reward without its ISO weighting filters and tyre damping.
+//! `Σ_k w_acc ẍ_s² + w_roll (k_rx θ̈)² + w_roll_angle θ² + w_travel Σ s_i² +
+//! w_tyre Σ (k_t (x_gi − x_ui)/F_t0)² + w_force Σ (u_i/F_max)²` — the reward without its ISO
+//! weighting filters, tyre damping and force-rate term (that one would need the previous force
+//! as a state).
 use nalgebra::{DMatrix, DVector};
 
 use super::{Controller, PlantView};
@@ -98,10 +100,12 @@ impl Lqr {
         let kt = vehicle.tyre.stiffness;
         let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
         let fmax = cfg.action.max_force;
-        let mut c = DMatrix::<f64>::zeros(6, m);
-        let mut d = DMatrix::<f64>::zeros(6, 2);
+        let mut c = DMatrix::<f64>::zeros(7, m);
+        let mut d = DMatrix::<f64>::zeros(7, 2);
         let mut weights = vec![w.w_acc, w.w_roll * w.k_rx * w.k_rx, w.w_travel, w.w_travel];
-        weights.extend([w.w_tyre, w.w_tyre]);
+        weights.extend([w.w_tyre, w.w_tyre, w.w_roll_angle]);
+        // roll angle θ = q_1 (scaled)
+        c[(6, 1)] = t[1];
         // accelerations: physical rows nq, nq+1 of F and G (undo the row scaling)
         for col in 0..m {
             c[(0, col)] = f[(nq, col)] * t[nq];

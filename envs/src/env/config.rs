@@ -193,8 +193,9 @@ impl Default for ActionConfig {
     }
 }
 
-/// Reward `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_travel Σ s_i² + w_tyre Σ (F_dyn,i/F_t0)²
-/// + w_force Σ (u_i/F_max)²)`, ISO-weighted signals from the metrics' filters.
+/// Reward `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_roll_angle θ² + w_travel Σ s_i² +
+/// w_tyre Σ (F_dyn,i/F_t0)² + w_force Σ (u_i/F_max)² + w_rate Σ (Δu_i/F_max)²)`, ISO-weighted
+/// signals from the metrics' filters.
 ///
 /// Defaults put each term of the passive car on a class-C road at 15 m/s near 0.05–0.4 per
 /// step, comfort first: `a_w` ≈ 0.6 m/s² → 0.36; roll `k_rx θ̈_w` ≈ 0.25 → 0.06; travel
@@ -214,6 +215,12 @@ pub struct RewardConfig {
     pub w_tyre: f64,
     /// Weight of the squared relative actuator forces [–].
     pub w_force: f64,
+    /// Weight of the squared roll angle [1/rad²]: the body's lean under lateral load, which
+    /// the weighted roll acceleration barely sees in a held turn.
+    pub w_roll_angle: f64,
+    /// Weight of the squared change of the relative actuator forces per control step,
+    /// `Σ ((u_t − u_{t−1})/F_max)²` [–]: against chattering actuators.
+    pub w_rate: f64,
     /// Overall scale [–].
     pub scale: f64,
     /// On termination, charge the terminating step's cost — at least that of one strut at
@@ -231,6 +238,8 @@ impl Default for RewardConfig {
             w_travel: 1000.0,
             w_tyre: 1.0,
             w_force: 0.1,
+            w_roll_angle: 0.0,
+            w_rate: 0.0,
             scale: 1.0,
             charge_remaining: true,
         }
@@ -340,6 +349,8 @@ impl EnvConfig {
             ("reward.w_travel", w.w_travel),
             ("reward.w_tyre", w.w_tyre),
             ("reward.w_force", w.w_force),
+            ("reward.w_roll_angle", w.w_roll_angle),
+            ("reward.w_rate", w.w_rate),
         ] {
             non_negative(f, v)?;
         }

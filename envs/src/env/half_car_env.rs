@@ -25,8 +25,8 @@
 //! Pressures are 0 for the passive car. `hisrl envs --describe ID` prints the layout.
 //!
 //! # Rewards
-//! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_travel Σ s_i² + w_tyre Σ (F_dyn,i/F_t0)² +
-//! w_force Σ (u_i/F_max)²)` with `a_w`, `θ̈_w` the ISO 2631 Wk / We weighted accelerations
+//! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_roll_angle θ² + w_travel Σ s_i² +
+//! w_tyre Σ (F_dyn,i/F_t0)² + w_force Σ (u_i/F_max)² + w_rate Σ (Δu_i/F_max)²)` with `a_w`, `θ̈_w` the ISO 2631 Wk / We weighted accelerations
 //! (`info.acc_w`, `info.roll_acc_w`); see [`super::RewardConfig`]. A terminating step (travel
 //! limit, numerical failure) is also charged `max(cost, w_travel · limit²)` for every step left
 //! (`reward.charge_remaining`), so that ending early never pays.
@@ -546,6 +546,7 @@ impl Env for HalfCarEnv {
         let clipped = action.iter().any(|a| a.abs() > 1.0);
         let a = |i: usize| f64::from(action[i].clamp(-1.0, 1.0));
         let dt = self.cfg.episode.control_dt;
+        let previous_force = self.inputs.force;
         match self.cfg.action.mode {
             ActionMode::Active => {
                 for i in 0..2 {
@@ -594,13 +595,16 @@ impl Env for HalfCarEnv {
         // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
         let (acc_w, roll_w) = self.metrics.push([x[0], x[1], x[2], x[3]], signals);
         let w = &self.cfg.reward;
-        let mut cost = w.w_acc * acc_w * acc_w + w.w_roll * (w.k_rx * roll_w).powi(2);
+        let mut cost = w.w_acc * acc_w * acc_w
+            + w.w_roll * (w.k_rx * roll_w).powi(2)
+            + w.w_roll_angle * x[1] * x[1];
         for i in 0..2 {
             let tyre = (signals.tyre_load[i] - self.static_load[i]) / self.static_load[i];
             let u = self.inputs.force[i] / self.cfg.action.max_force;
+            let du = (self.inputs.force[i] - previous_force[i]) / self.cfg.action.max_force;
             cost += w.w_travel * signals.travel[i].powi(2) + w.w_tyre * tyre * tyre;
             if self.cfg.action.mode == ActionMode::Active {
-                cost += w.w_force * u * u;
+                cost += w.w_force * u * u + w.w_rate * du * du;
             }
         }
         let terminated = signals
