@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 /// The default configuration (`train/configs/ppo.toml`), embedded.
 pub const DEFAULT_PPO: &str = include_str!("../configs/ppo.toml");
+/// The passive-car recipe (`train/configs/ppo-passive.toml`), embedded.
+pub const PASSIVE_PPO: &str = include_str!("../configs/ppo-passive.toml");
 /// The paper's specialized learning (`train/configs/emulator.toml`), embedded.
 pub const DEFAULT_EMULATOR: &str = include_str!("../configs/emulator.toml");
 
@@ -283,6 +285,7 @@ impl TrainConfig {
     pub fn load(path: Option<&Path>, overrides: &[String]) -> Result<Self, ConfigError> {
         let embedded = |p: &Path| match p.to_str() {
             Some("train/configs/ppo.toml") => Some(DEFAULT_PPO),
+            Some("train/configs/ppo-passive.toml") => Some(PASSIVE_PPO),
             Some("train/configs/emulator.toml") => Some(DEFAULT_EMULATOR),
             _ => None,
         };

@@ -278,13 +278,13 @@ fn validation_return(cfg: &TrainConfig, policy: PolicyFile, n: usize) -> f64 {
 
 #[test]
 fn ppo_improves_the_return_it_optimises() {
-    // the default recipe for 16 × 128 × 32 steps (≈ 2.5 s) on a comfort-only reward (travel and
+    // the passive-car recipe for 16 × 128 × 32 steps (≈ 2.5 s) on a comfort-only reward (travel and
     // tyre weights 0, 2 s episodes) with a small initial noise (std e^-2.5 = 8 % of the force
     // range): the deterministic policy's return on validation roads it never trained on rises
     // by more than a fifth (measured: −174 → −112). With the default noise (std 37 %) the mean
     // policy first gets worse before it improves (see the checkpoints README): not a test here.
     let cfg = TrainConfig::load(
-        None,
+        Some(Path::new("train/configs/ppo-passive.toml")),
         &[
             "ppo.total_steps=65536".into(),
             "env.set=['episode.seconds=2','reward.w_travel=0','reward.w_tyre=0']".into(),
