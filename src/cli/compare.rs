@@ -418,6 +418,26 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
             change.insert(label.clone(), d);
         }
     }
+    // and against the passive car on the same roads, when it ran
+    let mut change_car: BTreeMap<String, BTreeMap<String, Stat>> = BTreeMap::new();
+    if let Some(car) = on_car.iter().position(|&c| c) {
+        for (ci, label) in labels.iter().enumerate().filter(|(ci, _)| *ci != car) {
+            let d = keys
+                .iter()
+                .enumerate()
+                .filter_map(|(ki, key)| {
+                    let salt = args.seed ^ ((ci * 100 + ki) as u64) ^ 0x636172; // "car"
+                    paired_change(
+                        &column(&per_ctl[ci], key),
+                        &column(&per_ctl[car], key),
+                        salt,
+                    )
+                    .map(|c| (key.clone(), c))
+                })
+                .collect();
+            change_car.insert(label.clone(), d);
+        }
+    }
     let report = serde_json::json!({
         "env": cfg.id,
         "episodes": args.episodes,
@@ -432,6 +452,7 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         "reference": labels[0],
         "controllers": stats,
         "change_vs_passive": change,
+        "change_vs_passive_car": change_car,
         "early_terminations": ended,
         "scenarios": scenarios,
     });
@@ -442,7 +463,15 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
     write_json(&path, &report, "compare")?;
     written.push(path);
     let md = markdown(
-        &args, &cfg.id, seed_set, &labels, &stats, &change, &ended, &scenarios,
+        &args,
+        &cfg.id,
+        seed_set,
+        &labels,
+        &stats,
+        &change,
+        &change_car,
+        &ended,
+        &scenarios,
     );
     let path = args.out.join("compare.md");
     std::fs::write(&path, &md).map_err(|source| CliError::Io {
@@ -477,6 +506,7 @@ fn markdown(
     labels: &[String],
     stats: &BTreeMap<String, BTreeMap<String, Stat>>,
     change: &BTreeMap<String, BTreeMap<String, Stat>>,
+    change_car: &BTreeMap<String, BTreeMap<String, Stat>>,
     ended: &BTreeMap<String, BTreeMap<String, usize>>,
     scenarios: &BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>,
 ) -> String {
@@ -529,6 +559,32 @@ fn markdown(
         };
     }
     s += "\n";
+    if !change_car.is_empty() {
+        let others: Vec<&String> = labels
+            .iter()
+            .filter(|l| change_car.contains_key(*l))
+            .collect();
+        s += &format!(
+            "\nChange against `{PASSIVE_CAR}` on the same roads [paired 95 % CI]:\n\n| metric | {} |\n|---|{}\n",
+            others.iter().map(|l| l.as_str()).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(others.len())
+        );
+        for key in &KEY_METRICS[..6] {
+            s += &format!("| `{key}` |");
+            for l in &others {
+                s += &match change_car[*l].get(*key) {
+                    Some(c) => format!(
+                        " {:+.1} % [{:+.1}, {:+.1}] |",
+                        100.0 * c.mean,
+                        100.0 * c.ci95[0],
+                        100.0 * c.ci95[1]
+                    ),
+                    None => " – |".into(),
+                };
+            }
+            s += "\n";
+        }
+    }
     for sc in &SCENARIOS {
         let Some(table) = scenarios.get(sc.name) else {
             continue;
