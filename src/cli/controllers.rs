@@ -97,8 +97,8 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
 /// The environment to run the policy `file` (at `path`) on. With no `env`/`set` asked for: the
 /// env pinned in the file, rebuilt exactly (a note when today's preset of that name differs),
 /// or — for a file written before pinning — its id from today's registry, with a warning.
-/// Otherwise the env asked for, which must be the pinned one (same hash) unless
-/// `allow_mismatch`.
+/// Otherwise the env asked for (`set` alone: the policy's own overrides, then `set`; with `env`:
+/// that id with `set`), which must be the pinned one (same hash) unless `allow_mismatch`.
 pub fn policy_env(
     file: &PolicyFile,
     path: &Path,
@@ -135,8 +135,13 @@ pub fn policy_env(
         }
         return Ok(env);
     }
-    let requested = HalfCarEnv::new(env_config(env.unwrap_or(&pinned.config.id), set)?)?;
-    let other = requested.pinned(set);
+    // `--set` alone changes the policy's own env: its overrides first, then the new ones
+    let overrides: Vec<String> = match env {
+        None => pinned.overrides.iter().chain(set).cloned().collect(),
+        Some(_) => set.to_vec(),
+    };
+    let requested = HalfCarEnv::new(env_config(env.unwrap_or(&pinned.config.id), &overrides)?)?;
+    let other = requested.pinned(&overrides);
     match pinned.first_difference(&other) {
         Some(difference) if !allow_mismatch => Err(CliError::EnvMismatch {
             policy: path.to_path_buf(),
