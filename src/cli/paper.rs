@@ -33,8 +33,9 @@ pub struct PaperArgs {
     /// HisPaper-Active-v0.
     #[arg(long, default_value = "checkpoints/ppo-his")]
     policy: PathBuf,
-    /// Train a fresh controller first (PPO, the default recipe on HisPaper-Active-v0, into
-    /// `--out`/train) and use it instead of `--policy`.
+    /// Train a fresh controller first (PPO, the recipe of checkpoints/ppo-his — the
+    /// passive-car config on HisPaper-Active-v0 — into `--out`/train) and use it instead of
+    /// `--policy`.
     #[arg(long)]
     train: bool,
     /// With `--train`: replace a previous training run in `--out`/train.

@@ -45,11 +45,11 @@ pub struct TrainArgs {
 }
 
 impl TrainArgs {
-    /// The default recipe on the paper's HIS (`HisPaper-Active-v0`, run `ppo-his`) into `out`;
-    /// `force` replaces a previous run there.
+    /// The recipe of `checkpoints/ppo-his` on the paper's HIS (`train/configs/ppo-passive.toml`
+    /// with `HisPaper-Active-v0`, run `ppo-his`) into `out`; `force` replaces a previous run.
     pub fn for_paper(out: PathBuf, force: bool) -> Self {
         Self {
-            config: None,
+            config: Some(PathBuf::from("train/configs/ppo-passive.toml")),
             set: vec!["env.id=HisPaper-Active-v0".into(), "name=ppo-his".into()],
             resume: None,
             out,
