@@ -372,3 +372,17 @@ fn every_ppo_setting_reaches_the_update() {
     ]));
     assert_ne!(clipped, tight, "ppo.clip_value_loss=true changed nothing");
 }
+
+#[test]
+fn every_shipped_config_parses_and_validates() {
+    // the tests run in the crate directory: configs/ is train/configs/
+    let mut n = 0;
+    for entry in std::fs::read_dir("configs").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            TrainConfig::load(Some(&path), &[]).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "{n} configs");
+}
