@@ -69,6 +69,10 @@ pub struct RoadSpec {
     pub manoeuvre_probability: f64,
     /// Range `[min, max]` of the random manoeuvres' peak lateral acceleration [g].
     pub manoeuvre_g: [f64; 2],
+    /// Chance that a random-road episode runs on a flat road instead (a manoeuvre may still
+    /// come) [–]: quiet driving, where a controller must not excite the car itself. Drawn from
+    /// the road seed, like the manoeuvre.
+    pub flat_probability: f64,
 }
 
 /// What road an episode runs on.
@@ -122,6 +126,7 @@ impl Default for RoadSpec {
             bump_time: 0.5,
             lateral_g: 0.4,
             manoeuvre_probability: 0.0,
+            flat_probability: 0.0,
             manoeuvre_g: [0.2, 0.5],
         }
     }
@@ -314,12 +319,17 @@ impl EnvConfig {
                 accepted: "at least road.manoeuvre_g[0]",
             });
         }
-        if !(0.0..=1.0).contains(&r.manoeuvre_probability) {
-            return Err(ConfigError::OutOfRange {
-                field: "road.manoeuvre_probability".into(),
-                value: r.manoeuvre_probability,
-                accepted: "[0, 1]",
-            });
+        for (field, p) in [
+            ("road.manoeuvre_probability", r.manoeuvre_probability),
+            ("road.flat_probability", r.flat_probability),
+        ] {
+            if !(0.0..=1.0).contains(&p) {
+                return Err(ConfigError::OutOfRange {
+                    field: field.into(),
+                    value: p,
+                    accepted: "[0, 1]",
+                });
+            }
         }
         if self.observation.preview.len() % 2 != 0 {
             return Err(ConfigError::OutOfRange {

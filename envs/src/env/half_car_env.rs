@@ -282,6 +282,14 @@ impl HalfCarEnv {
         Some(Manoeuvre::new(kind, peak, start))
     }
 
+    /// Whether the random-road episode `spec` runs on a flat road (`road.flat_probability`,
+    /// drawn from its road seed).
+    fn flat_episode(&self, spec: &EpisodeSpec) -> bool {
+        let p = self.cfg.road.flat_probability;
+        p > 0.0
+            && ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0xf1a7_0000_0000_0001).random::<f64>() < p
+    }
+
     /// Starts an episode on a given road (held-out evaluation uses this directly).
     pub fn start_episode(&mut self, spec: EpisodeSpec) -> Result<(), ConfigError> {
         let r = &self.cfg.road;
@@ -297,7 +305,7 @@ impl HalfCarEnv {
                 }
                 .road(kind),
             },
-            None if r.kind.manoeuvre().is_some() => CombinedRoad {
+            None if r.kind.manoeuvre().is_some() || self.flat_episode(&spec) => CombinedRoad {
                 random: None,
                 events: EventRoad::default(),
             },
