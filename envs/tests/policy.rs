@@ -186,3 +186,18 @@ fn a_pinned_env_rebuilds_exactly_and_names_what_differs() {
     recorded.overrides = vec!["episode.seconds=10".into()];
     assert_eq!(recorded.hash(), pinned.hash());
 }
+
+#[test]
+fn a_pinned_env_from_before_a_new_config_field_still_matches() {
+    // a policy file written before `road.flat_probability` existed lacks the key: it reads as
+    // the default, and the env is the same one
+    let env = make("HisClassic-Active-v0", &[]).unwrap();
+    let pinned = env.pinned(&[]);
+    let mut v = serde_json::to_value(&pinned).unwrap();
+    v["config"]["road"]
+        .as_object_mut()
+        .unwrap()
+        .remove("flat_probability");
+    let old: hisrl_envs::env::PinnedEnv = serde_json::from_value(v).unwrap();
+    assert_eq!(old.first_difference(&pinned), None);
+}

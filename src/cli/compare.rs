@@ -266,21 +266,15 @@ pub fn run(args: CompareArgs) -> Result<serde_json::Value, CliError> {
         )?)?,
     };
     let cfg = env.config().clone();
+    let here = env.pinned(&[]);
     for p in args.policy.iter().skip(1) {
         let file = controllers::load_policy_file(p)?;
-        if file.env.is_some()
-            && file.env_config_hash != env.config_hash()
-            && !args.allow_env_mismatch
-        {
+        let difference = file.env.as_ref().and_then(|e| e.first_difference(&here));
+        if let Some(difference) = difference.filter(|_| !args.allow_env_mismatch) {
             return Err(CliError::EnvMismatch {
                 policy: p.clone(),
                 trained: file.env_id.clone(),
-                difference: format!(
-                    "env hash {} vs {} ({} is the env of the first --policy)",
-                    file.env_config_hash,
-                    env.config_hash(),
-                    cfg.id
-                ),
+                difference: format!("{difference} (against the env of the first --policy)"),
             });
         }
     }

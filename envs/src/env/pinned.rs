@@ -1,6 +1,8 @@
 //! The environment a policy was trained on, pinned completely: the resolved env config, the
 //! suspension's full contents (not just its preset name: presets change between versions) and
-//! the overrides that produced it. Its hash is what policy files and checkpoints compare.
+//! the overrides that produced it. Two are compared field by field ([`PinnedEnv::first_difference`]:
+//! a field added to the config since, at its default, is no difference); the hash identifies one
+//! as written.
 use serde::{Deserialize, Serialize};
 
 use super::config::EnvConfig;

@@ -76,8 +76,9 @@ pub struct PolicyFile {
     pub version: u32,
     /// Environment id the policy was trained on.
     pub env_id: String,
-    /// FNV-1a hash of that environment pinned (config and suspension contents,
-    /// [`crate::env::PinnedEnv::hash`]).
+    /// FNV-1a hash of that environment pinned, as written at training time (config and
+    /// suspension contents, [`crate::env::PinnedEnv::hash`]): an identifier; environments are
+    /// compared field by field.
     pub env_config_hash: String,
     /// The environment it was trained on, complete (absent in files written before pinning).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -222,14 +223,14 @@ impl PolicyFile {
                 version: self.version,
             });
         }
+        // the id must agree; the hash is the one written at training time (a field added to
+        // the env config since changes today's hash of the same env, so envs are compared
+        // field by field, `PinnedEnv::first_difference`, never by hash)
         if let Some(env) = &self.env {
-            if env.config.id != self.env_id || env.hash() != self.env_config_hash {
+            if env.config.id != self.env_id {
                 return Err(shape(format!(
-                    "its pinned env ({}, hash {}) does not match env_id {:?} / env_config_hash {}",
-                    env.config.id,
-                    env.hash(),
-                    self.env_id,
-                    self.env_config_hash
+                    "its pinned env is {} but env_id says {:?}",
+                    env.config.id, self.env_id
                 )));
             }
         }

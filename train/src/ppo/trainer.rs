@@ -180,14 +180,18 @@ impl PpoTrainer {
         git_commit: Option<String>,
     ) -> Result<Self, TrainError> {
         let env_cfg = env_config(&ckpt.config.env.id, &ckpt.config.env.set)?;
-        let hash = HalfCarEnv::new(env_cfg.clone())?.config_hash();
-        if ckpt.policy.env_config_hash != hash {
+        let today = HalfCarEnv::new(env_cfg.clone())?.pinned(&ckpt.config.env.set);
+        let difference = match &ckpt.policy.env {
+            Some(pinned) => pinned.first_difference(&today),
+            None => Some("the checkpoint predates env pinning".into()),
+        };
+        if let Some(difference) = difference {
             return Err(TrainError::Checkpoint(invalid(
                 &ckpt.dir.join("policy.json"),
                 format!(
-                    "trained on another {} (env hash {} ≠ today's {}: the preset or the env \
-                     changed since, or the checkpoint predates env pinning); start a new run",
-                    env_cfg.id, ckpt.policy.env_config_hash, hash
+                    "trained on another {} than today's ({difference}: the preset or the env \
+                     changed since); start a new run",
+                    env_cfg.id
                 ),
             )));
         }
