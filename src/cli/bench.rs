@@ -21,8 +21,8 @@ use super::CliError;
 /// Arguments of `hisrl bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Environment id.
-    #[arg(long, default_value = "HisPaper-Active-v0")]
+    /// Environment id (the PPO figure runs the default training recipe on it).
+    #[arg(long, default_value = "HisClassic-Active-v0")]
     env: String,
     /// Seconds of stepping per figure.
     #[arg(long, default_value_t = 2.0)]
@@ -117,10 +117,10 @@ fn policy_figures(seconds: f64) -> (f64, f64) {
 }
 
 /// Environment steps per second of the default training config's full PPO loop (rollouts,
-/// values, GAE, updates), over about `seconds` of updates; logs and checkpoints go to a
-/// temporary directory.
-fn ppo_figure(seconds: f64) -> Result<f64, CliError> {
-    let cfg = TrainConfig::load(None, &[])?;
+/// values, GAE, updates) on env `id`, over about `seconds` of updates; logs and checkpoints go
+/// to a temporary directory.
+fn ppo_figure(id: &str, seconds: f64) -> Result<f64, CliError> {
+    let cfg = TrainConfig::load(None, &[format!("env.id={id}")])?;
     let dir = std::env::temp_dir().join(format!("hisrl-bench-ppo-{}", std::process::id()));
     let paths = RunPaths {
         log_dir: dir.join("runs"),
@@ -159,7 +159,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
-    let ppo = ppo_figure(args.seconds)?;
+    let ppo = ppo_figure(&args.env, args.seconds)?;
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear,
@@ -171,7 +171,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         "policy_ns_per_action": policy_ns,
         "burn_forward_ns_per_action": burn_ns,
         "ppo_env_steps_per_s": ppo,
-        "ppo_env": TrainConfig::load(None, &[])?.env.id,
+        "ppo_env": args.env,
     });
     if args.json {
         println!("{}", to_json(&report, "bench")?);
