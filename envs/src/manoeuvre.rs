@@ -62,6 +62,9 @@ pub struct Manoeuvre {
     pub peak: f64,
     /// Start of the first ramp [s].
     pub start_time: f64,
+    /// The mirror image: every `a_y` negated (a turn the other way).
+    #[serde(default)]
+    pub mirrored: bool,
 }
 
 /// Cornering entry: 1 s from straight to the steady turn (judgement, 0.5–2 s).
@@ -76,6 +79,15 @@ impl Manoeuvre {
             kind,
             peak: peak_g * G,
             start_time,
+            mirrored: false,
+        }
+    }
+
+    /// The same manoeuvre the other way round (left for right).
+    pub fn mirror(self) -> Self {
+        Self {
+            mirrored: !self.mirrored,
+            ..self
         }
     }
 
@@ -101,13 +113,14 @@ impl Manoeuvre {
             }
     }
 
-    /// Lateral acceleration `a_y` [m/s²] at time `t` [s], + towards the right.
+    /// Lateral acceleration `a_y` [m/s²] at time `t` [s], + towards the right (negated when
+    /// mirrored).
     pub fn lateral_acc(&self, t: f64) -> f64 {
         let tau = t - self.start_time;
         if tau <= 0.0 {
             return 0.0;
         }
-        let a = self.peak;
+        let a = if self.mirrored { -self.peak } else { self.peak };
         match self.kind {
             ManoeuvreKind::Cornering => a * (tau / CORNERING_RAMP).min(1.0),
             ManoeuvreKind::Fishhook => {
@@ -157,6 +170,18 @@ mod tests {
             let t = 0.5 + 5.0 * f64::from(k) / 1e4;
             let d = (m.lateral_acc(t + 1e-7) - m.lateral_acc(t)).abs();
             assert!(d < 1e-4, "jump at t = {t}");
+        }
+    }
+
+    #[test]
+    fn the_mirror_image_negates_every_lateral_acceleration() {
+        for kind in [ManoeuvreKind::Cornering, ManoeuvreKind::Fishhook] {
+            let m = Manoeuvre::new(kind, 0.5, 0.2);
+            for k in 0..600 {
+                let t = 0.01 * k as f64;
+                assert_eq!(m.mirror().lateral_acc(t), -m.lateral_acc(t));
+            }
+            assert_eq!(m.mirror().mirror(), m);
         }
     }
 }

@@ -84,13 +84,14 @@ fn random_manoeuvres_follow_the_road_seed_and_reach_the_lateral_observations() {
     let mut env = make("HisClassic-Active-v0", &overrides).unwrap();
     assert_eq!(hisrl_envs::env::Env::observation_space(&env).dim(), 16);
     check_env(&mut env).unwrap();
-    let mut kinds = std::collections::BTreeSet::new();
+    let (mut kinds, mut ways) = (std::collections::BTreeSet::new(), [0; 2]);
     for seed in 0..8 {
         env.reset(Some(seed));
         let m = env
             .manoeuvre()
             .expect("probability 1: every episode has one");
         kinds.insert(m.kind.name());
+        ways[usize::from(m.mirrored)] += 1;
         assert!((0.2 * G..=0.5 * G).contains(&m.peak), "{m:?}");
         // a second env on the same road gets the same manoeuvre
         let mut other = make("HisClassic-Active-v0", &overrides).unwrap();
@@ -107,6 +108,8 @@ fn random_manoeuvres_follow_the_road_seed_and_reach_the_lateral_observations() {
         assert!(last[12] != 0.0 && last[14] != 0.0, "{last:?}");
     }
     assert_eq!(kinds.len(), 2, "both kinds appear in 8 episodes: {kinds:?}");
+    // and both ways round: turns all one way would teach a policy to lean into the next one
+    assert!(ways[0] > 0 && ways[1] > 0, "{ways:?}");
 }
 
 #[test]

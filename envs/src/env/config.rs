@@ -64,7 +64,8 @@ pub struct RoadSpec {
     pub lateral_g: f64,
     /// Chance that a random-road episode also carries a random driver manoeuvre [–]
     /// (cornering or fishhook, equally likely, peak drawn from `manoeuvre_g`, start uniform in
-    /// the first half of the episode; drawn from the episode's road seed, so held-out roads
+    /// the first half of the episode, either way round; drawn from the episode's road seed, so
+    /// held-out roads
     /// carry the same manoeuvre for every controller).
     pub manoeuvre_probability: f64,
     /// Range `[min, max]` of the random manoeuvres' peak lateral acceleration [g].

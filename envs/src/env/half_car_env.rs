@@ -279,7 +279,10 @@ impl HalfCarEnv {
         let [lo, hi] = r.manoeuvre_g;
         let peak = lo + (hi - lo) * draw.random::<f64>();
         let start = 0.5 * self.cfg.episode.seconds * draw.random::<f64>();
-        Some(Manoeuvre::new(kind, peak, start))
+        let m = Manoeuvre::new(kind, peak, start);
+        // either way round, equally likely: turns all one way would teach a controller to lean
+        // into the next one in advance (measured: a static 0.5° lean on a flat road)
+        Some(if draw.random::<bool>() { m.mirror() } else { m })
     }
 
     /// Whether the random-road episode `spec` runs on a flat road (`road.flat_probability`,
