@@ -9,6 +9,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::policy::{InitScheme, LayerFile};
 
 use crate::adam::values;
+use crate::config::{PpoSection, TrainConfig};
 use crate::quaternion::{QuaternionMlp, QuaternionMlpConfig};
 use crate::seeds;
 
@@ -48,6 +49,21 @@ pub struct Agent {
 }
 
 impl AgentConfig {
+    /// The agent of the PPO run `cfg` (section `ppo`) on an env of `obs_dim` observations and
+    /// `act_dim` actions.
+    pub fn for_run(cfg: &TrainConfig, ppo: &PpoSection, obs_dim: usize, act_dim: usize) -> Self {
+        Self::new(
+            obs_dim,
+            act_dim,
+            cfg.network.actor_hidden.clone(),
+            ppo.critic_hidden.clone(),
+            cfg.seed,
+        )
+        .with_scheme(cfg.network.init_scheme())
+        .with_actor_output_gain(cfg.network.actor_output_gain)
+        .with_init_log_std(ppo.init_log_std)
+    }
+
     /// The actor network's own config (the `untrained` baseline of a policy file rebuilds it
     /// from the metadata: seed, scheme, gain).
     pub fn actor(&self) -> QuaternionMlpConfig {

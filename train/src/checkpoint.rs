@@ -181,13 +181,7 @@ impl Checkpoint {
         }
         let policy_path = dir.join("policy.json");
         let policy = PolicyFile::load(&policy_path).map_err(|e| invalid(&policy_path, e))?;
-        let template = AgentConfig::new(
-            policy.obs_dim,
-            policy.act_dim,
-            config.network.actor_hidden.clone(),
-            ppo.critic_hidden.clone(),
-            0,
-        );
+        let template = AgentConfig::for_run(&config, ppo, policy.obs_dim, policy.act_dim);
         let bpk = dir.join("agent.bpk");
         let agent = template
             .init(&Device::flex().autodiff())

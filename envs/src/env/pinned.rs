@@ -32,12 +32,13 @@ impl PinnedEnv {
     /// The first place where `other` differs from `self`, as a dotted path with both values
     /// (`None` when they are equal), e.g. `config.action.max_force: 2000.0 vs 3000.0`.
     pub fn first_difference(&self, other: &Self) -> Option<String> {
-        let as_value = |p: &Self| serde_json::to_value((&p.config, &p.suspension)).ok();
-        let (a, b) = (as_value(self)?, as_value(other)?);
-        difference(&a, &b, "").map(|d| {
-            d.replacen("[0]", "config", 1)
-                .replacen("[1]", "suspension", 1)
-        })
+        let as_value = |p: &Self| {
+            Some(serde_json::json!({
+                "config": serde_json::to_value(&p.config).ok()?,
+                "suspension": serde_json::to_value(&p.suspension).ok()?,
+            }))
+        };
+        difference(&as_value(self)?, &as_value(other)?, "")
     }
 }
 

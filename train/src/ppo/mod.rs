@@ -3,7 +3,7 @@
 //! module per step of the loop.
 pub use loss::{ppo_loss, LossCoefficients, LossStats, Minibatch};
 pub use rollout::Rollout;
-pub use trainer::{agent_config, PpoTrainer, RunOutcome, RunPaths};
+pub use trainer::{PpoTrainer, RunOutcome, RunPaths};
 
 mod acting;
 mod episodes;

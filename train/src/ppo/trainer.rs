@@ -120,25 +120,6 @@ fn device() -> Device {
     Device::flex().autodiff()
 }
 
-/// The agent's widths and initialisation for `cfg` on an env of `obs_dim`/`act_dim`.
-pub fn agent_config(
-    cfg: &TrainConfig,
-    ppo: &PpoSection,
-    obs_dim: usize,
-    act_dim: usize,
-) -> AgentConfig {
-    AgentConfig::new(
-        obs_dim,
-        act_dim,
-        cfg.network.actor_hidden.clone(),
-        ppo.critic_hidden.clone(),
-        cfg.seed,
-    )
-    .with_scheme(cfg.network.init_scheme())
-    .with_actor_output_gain(cfg.network.actor_output_gain)
-    .with_init_log_std(ppo.init_log_std)
-}
-
 fn ppo_section(cfg: &TrainConfig) -> Result<PpoSection, TrainError> {
     cfg.ppo().cloned().ok_or_else(|| {
         TrainError::Config(ConfigError::Override {
@@ -158,7 +139,7 @@ impl PpoTrainer {
         let ppo = ppo_section(&cfg)?;
         let probe = HalfCarEnv::new(env_config(&cfg.env.id, &cfg.env.set)?)?;
         let (d, a) = (probe.observation_space().dim(), probe.action_space().dim());
-        let agent = agent_config(&cfg, &ppo, d, a).init(&device());
+        let agent = AgentConfig::for_run(&cfg, &ppo, d, a).init(&device());
         let rng = ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::TRAINER));
         let state = TrainerState {
             format: STATE_FORMAT.into(),
