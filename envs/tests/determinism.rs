@@ -68,3 +68,43 @@ fn vec_env_autoresets_on_the_step_after_an_episode_ends() {
         "the reset step's observation is the new episode's"
     );
 }
+
+#[test]
+fn a_masked_reset_resets_only_the_masked_envs_and_can_continue_their_streams() {
+    use hisrl_envs::env::{Env, EnvError};
+    let set = ["episode.seconds=0.05".to_string()];
+    let envs: Vec<HalfCarEnv> = (0..3)
+        .map(|_| make("Passive-Active-v0", &set).unwrap())
+        .collect();
+    let mut v = VecEnv::new(envs, 2).unwrap();
+    v.reset(5);
+    let d = v.obs_dim();
+    let push = [0.3, -0.2, 0.5, -0.4, 0.1, 0.2];
+    v.step(&push).unwrap();
+    let before = v.obs.clone();
+    v.reset_masked(None, Some(&[false, true, false])).unwrap();
+    assert_eq!(
+        &v.obs[..d],
+        &before[..d],
+        "env 0 is left as the step left it"
+    );
+    assert_eq!(&v.obs[2 * d..], &before[2 * d..], "env 2 likewise");
+    // env 1 (seeded 6) continues its stream: a single env reset twice that way agrees
+    let mut single = make("Passive-Active-v0", &set).unwrap();
+    let mut obs = vec![0.0; d];
+    single.reset_into(Some(6), &mut obs);
+    single.reset_into(None, &mut obs);
+    assert_eq!(&v.obs[d..2 * d], &obs[..]);
+    // a seeded masked reset gives env i the seed seed + i
+    v.reset_masked(Some(100), Some(&[false, false, true]))
+        .unwrap();
+    single.reset_into(Some(102), &mut obs);
+    assert_eq!(&v.obs[2 * d..], &obs[..]);
+    assert_eq!(
+        v.reset_masked(None, Some(&[true])),
+        Err(EnvError::MaskLength {
+            got: 1,
+            expected: 3
+        })
+    );
+}

@@ -146,6 +146,14 @@ pub enum EnvError {
         /// Expected length.
         expected: usize,
     },
+    /// A reset mask whose length is not the number of environments.
+    #[error("reset_mask has length {got}, the vector env has {expected} environments")]
+    MaskLength {
+        /// Received length.
+        got: usize,
+        /// Number of environments.
+        expected: usize,
+    },
     /// A step after the episode ended, before a reset.
     #[error("the episode is over: call reset")]
     EpisodeOver,

@@ -21,7 +21,9 @@ use crate::error::ConfigError;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Command {
     Step,
-    Reset(u64),
+    /// Reset the environments of the block's reset mask: env i with `seed + i`, or each
+    /// continuing its own stream (`None`).
+    Reset(Option<u64>),
 }
 
 /// One block of environments and its step buffers.
@@ -35,6 +37,8 @@ struct Block<E> {
     truncated: Vec<bool>,
     infos: Vec<Info>,
     needs_reset: Vec<bool>,
+    /// Which environments a [`Command::Reset`] resets.
+    reset_mask: Vec<bool>,
     command: Command,
     result: Result<(), (usize, EnvError)>,
 }
@@ -52,6 +56,7 @@ impl<E: Env> Block<E> {
             truncated: vec![false; n],
             infos: vec![Info::default(); n],
             needs_reset: vec![false; n],
+            reset_mask: vec![true; n],
             command: Command::Step,
             result: Ok(()),
         }
@@ -65,7 +70,8 @@ impl<E: Env> Block<E> {
             let o = &mut self.obs[j * d..(j + 1) * d];
             // an explicit reset, or the next-step autoreset after an episode end
             let reset = match self.command {
-                Command::Reset(seed) => Some(Some(seed.wrapping_add((self.first + j) as u64))),
+                Command::Reset(_) if !self.reset_mask[j] => continue,
+                Command::Reset(seed) => Some(seed.map(|s| s.wrapping_add((self.first + j) as u64))),
                 Command::Step if self.needs_reset[j] => Some(None),
                 Command::Step => None,
             };
@@ -255,27 +261,35 @@ impl<E: Env + Send + 'static> VecEnv<E> {
         1 + self.remote.len()
     }
 
-    /// Posts `command` (with `actions` for steps) to every block, runs the local one, waits
-    /// for the others and gathers all results into the batch buffers.
-    fn dispatch(&mut self, command: Command, actions: &[f32]) -> Result<(), (usize, EnvError)> {
+    /// Posts `command` (with `actions` for steps, `mask` for resets) to every block, runs the
+    /// local one, waits for the others and gathers all results into the batch buffers.
+    fn dispatch(
+        &mut self,
+        command: Command,
+        actions: &[f32],
+        mask: Option<&[bool]>,
+    ) -> Result<(), (usize, EnvError)> {
         let (d, a) = (self.obs_dim, self.act_dim);
+        let post = |b: &mut Block<E>| {
+            b.command = command;
+            let (first, k) = (b.first, b.envs.len());
+            match command {
+                Command::Step => b
+                    .actions
+                    .copy_from_slice(&actions[first * a..(first + k) * a]),
+                Command::Reset(_) => match mask {
+                    Some(m) => b.reset_mask.copy_from_slice(&m[first..first + k]),
+                    None => b.reset_mask.fill(true),
+                },
+            }
+        };
         for ch in &self.remote {
             if let Ok(mut b) = ch.block.lock() {
-                b.command = command;
-                let first = b.first;
-                let k = b.envs.len();
-                if command == Command::Step {
-                    b.actions
-                        .copy_from_slice(&actions[first * a..(first + k) * a]);
-                }
+                post(&mut b);
             }
             ch.posted.fetch_add(1, Ordering::AcqRel);
         }
-        self.local.command = command;
-        if command == Command::Step {
-            let k = self.local.envs.len();
-            self.local.actions.copy_from_slice(&actions[..k * a]);
-        }
+        post(&mut self.local);
         self.local.run(d, a);
         let mut result = std::mem::replace(&mut self.local.result, Ok(()));
         gather(
@@ -319,7 +333,28 @@ impl<E: Env + Send + 'static> VecEnv<E> {
     /// Resets every environment, env i with seed `seed + i`.
     pub fn reset(&mut self, seed: u64) {
         // resets cannot fail
-        let _ = self.dispatch(Command::Reset(seed), &[]);
+        let _ = self.dispatch(Command::Reset(Some(seed)), &[], None);
+    }
+
+    /// Resets the environments where `mask` is true (all of them without a mask): env i with
+    /// seed `seed + i`, or, without a seed, continuing its own stream. The others keep their
+    /// buffers as the last step left them. A mask of the wrong length is an error.
+    pub fn reset_masked(
+        &mut self,
+        seed: Option<u64>,
+        mask: Option<&[bool]>,
+    ) -> Result<(), EnvError> {
+        if let Some(m) = mask {
+            if m.len() != self.n {
+                return Err(EnvError::MaskLength {
+                    got: m.len(),
+                    expected: self.n,
+                });
+            }
+        }
+        // resets cannot fail
+        let _ = self.dispatch(Command::Reset(seed), &[], mask);
+        Ok(())
     }
 
     /// Steps every environment with its row of `actions` (`[n × act_dim]`); an environment
@@ -334,7 +369,7 @@ impl<E: Env + Send + 'static> VecEnv<E> {
                 },
             ));
         }
-        self.dispatch(Command::Step, actions)
+        self.dispatch(Command::Step, actions, None)
     }
 }
 

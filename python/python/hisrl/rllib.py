@@ -1,0 +1,36 @@
+"""Ray RLlib: an env creator for hisrl environments.
+
+``register()`` registers ``"hisrl"`` with Ray Tune; an RLlib config then names it with
+``config.environment("hisrl", env_config={"env_id": "Passive-Active-v0", ...})``. Without
+``num_envs`` in the env config the creator returns one :class:`hisrl.HalfCarEnv` (RLlib's
+env runners vectorise it themselves); with ``num_envs`` it returns the native
+:class:`hisrl.HalfCarVectorEnv`. Other entries are environment options (overrides).
+See ``python/examples/rllib_ppo.py``. Needs ``ray[rllib]``.
+"""
+
+from typing import Any
+
+import gymnasium
+
+from hisrl.env import HalfCarEnv
+from hisrl.vector import HalfCarVectorEnv
+
+DEFAULT_ENV_ID = "HisClassic-Active-v0"
+
+
+def env_creator(config: dict[str, Any] | None = None) -> gymnasium.Env | gymnasium.vector.VectorEnv:
+    """A hisrl env from an RLlib env config (an ``EnvContext`` or a plain dict)."""
+    options = dict(config or {})
+    env_id = options.pop("env_id", DEFAULT_ENV_ID)
+    num_envs = options.pop("num_envs", None)
+    if num_envs is not None:
+        return HalfCarVectorEnv(env_id, int(num_envs), **options)
+    return HalfCarEnv(env_id, **options)
+
+
+def register(name: str = "hisrl") -> str:
+    """Registers :func:`env_creator` with Ray Tune under ``name``; returns the name."""
+    from ray.tune.registry import register_env
+
+    register_env(name, env_creator)
+    return name

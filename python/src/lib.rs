@@ -1,0 +1,28 @@
+//! `hisrl._native`: the Rust half-car environments, their vector env and the frozen QNN
+//! policy, for the Python package `hisrl` (which adds the Gymnasium, SB3 and RLlib layers).
+mod bench;
+mod env;
+mod errors;
+mod info;
+mod policy;
+mod vector;
+
+use pyo3::prelude::*;
+
+/// The registered environment ids, e.g. `HisClassic-Active-v0`.
+#[pyfunction]
+fn env_ids() -> Vec<&'static str> {
+    hisrl_envs::env::env_ids()
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(env_ids, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_vector_steps_per_second, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::rust_single_steps_per_second, m)?)?;
+    m.add_class::<env::NativeEnv>()?;
+    m.add_class::<vector::NativeVecEnv>()?;
+    m.add_class::<policy::NativePolicy>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
