@@ -1,7 +1,9 @@
 //! `NativeEnv`: one half-car environment (`hisrl_envs::env::HalfCarEnv`) for the Python
 //! `hisrl.HalfCarEnv`, which owns the Gymnasium contract (spaces, seeding, checks).
 use hisrl_envs::env::{make, Env, HalfCarEnv};
+use hisrl_envs::evaluate::held_out_specs;
 use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -77,6 +79,34 @@ impl NativeEnv {
         seed: Option<u64>,
     ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
         let i = self.env.reset_into(seed, &mut self.obs);
+        Ok((PyArray1::from_slice(py, &self.obs), info::single(py, &i)?))
+    }
+
+    /// Starts held-out episode `index` of the `episodes` starting at road seed `first_seed`
+    /// (the roads `hisrl compare --episodes N --seed S` runs: classes cycled, speeds spread
+    /// over the range); the random streams are not touched.
+    fn reset_held_out<'py>(
+        &mut self,
+        py: Python<'py>,
+        first_seed: u64,
+        episodes: usize,
+        index: usize,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyDict>)> {
+        if index >= episodes {
+            return Err(PyValueError::new_err(format!(
+                "held-out index {index} is not below episodes {episodes}"
+            )));
+        }
+        if first_seed.checked_add(episodes as u64).is_none() {
+            return Err(PyValueError::new_err(format!(
+                "held-out seeds {first_seed} + {episodes} overflow u64"
+            )));
+        }
+        let spec = held_out_specs(self.env.config(), episodes, first_seed)[index];
+        let i = self
+            .env
+            .reset_to(spec, &mut self.obs)
+            .map_err(errors::config)?;
         Ok((PyArray1::from_slice(py, &self.obs), info::single(py, &i)?))
     }
 

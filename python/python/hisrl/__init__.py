@@ -6,8 +6,9 @@
 vectorization_mode="vector_entry_point")`` the native :class:`HalfCarVectorEnv`.
 """
 
-from hisrl._native import __version__, env_ids
+from hisrl._native import TEST_SEEDS, VALIDATION_SEEDS, __version__, env_ids
 from hisrl.env import HalfCarEnv
+from hisrl.evaluate import evaluate, paired_change
 from hisrl.policy import Policy
 from hisrl.registration import register_envs
 from hisrl.vector import HalfCarVectorEnv
@@ -16,8 +17,12 @@ __all__ = [
     "HalfCarEnv",
     "HalfCarVectorEnv",
     "Policy",
+    "TEST_SEEDS",
+    "VALIDATION_SEEDS",
     "__version__",
     "env_ids",
+    "evaluate",
+    "paired_change",
     "register_envs",
 ]
 

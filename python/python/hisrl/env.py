@@ -73,9 +73,25 @@ class HalfCarEnv(gymnasium.Env):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Starts an episode. ``seed`` reseeds the road, speed and manoeuvre streams; without
         one the streams continue (the first reset of an unseeded env draws a seed from
-        ``np_random``, as Gymnasium does)."""
+        ``np_random``, as Gymnasium does).
+
+        ``options={"held_out": {"first_seed": S, "episodes": N, "index": k}}`` starts instead
+        the k-th of the N held-out roads from seed S, the roads of ``hisrl compare --episodes N
+        --seed S`` (test roads: ``hisrl.TEST_SEEDS``), leaving the random streams alone."""
         seed = check_seed(seed)
+        options = dict(options or {})
+        held_out = options.pop("held_out", None)
+        if options:
+            raise ValueError(f"unknown reset options {sorted(options)}: only 'held_out' is accepted")
         super().reset(seed=seed)
+        if held_out is not None:
+            try:
+                first, episodes, index = (held_out[k] for k in ("first_seed", "episodes", "index"))
+            except (KeyError, TypeError) as e:
+                raise ValueError(
+                    "options['held_out'] must be a dict with first_seed, episodes and index"
+                ) from e
+            return self._native.reset_held_out(check_seed(first), int(episodes), int(index))
         if seed is None and not self._seeded:
             seed = entropy_seed(self.np_random)
         self._seeded = True
