@@ -23,13 +23,19 @@ def main() -> None:
     parser.add_argument("--iterations", type=int, default=2)
     parser.add_argument("--env-runners", type=int, default=2)
     parser.add_argument("--envs-per-runner", type=int, default=4)
+    parser.add_argument(
+        "--episode-seconds", type=float, default=None, help="shorter episodes (default: the env's 10 s)"
+    )
     args = parser.parse_args()
 
     ray.init()  # joins the cluster of RAY_ADDRESS when it is set
     name = hisrl.rllib.register()
+    env_config = {"env_id": args.env}
+    if args.episode_seconds is not None:
+        env_config["episode__seconds"] = args.episode_seconds
     config = (
         PPOConfig()
-        .environment(name, env_config={"env_id": args.env})
+        .environment(name, env_config=env_config)
         .env_runners(
             num_env_runners=args.env_runners,
             num_envs_per_env_runner=args.envs_per_runner,

@@ -23,7 +23,8 @@ from hisrl.sb3 import VecEnv
 
 # the recipe of train/configs/ppo-passive.toml: travel weighted 4000
 OVERRIDES = ["reward.w_travel=4000"]
-METRICS = ["rms_acc_w", "rms_roll_acc_w", "max_travel", "rms_tyre_dyn", "energy_j"]
+METRICS = ["rms_acc_w", "rms_roll_acc_w", "max_travel", "rms_tyre_dyn"]
+"""Compared with paired intervals (the uncontrolled car spends no actuator energy)."""
 
 
 def main() -> None:
@@ -32,7 +33,12 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=500_000, help="training steps")
     parser.add_argument("--num-envs", type=int, default=16)
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--episodes", type=int, default=10, help="test roads")
+    parser.add_argument("--episodes", type=int, default=10, help="evaluation roads")
+    parser.add_argument(
+        "--validation",
+        action="store_true",
+        help="evaluate on validation roads (for tuning) instead of the test roads",
+    )
     args = parser.parse_args()
 
     check_env(hisrl.HalfCarEnv(args.env, OVERRIDES))
@@ -70,10 +76,21 @@ def main() -> None:
     def passive(obs: np.ndarray) -> np.ndarray:
         return np.zeros((1, raw.action_space.shape[0]), dtype=np.float32)
 
-    ours = hisrl.evaluate(args.env, learned, args.episodes, overrides=OVERRIDES)
-    base = hisrl.evaluate(args.env, passive, args.episodes, overrides=OVERRIDES)
-    report = {"env": args.env, "steps": args.steps, "steps_per_s": sps, "test_roads": args.episodes}
-    print(f"on {args.episodes} test roads (seeds {hisrl.TEST_SEEDS[0]}…), SB3 PPO vs passive:")
+    first, roads = (
+        (hisrl.VALIDATION_SEEDS[0], "validation") if args.validation else (hisrl.TEST_SEEDS[0], "test")
+    )
+    ours = hisrl.evaluate(args.env, learned, args.episodes, first, OVERRIDES)
+    base = hisrl.evaluate(args.env, passive, args.episodes, first, OVERRIDES)
+    report = {
+        "env": args.env,
+        "steps": args.steps,
+        "steps_per_s": sps,
+        "roads": roads,
+        "episodes": args.episodes,
+        "first_seed": first,
+        "energy_j": float(np.mean([e["metrics"]["energy_j"] for e in ours])),
+    }
+    print(f"on {args.episodes} {roads} roads (seeds {first}…), SB3 PPO vs the uncontrolled car:")
     for name in METRICS:
         a = [e["metrics"][name] for e in ours]
         b = [e["metrics"][name] for e in base]
@@ -83,6 +100,7 @@ def main() -> None:
             f"  {name:16} {np.mean(a):10.4f} vs {np.mean(b):10.4f}: "
             f"{100 * change['change']:+6.1f} % [{100 * change['low']:+.1f}, {100 * change['high']:+.1f}]"
         )
+    print(f"  actuator energy  {report['energy_j']:10.1f} J per episode")
     print(json.dumps(report))
 
 

@@ -51,6 +51,8 @@ def paired_change(
     a, b = np.asarray(list(values), dtype=float), np.asarray(list(baseline), dtype=float)
     if a.shape != b.shape or a.size == 0:
         raise ValueError("values and baseline must be non-empty and of the same length")
+    if not np.all(b > 0):
+        raise ValueError("the baseline must be positive on every road for a relative change")
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, a.size, size=(resamples, a.size))
     ratios = a[idx].mean(axis=1) / b[idx].mean(axis=1) - 1.0
