@@ -820,3 +820,95 @@ fn paper_writes_the_report_table_and_figures() {
         assert!(err.contains(says), "{err}");
     }
 }
+
+#[test]
+fn inputs_that_imply_huge_memory_or_time_are_refused_before_they_are_spent() {
+    // each once aborted on an allocation (exit 134) or ran for minutes
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let cases: [(&[&str], &str); 9] = [
+        (
+            &[
+                "simulate",
+                "--suspension",
+                "passive",
+                "--scenario",
+                "bump-left",
+                "--duration",
+                "1e12",
+            ],
+            "`duration` must be in (0, 3600] s",
+        ),
+        (
+            &[
+                "simulate",
+                "--suspension",
+                "passive",
+                "--scenario",
+                "bump-left",
+                "--speed",
+                "1e9",
+            ],
+            "`speed` must be in (0, 60] m/s",
+        ),
+        (
+            &[
+                "simulate",
+                "--suspension",
+                "passive",
+                "--scenario",
+                "bump-both",
+                "--bump-height",
+                "3000",
+            ],
+            "`bump_height` must be in [-0.25, 0.25] m",
+        ),
+        (
+            &["road", "--length", "1e12"],
+            "`--length` must be in [2000, 1 000 000] m",
+        ),
+        (&["road", "--dx", "1e-9"], "`--dx` must be in [0.001, 1] m"),
+        (
+            &["frf", "--points", "1000000000"],
+            "`--points` must be in 2 to 100 000",
+        ),
+        (
+            &[
+                "compare",
+                "--episodes",
+                "1000000000",
+                "--baselines",
+                "passive",
+            ],
+            "`--episodes` must be in 1 to 10000",
+        ),
+        (
+            &[
+                "train",
+                "--set",
+                "env.num_envs=100000000",
+                "--set",
+                "name=huge",
+            ],
+            "`env.num_envs` must be in 1 to 4096",
+        ),
+        (
+            &[
+                "train",
+                "--set",
+                "env.set=[\"action.max_force=1e9\"]",
+                "--set",
+                "name=huge",
+            ],
+            "`action.max_force` must be in (0, 20000] N",
+        ),
+    ];
+    for (args, message) in cases {
+        let mut all = args.to_vec();
+        all.extend(["--out", out]);
+        let o = hisrl(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+    }
+}

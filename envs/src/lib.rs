@@ -9,6 +9,7 @@ pub mod env;
 pub mod error;
 pub mod evaluate;
 pub mod iso2631;
+pub mod limits;
 pub mod manoeuvre;
 pub mod metrics;
 pub mod physics;

@@ -3,7 +3,7 @@
 //! records a trajectory and its summary metrics.
 use serde::{Deserialize, Serialize};
 
-use crate::error::{positive, ConfigError, SimError};
+use crate::error::{ConfigError, SimError};
 use crate::manoeuvre::Manoeuvre;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::physics::{Inputs, Signals, Simulator};
@@ -73,17 +73,30 @@ impl Default for BumpRun {
 impl BumpRun {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if !self.height.is_finite() {
-            return Err(ConfigError::OutOfRange {
-                field: "bump_height".into(),
-                value: self.height,
-                accepted: "a finite height in m (negative for a dip)",
-            });
-        }
-        positive("bump_length", self.length)?;
-        positive("speed", self.speed)?;
-        crate::error::non_negative("start_time", self.start_time)?;
-        positive("duration", self.duration)
+        use crate::limits::*;
+        within(
+            "bump_height",
+            self.height,
+            -MAX_BUMP_HEIGHT,
+            MAX_BUMP_HEIGHT,
+            BUMP_HEIGHT_RANGE,
+        )?;
+        within(
+            "bump_length",
+            self.length,
+            BUMP_LENGTH.0,
+            BUMP_LENGTH.1,
+            BUMP_LENGTH_RANGE,
+        )?;
+        positive_at_most("speed", self.speed, MAX_SPEED, "(0, 60] m/s")?;
+        positive_at_most("duration", self.duration, MAX_DURATION, DURATION_RANGE)?;
+        within(
+            "start_time",
+            self.start_time,
+            0.0,
+            self.duration,
+            "[0, duration] s",
+        )
     }
 
     /// The road of this run for `scenario`.
@@ -192,15 +205,19 @@ impl Scenario {
             Self::Bump(_, run) => run.validate(),
             Self::Road(run) => {
                 run.road.validate()?;
-                crate::error::non_negative("speed", run.speed)?;
-                positive("duration", run.duration)
+                Self::check_run(run.speed, run.duration)
             }
             Self::Manoeuvre(run) => {
                 run.manoeuvre.validate()?;
-                crate::error::non_negative("speed", run.speed)?;
-                positive("duration", run.duration)
+                Self::check_run(run.speed, run.duration)
             }
         }
+    }
+
+    fn check_run(speed: f64, duration: f64) -> Result<(), ConfigError> {
+        use crate::limits::*;
+        within("speed", speed, 0.0, MAX_SPEED, SPEED_RANGE)?;
+        positive_at_most("duration", duration, MAX_DURATION, DURATION_RANGE)
     }
 
     /// Vehicle speed [m/s].

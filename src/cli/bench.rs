@@ -9,6 +9,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 use clap::Args;
 use hisrl::envs::controllers::{Controller, PlantView};
 use hisrl::envs::env::{make, Env, HalfCarEnv, VecEnv};
+use hisrl::envs::limits::{count, positive_at_most, MAX_THREADS};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::ConfigError;
 use hisrl::train::config::TrainConfig;
@@ -140,16 +141,11 @@ fn ppo_figure(id: &str, seconds: f64) -> Result<f64, CliError> {
 
 /// Runs `hisrl bench`.
 pub fn run(args: BenchArgs) -> Result<(), CliError> {
-    if !(args.seconds > 0.0 && args.seconds.is_finite()) {
-        return Err(ConfigError::NotPositive {
-            field: "--seconds".into(),
-            value: args.seconds,
-        }
-        .into());
-    }
+    positive_at_most("--seconds", args.seconds, 600.0, "(0, 600] s")?;
     let threads = args
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    count("--threads", threads, MAX_THREADS, "1 to 256")?;
     eprintln!("benchmarking {} ({} s per figure)…", args.env, args.seconds);
     let nonlinear = single(&mut make(&args.env, &[])?, args.seconds);
     let linear = single(

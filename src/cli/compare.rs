@@ -13,6 +13,7 @@ use clap::Args;
 use hisrl::envs::controllers::{Controller, Passive};
 use hisrl::envs::env::{env_config, ActionMode, EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl::envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, SeedSet};
+use hisrl::envs::limits::{count, EPISODES_RANGE, MAX_EPISODES};
 use hisrl::envs::manoeuvre::ManoeuvreKind;
 use hisrl::envs::presets;
 use hisrl::envs::roads::spectrum::welch;
@@ -193,16 +194,10 @@ pub const KEY_METRICS: [&str; 11] = [
     "rms_roll",
 ];
 
-/// Checks `--episodes` (≥ 1) and `--seed` (the roads lie in one seed set, not the training
-/// roads); returns the set, warning when it is not the test set.
+/// Checks `--episodes` (1 to [`MAX_EPISODES`]) and `--seed` (the roads lie in one seed set,
+/// not the training roads); returns the set, warning when it is not the test set.
 pub fn check_held_out(episodes: usize, seed: u64) -> Result<SeedSet, CliError> {
-    if episodes == 0 {
-        return Err(ConfigError::NotPositive {
-            field: "--episodes".into(),
-            value: 0.0,
-        }
-        .into());
-    }
+    count("--episodes", episodes, MAX_EPISODES, EPISODES_RANGE)?;
     match SeedSet::of(seed, episodes as u64) {
         Some(SeedSet::Test) => Ok(SeedSet::Test),
         Some(set @ (SeedSet::Validation | SeedSet::Unassigned)) => {

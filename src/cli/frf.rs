@@ -52,19 +52,20 @@ struct Peak {
 
 /// Runs `hisrl frf`.
 pub fn run(args: FrfArgs) -> Result<(), CliError> {
-    if !(args.f_min > 0.0 && args.f_max > args.f_min && args.f_max.is_finite()) {
+    // the model's highest modes are below 1 kHz; 10 kHz leaves a decade above them
+    if !(args.f_min > 0.0 && args.f_max > args.f_min && args.f_max <= 1e4) {
         return Err(ConfigError::OutOfRange {
             field: "--f-min/--f-max".into(),
             value: args.f_min,
-            accepted: "0 < f_min < f_max",
+            accepted: "0 < f_min < f_max <= 10 000 Hz",
         }
         .into());
     }
-    if args.points < 2 {
+    if !(2..=100_000).contains(&args.points) {
         return Err(ConfigError::OutOfRange {
             field: "--points".into(),
             value: args.points as f64,
-            accepted: "at least 2",
+            accepted: "2 to 100 000",
         }
         .into());
     }

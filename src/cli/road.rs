@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use hisrl::envs::limits::within;
 use hisrl::envs::roads::spectrum::{band_estimates, fit_tracks, validation_bands, welch};
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config, Iso8608Road, Road, N0};
 use hisrl::envs::ConfigError;
@@ -38,6 +39,9 @@ pub struct RoadArgs {
     json: bool,
 }
 
+/// Most samples of one profile track (`--length / --dx`).
+const MAX_ROAD_SAMPLES: f64 = 1e7;
+
 /// Runs `hisrl road`.
 pub fn run(args: RoadArgs) -> Result<(), CliError> {
     let cfg = Iso8608Config {
@@ -47,11 +51,14 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         coherence: args.coherence.parse::<Coherence>()?,
         ..Iso8608Config::default()
     };
-    if !(args.length >= 2000.0 && args.length.is_finite()) {
+    // 2 000 m for the fit's segments; at most 10⁷ samples per track (160 MB for both)
+    within("--length", args.length, 2000.0, 1e6, "[2000, 1 000 000] m")?;
+    within("--dx", args.dx, 1e-3, 1.0, "[0.001, 1] m")?;
+    if args.length / args.dx > MAX_ROAD_SAMPLES {
         return Err(ConfigError::OutOfRange {
-            field: "--length".into(),
-            value: args.length,
-            accepted: "at least 2000 m",
+            field: "--length/--dx".into(),
+            value: args.length / args.dx,
+            accepted: "[1, 10^7] samples per track",
         }
         .into());
     }

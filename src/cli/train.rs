@@ -119,6 +119,15 @@ impl Trainer {
 
 /// Runs `hisrl train`.
 pub fn run(args: TrainArgs) -> Result<(), CliError> {
+    if args.compare_episodes > 0 {
+        // checked before training, not after it
+        hisrl::envs::limits::count(
+            "--compare-episodes",
+            args.compare_episodes,
+            hisrl::envs::limits::MAX_EPISODES,
+            "0 (skip) or 1 to 10000",
+        )?;
+    }
     let commit = git_commit();
     let mut trainer = match &args.resume {
         Some(dir) => {

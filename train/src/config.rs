@@ -357,12 +357,27 @@ impl TrainConfig {
                 reason: "a run name is one non-empty path component".into(),
             });
         }
-        positive(&[
-            ("env.num_envs", self.env.num_envs as f64),
-            ("env.threads", self.env.threads as f64),
-            ("eval.episodes", self.eval.episodes as f64),
-            ("checkpoint.keep_last", self.checkpoint.keep_last as f64),
-        ])?;
+        use hisrl_envs::limits::{count, EPISODES_RANGE, MAX_EPISODES, MAX_NUM_ENVS, MAX_THREADS};
+        count("env.num_envs", self.env.num_envs, MAX_NUM_ENVS, "1 to 4096")?;
+        count("env.threads", self.env.threads, MAX_THREADS, "1 to 256")?;
+        count(
+            "eval.episodes",
+            self.eval.episodes,
+            MAX_EPISODES,
+            EPISODES_RANGE,
+        )?;
+        positive(&[("checkpoint.keep_last", self.checkpoint.keep_last as f64)])?;
+        if let Algorithm::Ppo(p) = &self.algorithm {
+            // the rollout buffer holds num_envs × rollout_steps transitions (obs, action, …)
+            let transitions = self.env.num_envs as f64 * p.rollout_steps as f64;
+            if transitions > MAX_ROLLOUT_TRANSITIONS {
+                return Err(ConfigError::OutOfRange {
+                    field: "env.num_envs × ppo.rollout_steps".into(),
+                    value: transitions,
+                    accepted: "[1, 4 194 304] transitions per rollout (≈ 0.5 GB)",
+                });
+            }
+        }
         if !(self.network.actor_output_gain > 0.0 && self.network.actor_output_gain <= 1.0) {
             return Err(ConfigError::OutOfRange {
                 field: "network.actor_output_gain".into(),
@@ -405,6 +420,13 @@ impl TrainConfig {
     }
 }
 
+/// Most transitions of one PPO rollout (`env.num_envs × ppo.rollout_steps`): ~120 bytes each
+/// with a 24-entry observation, so ≈ 0.5 GB.
+const MAX_ROLLOUT_TRANSITIONS: f64 = 4_194_304.0;
+
+/// Most PPO steps of one run (about a week at 16 k steps/s).
+const MAX_TOTAL_STEPS: u64 = 10_000_000_000;
+
 fn validate_ppo(p: &PpoSection) -> Result<(), ConfigError> {
     widths("ppo.critic_hidden", &p.critic_hidden)?;
     if !p.init_log_std.is_finite() || p.init_log_std.abs() > 5.0 {
@@ -414,8 +436,14 @@ fn validate_ppo(p: &PpoSection) -> Result<(), ConfigError> {
             accepted: "[-5, 5]",
         });
     }
+    if !(1..=MAX_TOTAL_STEPS).contains(&p.total_steps) {
+        return Err(ConfigError::OutOfRange {
+            field: "ppo.total_steps".into(),
+            value: p.total_steps as f64,
+            accepted: "1 to 10^10 (about a week at 16 k steps/s)",
+        });
+    }
     positive(&[
-        ("ppo.total_steps", p.total_steps as f64),
         ("ppo.rollout_steps", p.rollout_steps as f64),
         ("ppo.learning_rate", f64::from(p.learning_rate)),
         ("ppo.clip_coef", f64::from(p.clip_coef)),

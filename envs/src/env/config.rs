@@ -3,6 +3,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{non_negative, positive, ConfigError};
+use crate::limits::{
+    positive_at_most, within, BUMP_HEIGHT_RANGE, BUMP_LENGTH, BUMP_LENGTH_RANGE, CONTROL_DT,
+    CONTROL_DT_RANGE, DURATION_RANGE, FORCE_RANGE, MAX_BUMP_HEIGHT, MAX_DURATION, MAX_FORCE,
+    MAX_SPEED, SPEED_RANGE,
+};
 use crate::manoeuvre::ManoeuvreKind;
 use crate::roads::{Coherence, Iso8608Class};
 use crate::scenario::BumpScenario;
@@ -290,16 +295,41 @@ impl EnvConfig {
                 accepted: "at least one class",
             });
         }
-        non_negative("road.speed[0]", r.speed[0])?;
-        if !(r.speed[1] >= r.speed[0] && r.speed[1] <= 60.0) {
+        within("road.speed[0]", r.speed[0], 0.0, MAX_SPEED, SPEED_RANGE)?;
+        if !(r.speed[1] >= r.speed[0] && r.speed[1] <= MAX_SPEED) {
             return Err(ConfigError::OutOfRange {
                 field: "road.speed[1]".into(),
                 value: r.speed[1],
                 accepted: "between road.speed[0] and 60 m/s",
             });
         }
-        positive("road.bump_length", r.bump_length)?;
-        non_negative("road.bump_time", r.bump_time)?;
+        within(
+            "road.bump_height",
+            r.bump_height,
+            -MAX_BUMP_HEIGHT,
+            MAX_BUMP_HEIGHT,
+            BUMP_HEIGHT_RANGE,
+        )?;
+        within(
+            "road.bump_length",
+            r.bump_length,
+            BUMP_LENGTH.0,
+            BUMP_LENGTH.1,
+            BUMP_LENGTH_RANGE,
+        )?;
+        // the bump must come within the episode (random roads ignore the field)
+        let bump_end = if r.kind == RoadKind::Road {
+            f64::INFINITY
+        } else {
+            self.episode.seconds
+        };
+        within(
+            "road.bump_time",
+            r.bump_time,
+            0.0,
+            bump_end,
+            "[0, episode.seconds] s",
+        )?;
         for (field, g) in [
             ("road.lateral_g", r.lateral_g),
             ("road.manoeuvre_g[0]", r.manoeuvre_g[0]),
@@ -348,9 +378,14 @@ impl EnvConfig {
                 });
             }
         }
-        positive("action.max_force", self.action.max_force)?;
+        positive_at_most(
+            "action.max_force",
+            self.action.max_force,
+            MAX_FORCE,
+            FORCE_RANGE,
+        )?;
         if let Some(lag) = self.action.lag {
-            positive("action.lag", lag)?;
+            positive_at_most("action.lag", lag, 1.0, "(0, 1] s")?;
         }
         let w = &self.reward;
         for (f, v) in [
@@ -366,9 +401,25 @@ impl EnvConfig {
             non_negative(f, v)?;
         }
         positive("reward.scale", w.scale)?;
-        positive("episode.seconds", self.episode.seconds)?;
-        positive("episode.control_dt", self.episode.control_dt)?;
-        positive("episode.travel_limit", self.episode.travel_limit)?;
+        positive_at_most(
+            "episode.seconds",
+            self.episode.seconds,
+            MAX_DURATION,
+            DURATION_RANGE,
+        )?;
+        within(
+            "episode.control_dt",
+            self.episode.control_dt,
+            CONTROL_DT.0,
+            CONTROL_DT.1,
+            CONTROL_DT_RANGE,
+        )?;
+        positive_at_most(
+            "episode.travel_limit",
+            self.episode.travel_limit,
+            1.0,
+            "(0, 1] m",
+        )?;
         if !(0.0..=0.02).contains(&self.episode.initial_noise) {
             return Err(ConfigError::OutOfRange {
                 field: "episode.initial_noise".into(),

@@ -65,7 +65,14 @@ impl Default for StepSettings {
 impl StepSettings {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("step.control_dt", self.control_dt)?;
+        use crate::limits::{within, CONTROL_DT, CONTROL_DT_RANGE};
+        within(
+            "step.control_dt",
+            self.control_dt,
+            CONTROL_DT.0,
+            CONTROL_DT.1,
+            CONTROL_DT_RANGE,
+        )?;
         positive("step.max_substep", self.max_substep)?;
         if !(self.stability_budget > 0.0 && self.stability_budget <= 2.78) {
             return Err(ConfigError::OutOfRange {
