@@ -912,3 +912,39 @@ fn inputs_that_imply_huge_memory_or_time_are_refused_before_they_are_spent() {
         assert!(err.contains(message), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn soak_steps_every_env_without_panics_or_non_finite_values() {
+    let o = hisrl(&["soak", "--steps", "1500", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["failures"], 0);
+    let envs = v["envs"].as_object().unwrap();
+    assert_eq!(envs.len(), 6, "every registered env");
+    for (id, r) in envs {
+        assert_eq!(r["steps"], 1500, "{id}");
+        assert_eq!(r["panics"], 0, "{id}");
+        assert_eq!(r["non_finite"], 0, "{id}");
+        // every termination carries its reason
+        assert!(
+            !r["terminated"]
+                .as_object()
+                .unwrap()
+                .contains_key("unstated"),
+            "{id}"
+        );
+    }
+    let again = hisrl(&[
+        "soak",
+        "--steps",
+        "1500",
+        "--json",
+        "--env",
+        "HisPaper-Active-v0",
+    ]);
+    let w: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(
+        w["envs"]["HisPaper-Active-v0"], v["envs"]["HisPaper-Active-v0"],
+        "the same seed gives the same report, alone or beside the other envs"
+    );
+}

@@ -17,6 +17,7 @@ mod paper;
 mod paper_sensitivity;
 mod road;
 mod simulate;
+mod soak;
 mod stats;
 mod train;
 
@@ -50,6 +51,9 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Throughput figures of the environment, the policy and training on this machine.
     Bench(bench::BenchArgs),
+    /// Every env stepped for a bounded number of steps over classes A–H, 0–40 m/s, manoeuvres
+    /// and random/extreme actions: panics, non-finite values, episode ends by reason.
+    Soak(soak::SoakArgs),
 }
 
 /// Dispatches the parsed command line.
@@ -65,6 +69,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Paper(a) => paper::run_paper(a),
         Command::Bench(a) => bench::run(a),
+        Command::Soak(a) => soak::run(a),
     }
 }
 
@@ -136,6 +141,12 @@ pub enum CliError {
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// A soak saw panics or non-finite values (exit code 1).
+    #[error("the soak saw {failures} panics or non-finite values")]
+    SoakFailed {
+        /// Panics plus non-finite steps, over all environments.
+        failures: usize,
+    },
     /// JSON could not be produced.
     #[error("cannot serialise {what} as JSON")]
     Json {
