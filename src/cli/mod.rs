@@ -141,6 +141,9 @@ pub enum CliError {
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// Another process trains this run, or its lock cannot be taken (exit code 2 when busy).
+    #[error(transparent)]
+    Lock(#[from] hisrl::train::run_lock::LockError),
     /// A soak saw panics or non-finite values (exit code 1).
     #[error("the soak saw {failures} panics or non-finite values")]
     SoakFailed {
@@ -182,7 +185,8 @@ impl CliError {
             | Self::Policy(_)
             | Self::Checkpoint(_)
             | Self::RunExists { .. }
-            | Self::EnvMismatch { .. } => 2,
+            | Self::EnvMismatch { .. }
+            | Self::Lock(hisrl::train::run_lock::LockError::Busy { .. }) => 2,
             Self::Train(e)
                 if matches!(
                     **e,

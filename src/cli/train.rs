@@ -11,6 +11,7 @@ use hisrl::train::checkpoint::{resolve, Checkpoint};
 use hisrl::train::config::{Algorithm, TrainConfig};
 use hisrl::train::emulator::EmulatorTrainer;
 use hisrl::train::ppo::{PpoTrainer, RunOutcome, RunPaths};
+use hisrl::train::run_lock::RunLock;
 
 use super::compare::{self, CompareArgs};
 use super::output::{to_json, Written};
@@ -129,6 +130,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         )?;
     }
     let commit = git_commit();
+    let lock: RunLock;
     let mut trainer = match &args.resume {
         Some(dir) => {
             if args.config.is_some() {
@@ -140,6 +142,10 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 .into());
             }
             let step_dir = resolve(dir).map_err(CliError::Checkpoint)?;
+            let run_dir = step_dir
+                .parent()
+                .map_or_else(|| step_dir.clone(), Path::to_path_buf);
+            lock = RunLock::acquire(&run_dir)?;
             let mut ckpt = Checkpoint::load(&step_dir).map_err(CliError::Checkpoint)?;
             if !args.set.is_empty() {
                 let changed =
@@ -147,9 +153,6 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 changed.check_resumable_from(&ckpt.config)?;
                 ckpt.config = changed;
             }
-            let run_dir = step_dir
-                .parent()
-                .map_or_else(|| step_dir.clone(), Path::to_path_buf);
             let name = ckpt.config.name.clone();
             eprintln!(
                 "resuming {name} from {} (step {})",
@@ -168,6 +171,8 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
                 log_dir: args.out.join("runs").join(&cfg.name),
                 checkpoint_dir: args.out.join("checkpoints").join(&cfg.name),
             };
+            // held until the process ends: a second `train` of this run is refused
+            lock = RunLock::acquire(&paths.checkpoint_dir)?;
             claim_run(&cfg.name, &paths, args.force)?;
             let steps = match &cfg.algorithm {
                 Algorithm::Emulator(e) => {
@@ -192,6 +197,7 @@ pub fn run(args: TrainArgs) -> Result<(), CliError> {
         }
     };
     let cfg = trainer.config().clone();
+    let _lock = lock;
     let outcome = trainer.run()?;
     let mut written = Written::default();
     let run_dir = outcome

@@ -239,20 +239,32 @@ pub fn write_step_dir(
 ) -> Result<PathBuf, CheckpointError> {
     std::fs::create_dir_all(run_dir).map_err(io(run_dir))?;
     let name = step_dir_name(global_step);
+    let dest = run_dir.join(&name);
+    let latest = run_dir.join("latest");
+    let current = std::fs::read_to_string(&latest).unwrap_or_default();
+    if current.trim() == name && dest.join("state.json").exists() {
+        // this very step is the latest complete checkpoint already (saved twice in one run)
+        return Ok(dest);
+    }
     let tmp = run_dir.join(format!(".tmp-{name}"));
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
     }
     std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
     write(&tmp)?;
-    let dest = run_dir.join(&name);
     if dest.exists() {
-        std::fs::remove_dir_all(&dest).map_err(io(&dest))?;
+        // a step written after `latest` by a run killed before it moved `latest` on: set it
+        // aside (pruned below) rather than delete it in place, so that no moment leaves a
+        // half-deleted step directory; `latest` names an older step all along
+        let aside = run_dir.join(format!(".tmp-old-{name}"));
+        if aside.exists() {
+            std::fs::remove_dir_all(&aside).map_err(io(&aside))?;
+        }
+        std::fs::rename(&dest, &aside).map_err(io(&dest))?;
     }
     std::fs::rename(&tmp, &dest).map_err(io(&dest))?;
     let latest_tmp = run_dir.join(".latest.tmp");
     std::fs::write(&latest_tmp, format!("{name}\n")).map_err(io(&latest_tmp))?;
-    let latest = run_dir.join("latest");
     std::fs::rename(&latest_tmp, &latest).map_err(io(&latest))?;
     prune(run_dir, keep_last)?;
     Ok(dest)
