@@ -109,7 +109,7 @@ fn soak_env(id: &str, steps: usize, seed: u64) -> Result<EnvReport, CliError> {
             *a = match pattern {
                 ActionPattern::Random => rng.random_range(-1.0..=1.0),
                 ActionPattern::Alternating => {
-                    if episode_step % 2 == 0 {
+                    if episode_step.is_multiple_of(2) {
                         1.0
                     } else {
                         -1.0

@@ -362,7 +362,7 @@ impl EnvConfig {
                 });
             }
         }
-        if self.observation.preview.len() % 2 != 0 {
+        if !self.observation.preview.len().is_multiple_of(2) {
             return Err(ConfigError::OutOfRange {
                 field: "observation.preview".into(),
                 value: self.observation.preview.len() as f64,

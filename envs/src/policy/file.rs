@@ -243,7 +243,7 @@ impl PolicyFile {
         if self.layers.is_empty() {
             return Err(shape("no layers".into()));
         }
-        if self.obs_dim % 4 != 0 || self.obs_dim != self.layers[0].d_input {
+        if !self.obs_dim.is_multiple_of(4) || self.obs_dim != self.layers[0].d_input {
             return Err(shape(format!(
                 "obs_dim {} must be a multiple of 4 and equal layer 0 d_input {}",
                 self.obs_dim, self.layers[0].d_input

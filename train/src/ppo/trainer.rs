@@ -363,7 +363,7 @@ impl PpoTrainer {
         let (n, t_max) = (self.cfg.env.num_envs, self.ppo.rollout_steps);
         let (d, a) = (self.envs.obs_dim(), self.envs.act_dim());
         let ckpt_every = self.interval(self.ppo.checkpoint_every_steps);
-        if self.fresh_process || self.counters.update % ckpt_every == 0 {
+        if self.fresh_process || self.counters.update.is_multiple_of(ckpt_every) {
             let roads = seeds::derive(self.cfg.seed, seeds::ROADS);
             self.envs.reset(seeds::derive(roads, self.counters.update));
             self.resetting.iter_mut().for_each(|r| *r = false);
