@@ -166,3 +166,28 @@ fn a_numerical_failure_is_an_error_with_the_last_good_state_kept() {
     assert_eq!(s.state(), &x[..], "the state is the last good one");
     assert!(s.state().iter().all(|v| v.is_finite()));
 }
+
+#[test]
+fn a_preset_too_stiff_to_step_in_reasonable_time_is_refused_up_front() {
+    // steel-hard oil in a 0.1 cm³ node: millions of RK4 sub-steps per control step
+    let mut cfg = presets::suspension("his-classic").unwrap();
+    let h = cfg.hydraulics.as_mut().unwrap();
+    h.fluid.bulk_modulus = 1e15;
+    h.fluid.wall_bulk_modulus = 1e15;
+    h.fluid.air_fraction = 0.0;
+    for n in &mut h.nodes {
+        n.dead_volume = 1e-7;
+    }
+    let model = HalfCarModel::new(&cfg).unwrap();
+    let e = Simulator::new(model.clone(), PhysicsMode::Nonlinear, StepSettings::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sub-steps per control step"), "{e}");
+    // the linear model steps exactly whatever its stiffness
+    assert!(Simulator::new(model, PhysicsMode::Linear, StepSettings::default()).is_ok());
+    // every shipped preset is far inside the bound
+    for name in presets::suspension_names() {
+        let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+        assert!(Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).is_ok());
+    }
+}

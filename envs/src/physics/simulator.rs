@@ -86,6 +86,10 @@ impl StepSettings {
     }
 }
 
+/// Most RK4 sub-steps a preset's stiffness bound may need per control step (the shipped presets
+/// need at most ~30; 20 000 of them are ~10 ms per step for the largest layout).
+const MAX_SUBSTEPS_PER_STEP: f64 = 20_000.0;
+
 /// Inputs beside the state in the discretisation: road heights (2), forces (2), road rates
 /// (2), lateral acceleration (1).
 const EXTERNAL_INPUTS: usize = 7;
@@ -176,6 +180,17 @@ impl Simulator {
         settings.validate()?;
         let n = model.layout().len();
         let stiffness = model.stiffness_bound();
+        // a preset whose stiffness needs more sub-steps than this per control step would run
+        // for hours: refused up front (the shipped ones need at most ~30)
+        let substeps = settings.control_dt * stiffness / settings.stability_budget;
+        if mode == PhysicsMode::Nonlinear && !(substeps <= MAX_SUBSTEPS_PER_STEP) {
+            return Err(ConfigError::OutOfRange {
+                field: "suspension stiffness: RK4 sub-steps per control step".into(),
+                value: substeps,
+                accepted: "at most 20 000 (stiffer fluid, smaller volumes or heavier stops \
+                           than any passenger-car suspension)",
+            });
+        }
         let linear =
             (mode == PhysicsMode::Linear).then(|| DiscreteLinear::new(&model, settings.control_dt));
         let x_eq = model.equilibrium();
