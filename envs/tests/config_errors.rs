@@ -179,9 +179,13 @@ fn a_preset_too_stiff_to_step_in_reasonable_time_is_refused_up_front() {
         n.dead_volume = 1e-7;
     }
     let model = HalfCarModel::new(&cfg).unwrap();
-    let e = Simulator::new(model.clone(), PhysicsMode::Nonlinear, StepSettings::default())
-        .unwrap_err()
-        .to_string();
+    let e = Simulator::new(
+        model.clone(),
+        PhysicsMode::Nonlinear,
+        StepSettings::default(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("sub-steps per control step"), "{e}");
     // the linear model steps exactly whatever its stiffness
     assert!(Simulator::new(model, PhysicsMode::Linear, StepSettings::default()).is_ok());

@@ -1,7 +1,9 @@
 //! A suspension preset from arbitrary text: parse, validate, build the model and its
 //! linearisation, step the simulator; errors are fine, panics and non-finite states are not.
 #![no_main]
-use hisrl_envs::physics::{HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings, SuspensionConfig};
+use hisrl_envs::physics::{
+    HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings, SuspensionConfig,
+};
 use hisrl_envs::roads::EventRoad;
 use libfuzzer_sys::fuzz_target;
 
