@@ -28,7 +28,7 @@ pub const STATE_VERSION: u32 = 1;
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
     /// A file or directory could not be read or written.
-    #[error("checkpoint file {path:?}: {source}")]
+    #[error("checkpoint file {path:?}")]
     Io {
         /// The file.
         path: PathBuf,
