@@ -21,7 +21,7 @@ def python_vector_steps_per_second(env_id: str, num_envs: int, threads: int, sec
     """Steps/s of ``HalfCarVectorEnv`` stepped from Python with zero actions."""
     venv = HalfCarVectorEnv(env_id, num_envs, threads=threads)
     venv.reset(seed=0)
-    actions = np.zeros(venv.action_space.shape, dtype=np.float32)
+    actions = venv.action_space.sample() * 0.0
     steps, start = 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
         venv.step(actions)
@@ -33,7 +33,7 @@ def python_single_steps_per_second(env_id: str, seconds: float) -> float:
     """Steps/s of one ``HalfCarEnv`` stepped from Python with zero actions."""
     env = HalfCarEnv(env_id)
     env.reset(seed=0)
-    action = np.zeros(env.action_space.shape, dtype=np.float32)
+    action = env.action_space.sample() * 0.0
     steps, start = 0, time.perf_counter()
     while time.perf_counter() - start < seconds:
         _, _, terminated, truncated, _ = env.step(action)

@@ -91,7 +91,10 @@ class HalfCarEnv(gymnasium.Env):
                 raise ValueError(
                     "options['held_out'] must be a dict with first_seed, episodes and index"
                 ) from e
-            return self._native.reset_held_out(check_seed(first), int(episodes), int(index))
+            first_seed = check_seed(first)
+            if first_seed is None:
+                raise ValueError("options['held_out']['first_seed'] must be an int")
+            return self._native.reset_held_out(first_seed, int(episodes), int(index))
         if seed is None and not self._seeded:
             seed = entropy_seed(self.np_random)
         self._seeded = True

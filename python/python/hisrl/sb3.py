@@ -57,12 +57,12 @@ class VecEnv(Sb3VecEnv):
         for i, info in enumerate(infos):
             info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
         if dones.any():
-            for i in np.flatnonzero(dones):
-                infos[i]["terminal_observation"] = obs[i].copy()
+            for k in np.flatnonzero(dones):
+                infos[k]["terminal_observation"] = obs[k].copy()
             obs, reset_infos = self.venv.reset(options={"reset_mask": dones})
-            for i, info in enumerate(unbatch(reset_infos, self.num_envs)):
-                if dones[i]:
-                    self.reset_infos[i] = info
+            for j, info in enumerate(unbatch(reset_infos, self.num_envs)):
+                if dones[j]:
+                    self.reset_infos[j] = info
         return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:

@@ -1,6 +1,6 @@
 """``HalfCarVectorEnv``: N hisrl environments stepped in Rust as a ``gymnasium.vector.VectorEnv``."""
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 import gymnasium
@@ -68,7 +68,7 @@ class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
     def reset(
         self,
         *,
-        seed: int | Sequence[int | None] | None = None,
+        seed: int | list[int | None] | tuple[int | None, ...] | None = None,
         options: dict[str, Any] | None = None,
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Resets all environments (or those of ``options["reset_mask"]``).
@@ -121,6 +121,7 @@ class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
             obs, info = self._native.reset(base, one)
             infos = _merge(infos, info, i)
         self._seeded = True
+        assert obs is not None, "the mask chose at least one env"
         return obs, infos
 
     def step(
