@@ -1,11 +1,13 @@
 //! Integrator convergence (`physics.md` › Numerics): at the default step settings the bump
-//! scenario peak metrics stay within 1 % of a conventional fixed-step RK4 reference at 1e-5 s,
+//! scenario peak metrics, and the rms figures of random roads for every preset that does not
+//! cavitate, stay within 1 % of a conventional fixed-step RK4 reference at 1e-5 s (roads: 2e-5 s),
 //! at least 10× finer than any default sub-step (those are capped at 2.5/ρ₀ ≈ 0.46 ms for
 //! his-paper, and at 1 ms everywhere).
 use hisrl_envs::metrics::Metrics;
 use hisrl_envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
 use hisrl_envs::presets;
-use hisrl_envs::scenario::{run_bump, BumpRun, BumpScenario};
+use hisrl_envs::roads::{Iso8608Class, Iso8608Config, Iso8608Road};
+use hisrl_envs::scenario::{record, run_bump, BumpRun, BumpScenario};
 
 fn peaks(m: &Metrics) -> [(&'static str, f64); 8] {
     [
@@ -72,4 +74,46 @@ fn a_loose_tolerance_would_fail_the_convergence_check() {
     let a = run("his-paper", BumpScenario::BumpBoth, loose).peak_acc;
     let b = run("his-paper", BumpScenario::BumpBoth, fine).peak_acc;
     assert!((a - b).abs() / b > 0.01, "{a} vs {b}");
+}
+
+/// RMS figures of `name` over 5 s of an ISO road of `class` at 15 m/s.
+fn road_rms(name: &str, class: Iso8608Class, settings: StepSettings) -> [f64; 3] {
+    let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, settings).unwrap();
+    let mut road = Iso8608Road::new(Iso8608Config {
+        class,
+        seed: 7,
+        ..Iso8608Config::default()
+    })
+    .unwrap();
+    let m = record(&mut s, &mut road, None, 15.0, 5.0).unwrap().metrics;
+    [m.rms_acc_w, m.rms_travel_l, m.rms_tyre_dyn]
+}
+
+#[test]
+fn random_road_rms_figures_converge_for_every_preset_that_does_not_cavitate() {
+    // The 1-atm `his-paper` (and its valve variant) is left out: its cavities collapse on
+    // every class-C road, and its rms body acceleration over 5 s scatters by ±4 % between
+    // tolerances 2e-3…2e-5 and fixed steps 2e-5…5e-6 s (3.04–3.27 m/s², measured): no
+    // integrator setting converges it, so its random-road figures carry that uncertainty.
+    let default = StepSettings::default();
+    let fine = StepSettings {
+        max_substep: 2e-5,
+        tolerance: 1e3,
+        ..default.clone()
+    };
+    for name in ["passive", "his-paper-precharged", "his-classic"] {
+        for class in [Iso8608Class::C, Iso8608Class::E] {
+            let a = road_rms(name, class, default.clone());
+            let b = road_rms(name, class, fine.clone());
+            for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+                let err = (x - y).abs() / y.abs();
+                // 1 %, as for the bump peaks; measured ≤ 0.1 %. On roads the sub-steps sit
+                // mostly at their stability cap, so this guards the cap and any other
+                // integrator (a Rosenbrock-W step per control interval with the equilibrium
+                // Jacobian missed it by 22 % on his-paper-precharged), not the tolerance.
+                assert!(err < 0.01, "{name} {class:?} figure {k}: {x} vs {y}");
+            }
+        }
+    }
 }
