@@ -183,7 +183,8 @@ impl Simulator {
         // a preset whose stiffness needs more sub-steps than this per control step would run
         // for hours: refused up front (the shipped ones need at most ~30)
         let substeps = settings.control_dt * stiffness / settings.stability_budget;
-        if mode == PhysicsMode::Nonlinear && !(substeps <= MAX_SUBSTEPS_PER_STEP) {
+        if mode == PhysicsMode::Nonlinear && (substeps.is_nan() || substeps > MAX_SUBSTEPS_PER_STEP)
+        {
             return Err(ConfigError::OutOfRange {
                 field: "suspension stiffness: RK4 sub-steps per control step".into(),
                 value: substeps,
