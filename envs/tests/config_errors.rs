@@ -13,10 +13,13 @@ fn error_of(cfg: &hisrl_envs::physics::SuspensionConfig) -> String {
 }
 
 #[test]
-fn a_non_positive_mass_names_its_field() {
+fn a_mass_out_of_range_names_its_field_and_range() {
     let mut cfg = his();
     cfg.vehicle.body_mass = -690.0;
-    assert_eq!(error_of(&cfg), "`vehicle.body_mass` must be > 0, got -690");
+    assert_eq!(
+        error_of(&cfg),
+        "`vehicle.body_mass` must be in (0, 5000] kg, got -690"
+    );
 }
 
 #[test]
@@ -169,14 +172,15 @@ fn a_numerical_failure_is_an_error_with_the_last_good_state_kept() {
 
 #[test]
 fn a_preset_too_stiff_to_step_in_reasonable_time_is_refused_up_front() {
-    // steel-hard oil in a 0.1 cm³ node: millions of RK4 sub-steps per control step
+    // the stiffest fluid and walls accepted, no air, and 1 µm hoses (next to no fluid
+    // inertia): each field is in range, together they need ~10⁵ RK4 sub-steps per step
     let mut cfg = presets::suspension("his-classic").unwrap();
     let h = cfg.hydraulics.as_mut().unwrap();
-    h.fluid.bulk_modulus = 1e15;
-    h.fluid.wall_bulk_modulus = 1e15;
+    h.fluid.bulk_modulus = 1e10;
+    h.fluid.wall_bulk_modulus = 1e12;
     h.fluid.air_fraction = 0.0;
-    for n in &mut h.nodes {
-        n.dead_volume = 1e-7;
+    for p in &mut h.pipes {
+        p.length = 1e-6;
     }
     let model = HalfCarModel::new(&cfg).unwrap();
     let e = Simulator::new(

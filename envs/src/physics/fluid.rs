@@ -23,7 +23,8 @@
 //! piston work and pipe flow exchange energy exactly, and mass (content) is a state.
 use serde::{Deserialize, Serialize};
 
-use crate::error::{non_negative, positive, ConfigError};
+use crate::error::{positive, ConfigError};
+use crate::limits::{positive_at_most, within};
 
 /// Properties of the hydraulic fluid (DOT 5 brake fluid by default; the paper gives none).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,13 +64,31 @@ impl Default for FluidConfig {
 impl FluidConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("hydraulics.fluid.density", self.density)?;
-        non_negative(
+        positive_at_most(
+            "hydraulics.fluid.density",
+            self.density,
+            2000.0,
+            "(0, 2000] kg/m^3",
+        )?;
+        within(
             "hydraulics.fluid.kinematic_viscosity",
             self.kinematic_viscosity,
+            0.0,
+            0.01,
+            "[0, 0.01] m^2/s",
         )?;
-        positive("hydraulics.fluid.bulk_modulus", self.bulk_modulus)?;
-        positive("hydraulics.fluid.wall_bulk_modulus", self.wall_bulk_modulus)?;
+        positive_at_most(
+            "hydraulics.fluid.bulk_modulus",
+            self.bulk_modulus,
+            1e10,
+            "(0, 1e10] Pa",
+        )?;
+        positive_at_most(
+            "hydraulics.fluid.wall_bulk_modulus",
+            self.wall_bulk_modulus,
+            1e12,
+            "(0, 1e12] Pa",
+        )?;
         if !(0.0..0.5).contains(&self.air_fraction) {
             return Err(ConfigError::OutOfRange {
                 field: "hydraulics.fluid.air_fraction".into(),
@@ -81,9 +100,11 @@ impl FluidConfig {
             "hydraulics.fluid.air_release_pressure",
             self.air_release_pressure,
         )?;
-        positive(
+        positive_at_most(
             "hydraulics.fluid.atmospheric_pressure",
             self.atmospheric_pressure,
+            2e5,
+            "(0, 2e5] Pa",
         )?;
         if self.air_release_pressure >= self.atmospheric_pressure {
             return Err(ConfigError::OutOfRange {

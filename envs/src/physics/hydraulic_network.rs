@@ -11,7 +11,8 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::fluid::{FluidConfig, NodeLaw};
-use crate::error::{non_negative, positive, ConfigError};
+use crate::error::{non_negative, ConfigError};
+use crate::limits::{positive_at_most, within};
 
 /// A hydraulic network as written in a preset.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -306,9 +307,15 @@ impl HydraulicConfig {
         let mut pistons = Vec::new();
         for (i, p) in self.free_pistons.iter().enumerate() {
             let f = |s: &str| format!("hydraulics.free_pistons[{i}].{s}");
-            positive(f("mass"), p.mass)?;
-            positive(f("travel_limit"), p.travel_limit)?;
-            non_negative(f("stop_stiffness"), p.stop_stiffness)?;
+            positive_at_most(f("mass"), p.mass, 100.0, "(0, 100] kg")?;
+            positive_at_most(f("travel_limit"), p.travel_limit, 0.5, "(0, 0.5] m")?;
+            within(
+                f("stop_stiffness"),
+                p.stop_stiffness,
+                0.0,
+                1e8,
+                "[0, 1e8] N/m",
+            )?;
             if !p.mount_y.is_finite() {
                 return Err(ConfigError::OutOfRange {
                     field: f("mount_y"),
@@ -328,10 +335,18 @@ impl HydraulicConfig {
         // node geometric volumes: dead volume + chambers at mid-stroke + half of each pipe
         let mut v0: Vec<f64> = Vec::with_capacity(self.nodes.len());
         for (i, n) in self.nodes.iter().enumerate() {
-            non_negative(format!("hydraulics.nodes[{i}].dead_volume"), n.dead_volume)?;
-            positive(
+            within(
+                format!("hydraulics.nodes[{i}].dead_volume"),
+                n.dead_volume,
+                0.0,
+                0.01,
+                "[0, 0.01] m^3",
+            )?;
+            positive_at_most(
                 format!("hydraulics.nodes[{i}].initial_pressure"),
                 n.initial_pressure,
+                5e7,
+                "(0, 50] MPa",
             )?;
             if n.initial_pressure < fluid.air_release_pressure {
                 return Err(ConfigError::OutOfRange {
@@ -341,13 +356,17 @@ impl HydraulicConfig {
                 });
             }
             if let Some(a) = &n.accumulator {
-                positive(
+                positive_at_most(
                     format!("hydraulics.nodes[{i}].accumulator.volume"),
                     a.volume,
+                    0.01,
+                    "(0, 0.01] m^3",
                 )?;
-                positive(
+                positive_at_most(
                     format!("hydraulics.nodes[{i}].accumulator.precharge"),
                     a.precharge,
+                    5e7,
+                    "(0, 50] MPa",
                 )?;
                 if !(1.0..=1.67).contains(&a.polytropic_index) {
                     return Err(ConfigError::OutOfRange {
@@ -364,12 +383,29 @@ impl HydraulicConfig {
         let mut chambers = Vec::new();
         for (i, c) in self.cylinders.iter().enumerate() {
             let f = |s: &str| format!("hydraulics.cylinders[{i}].{s}");
-            positive(f("bore"), c.bore)?;
+            positive_at_most(f("bore"), c.bore, 0.2, "(0, 0.2] m")?;
             non_negative(f("rod"), c.rod)?;
-            positive(f("stroke"), c.stroke)?;
-            non_negative(f("viscous_friction"), c.viscous_friction)?;
-            non_negative(f("coulomb_friction"), c.coulomb_friction)?;
-            positive(f("friction_velocity"), c.friction_velocity)?;
+            positive_at_most(f("stroke"), c.stroke, 1.0, "(0, 1] m")?;
+            within(
+                f("viscous_friction"),
+                c.viscous_friction,
+                0.0,
+                1e5,
+                "[0, 1e5] N s/m",
+            )?;
+            within(
+                f("coulomb_friction"),
+                c.coulomb_friction,
+                0.0,
+                1e4,
+                "[0, 1e4] N",
+            )?;
+            positive_at_most(
+                f("friction_velocity"),
+                c.friction_velocity,
+                1.0,
+                "(0, 1] m/s",
+            )?;
             if c.rod >= c.bore {
                 return Err(ConfigError::OutOfRange {
                     field: f("rod"),
@@ -446,8 +482,8 @@ impl HydraulicConfig {
         let mut n_valves = 0;
         for (i, p) in self.pipes.iter().enumerate() {
             let f = |s: &str| format!("hydraulics.pipes[{i}].{s}");
-            positive(f("length"), p.length)?;
-            positive(f("diameter"), p.diameter)?;
+            positive_at_most(f("length"), p.length, 20.0, "(0, 20] m")?;
+            positive_at_most(f("diameter"), p.diameter, 0.1, "(0, 0.1] m")?;
             let from = index_of(&node_idx, f("from"), &p.from)?;
             let to = index_of(&node_idx, f("to"), &p.to)?;
             if from == to {
@@ -460,8 +496,14 @@ impl HydraulicConfig {
             let resistance = 128.0 * mu * p.length / (PI * p.diameter.powi(4));
             let valve = match &p.valve {
                 Some(v) => {
-                    non_negative(f("valve.linear"), v.linear)?;
-                    non_negative(f("valve.quadratic"), v.quadratic)?;
+                    within(f("valve.linear"), v.linear, 0.0, 1e13, "[0, 1e13] Pa s/m^3")?;
+                    within(
+                        f("valve.quadratic"),
+                        v.quadratic,
+                        0.0,
+                        1e16,
+                        "[0, 1e16] Pa s^2/m^6",
+                    )?;
                     if !(v.min_opening > 0.0 && v.min_opening <= 1.0) {
                         return Err(ConfigError::OutOfRange {
                             field: f("valve.min_opening"),
@@ -469,10 +511,22 @@ impl HydraulicConfig {
                             accepted: "(0, 1]",
                         });
                     }
-                    non_negative(f("valve.blowoff_linear"), v.blowoff_linear)?;
-                    non_negative(f("valve.blowoff_quadratic"), v.blowoff_quadratic)?;
+                    within(
+                        f("valve.blowoff_linear"),
+                        v.blowoff_linear,
+                        0.0,
+                        1e13,
+                        "[0, 1e13] Pa s/m^3",
+                    )?;
+                    within(
+                        f("valve.blowoff_quadratic"),
+                        v.blowoff_quadratic,
+                        0.0,
+                        1e16,
+                        "[0, 1e16] Pa s^2/m^6",
+                    )?;
                     if let Some(p_bo) = v.blowoff_pressure {
-                        positive(f("valve.blowoff_pressure"), p_bo)?;
+                        positive_at_most(f("valve.blowoff_pressure"), p_bo, 5e7, "(0, 50] MPa")?;
                         if v.linear + v.quadratic <= 0.0 {
                             return Err(ConfigError::Network(format!(
                                 "pipe {i}: a blow-off valve needs a bleed (valve.linear or \

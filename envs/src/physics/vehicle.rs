@@ -2,7 +2,8 @@
 //! plus the bump/rebound stops, each a preset field with its unit.
 use serde::{Deserialize, Serialize};
 
-use crate::error::{non_negative, positive, ConfigError};
+use crate::error::ConfigError;
+use crate::limits::{positive_at_most, within};
 
 /// The roll-plane half car of Table 1 (`I_s` from a homogeneous rod across the track).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,16 +58,48 @@ impl Default for VehicleConfig {
 impl VehicleConfig {
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("vehicle.body_mass", self.body_mass)?;
-        positive("vehicle.roll_inertia", self.roll_inertia)?;
-        positive("vehicle.wheel_mass", self.wheel_mass)?;
-        positive("vehicle.half_track_left", self.half_track_left)?;
-        positive("vehicle.half_track_right", self.half_track_right)?;
-        positive("vehicle.wheel_radius", self.wheel_radius)?;
-        positive("vehicle.chassis_height", self.chassis_height)?;
-        non_negative("vehicle.gravity", self.gravity)?;
-        non_negative("vehicle.cog_above_roll_axis", self.cog_above_roll_axis)?;
-        non_negative("vehicle.roll_axis_height", self.roll_axis_height)?;
+        positive_at_most("vehicle.body_mass", self.body_mass, 5000.0, "(0, 5000] kg")?;
+        positive_at_most(
+            "vehicle.roll_inertia",
+            self.roll_inertia,
+            10_000.0,
+            "(0, 10000] kg m^2",
+        )?;
+        positive_at_most("vehicle.wheel_mass", self.wheel_mass, 500.0, "(0, 500] kg")?;
+        positive_at_most(
+            "vehicle.half_track_left",
+            self.half_track_left,
+            2.0,
+            "(0, 2] m",
+        )?;
+        positive_at_most(
+            "vehicle.half_track_right",
+            self.half_track_right,
+            2.0,
+            "(0, 2] m",
+        )?;
+        positive_at_most("vehicle.wheel_radius", self.wheel_radius, 1.0, "(0, 1] m")?;
+        positive_at_most(
+            "vehicle.chassis_height",
+            self.chassis_height,
+            3.0,
+            "(0, 3] m",
+        )?;
+        within("vehicle.gravity", self.gravity, 0.0, 30.0, "[0, 30] m/s^2")?;
+        within(
+            "vehicle.cog_above_roll_axis",
+            self.cog_above_roll_axis,
+            0.0,
+            2.0,
+            "[0, 2] m",
+        )?;
+        within(
+            "vehicle.roll_axis_height",
+            self.roll_axis_height,
+            0.0,
+            2.0,
+            "[0, 2] m",
+        )?;
         self.tyre.validate()
     }
 
@@ -123,8 +156,19 @@ impl Default for TyreConfig {
 impl TyreConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("vehicle.tyre.stiffness", self.stiffness)?;
-        non_negative("vehicle.tyre.damping", self.damping)
+        positive_at_most(
+            "vehicle.tyre.stiffness",
+            self.stiffness,
+            5e6,
+            "(0, 5e6] N/m",
+        )?;
+        within(
+            "vehicle.tyre.damping",
+            self.damping,
+            0.0,
+            1e5,
+            "[0, 1e5] N s/m",
+        )
     }
 
     /// Total tyre load [N], never tensile:
@@ -164,10 +208,16 @@ impl Default for StrutConfig {
 impl StrutConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("strut.spring", self.spring)?;
-        non_negative("strut.damper", self.damper)?;
-        positive("strut.travel_limit", self.travel_limit)?;
-        non_negative("strut.stop_stiffness", self.stop_stiffness)
+        positive_at_most("strut.spring", self.spring, 1e6, "(0, 1e6] N/m")?;
+        within("strut.damper", self.damper, 0.0, 1e5, "[0, 1e5] N s/m")?;
+        positive_at_most("strut.travel_limit", self.travel_limit, 0.5, "(0, 0.5] m")?;
+        within(
+            "strut.stop_stiffness",
+            self.stop_stiffness,
+            0.0,
+            1e8,
+            "[0, 1e8] N/m",
+        )
     }
 
     /// Stop force on the body [N] (+ up) at compression `s` [m]: zero inside ± the travel
