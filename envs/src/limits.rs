@@ -55,15 +55,14 @@ pub const MAX_NUM_ENVS: usize = 4096;
 /// Most threads of one vector env or benchmark.
 pub const MAX_THREADS: usize = 256;
 
-/// `lo <= value <= hi` and finite, else [`ConfigError::OutOfRange`] with `accepted`.
-pub fn within(
+/// `Ok` when `ok`, else [`ConfigError::OutOfRange`] naming `field`, `value` and `accepted`.
+fn check(
+    ok: bool,
     field: impl Into<String>,
     value: f64,
-    lo: f64,
-    hi: f64,
     accepted: &'static str,
 ) -> Result<(), ConfigError> {
-    if value.is_finite() && (lo..=hi).contains(&value) {
+    if ok {
         Ok(())
     } else {
         Err(ConfigError::OutOfRange {
@@ -72,6 +71,18 @@ pub fn within(
             accepted,
         })
     }
+}
+
+/// `lo <= value <= hi` and finite, else [`ConfigError::OutOfRange`] with `accepted`.
+pub fn within(
+    field: impl Into<String>,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    accepted: &'static str,
+) -> Result<(), ConfigError> {
+    let ok = value.is_finite() && (lo..=hi).contains(&value);
+    check(ok, field, value, accepted)
 }
 
 /// `0 < value <= hi` and finite, else [`ConfigError::OutOfRange`] with `accepted`.
@@ -81,15 +92,8 @@ pub fn positive_at_most(
     hi: f64,
     accepted: &'static str,
 ) -> Result<(), ConfigError> {
-    if value.is_finite() && value > 0.0 && value <= hi {
-        Ok(())
-    } else {
-        Err(ConfigError::OutOfRange {
-            field: field.into(),
-            value,
-            accepted,
-        })
-    }
+    let ok = value.is_finite() && value > 0.0 && value <= hi;
+    check(ok, field, value, accepted)
 }
 
 /// A count in `1..=max`, else [`ConfigError::OutOfRange`] with `accepted`.
@@ -99,15 +103,7 @@ pub fn count(
     max: usize,
     accepted: &'static str,
 ) -> Result<(), ConfigError> {
-    if (1..=max).contains(&value) {
-        Ok(())
-    } else {
-        Err(ConfigError::OutOfRange {
-            field: field.into(),
-            value: value as f64,
-            accepted,
-        })
-    }
+    check((1..=max).contains(&value), field, value as f64, accepted)
 }
 
 #[cfg(test)]
