@@ -15,6 +15,7 @@ use crate::{errors, info};
 #[pyclass(module = "hisrl._native")]
 pub struct NativeVecEnv {
     inner: VecEnv<HalfCarEnv>,
+    control_dt: f64,
 }
 
 type Batch<'py> = (
@@ -51,13 +52,14 @@ impl NativeVecEnv {
             .map(|_| make(env_id, &overrides))
             .collect::<Result<Vec<_>, _>>()
             .map_err(errors::config)?;
+        let control_dt = envs[0].config().episode.control_dt;
         let threads = match threads {
             Some(0) => return Err(PyValueError::new_err("threads must be at least 1, got 0")),
             Some(t) => t,
             None => std::thread::available_parallelism().map_or(1, |n| n.get()),
         };
         let inner = VecEnv::new(envs, threads).map_err(errors::config)?;
-        Ok(Self { inner })
+        Ok(Self { inner, control_dt })
     }
 
     /// Number of environments.
@@ -70,6 +72,36 @@ impl NativeVecEnv {
     #[getter]
     fn threads(&self) -> usize {
         self.inner.threads()
+    }
+
+    /// Observation size of one environment.
+    #[getter]
+    fn obs_dim(&self) -> usize {
+        self.inner.obs_dim()
+    }
+
+    /// Action size of one environment.
+    #[getter]
+    fn act_dim(&self) -> usize {
+        self.inner.act_dim()
+    }
+
+    /// Lower observation bounds of one environment (finite).
+    #[getter]
+    fn obs_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, &self.inner.observation_space().low)
+    }
+
+    /// Upper observation bounds of one environment (finite).
+    #[getter]
+    fn obs_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        PyArray1::from_slice(py, &self.inner.observation_space().high)
+    }
+
+    /// Control interval [s].
+    #[getter]
+    fn control_dt(&self) -> f64 {
+        self.control_dt
     }
 
     /// Resets the environments of `mask` (all without one): env i with `seed + i`, or each

@@ -10,7 +10,6 @@ use std::path::{Path, PathBuf};
 #[derive(Debug)]
 pub struct RunLock {
     _file: File,
-    path: PathBuf,
 }
 
 /// Why a run could not be locked.
@@ -85,12 +84,7 @@ impl RunLock {
         file.set_len(0).map_err(io)?;
         file.seek(SeekFrom::Start(0)).map_err(io)?;
         writeln!(file, "{}", std::process::id()).map_err(io)?;
-        Ok(Self { _file: file, path })
-    }
-
-    /// The lock file.
-    pub fn path(&self) -> &Path {
-        &self.path
+        Ok(Self { _file: file })
     }
 }
 
@@ -103,7 +97,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let run = dir.path().join("checkpoints").join("ppo-x");
         let first = RunLock::acquire(&run).unwrap();
-        assert_eq!(first.path(), dir.path().join("checkpoints/.ppo-x.lock"));
+        assert_eq!(
+            RunLock::path_for(&run),
+            dir.path().join("checkpoints/.ppo-x.lock")
+        );
+        let pid = std::fs::read_to_string(RunLock::path_for(&run)).unwrap();
+        assert_eq!(pid.trim(), std::process::id().to_string());
         let e = RunLock::acquire(&run).unwrap_err().to_string();
         assert!(e.contains(&std::process::id().to_string()), "{e}");
         assert!(e.contains("another process"), "{e}");

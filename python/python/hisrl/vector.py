@@ -9,7 +9,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from hisrl._native import NativeEnv, NativeVecEnv
+from hisrl._native import NativeVecEnv
 from hisrl.env import check_seed, entropy_seed
 from hisrl.overrides import to_overrides
 
@@ -43,20 +43,20 @@ class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
         self.env_id = env_id
         self.overrides = to_overrides(overrides, options)
         self._native = NativeVecEnv(env_id, num_envs, self.overrides, threads)
-        single = NativeEnv(env_id, self.overrides)
+        native = self._native
         self.num_envs = num_envs
         self.single_observation_space = spaces.Box(
-            low=single.obs_low, high=single.obs_high, dtype=np.float32
+            low=native.obs_low, high=native.obs_high, dtype=np.float32
         )
         self.single_action_space = spaces.Box(
-            low=-1.0, high=1.0, shape=(single.act_dim,), dtype=np.float32
+            low=-1.0, high=1.0, shape=(native.act_dim,), dtype=np.float32
         )
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.metadata = {
             "autoreset_mode": AutoresetMode.NEXT_STEP,
             "render_modes": [],
-            "render_fps": round(1.0 / single.control_dt),
+            "render_fps": round(1.0 / native.control_dt),
         }
         self._seeded = False
 
