@@ -20,24 +20,26 @@ pub struct LogError {
     pub source: std::io::Error,
 }
 
-/// Cuts a partial last row (one a killed run left without its newline) off `path`.
-fn drop_partial_row(path: &Path) -> std::io::Result<()> {
-    use std::io::{Read, Seek, SeekFrom};
-    let mut f = OpenOptions::new().read(true).write(true).open(path)?;
-    let len = f.metadata()?.len();
-    // rows are a few dozen bytes: the last newline is within the last 4 KiB
-    let tail = len.min(4096);
-    f.seek(SeekFrom::Start(len - tail))?;
-    let mut buf = vec![0u8; tail as usize];
-    f.read_exact(&mut buf)?;
-    if buf.last().is_none_or(|&c| c == b'\n') {
+/// Keeps the header and the complete rows of `path` at steps up to `last_step`: a run killed
+/// after its last checkpoint logged rows past it (and maybe half a row), which the resumed run
+/// logs again. Rewritten through a temporary file and a rename.
+fn keep_rows_up_to(path: &Path, last_step: u64) -> std::io::Result<()> {
+    let text = std::fs::read_to_string(path)?;
+    let mut kept = String::with_capacity(text.len());
+    for (i, line) in text.split_inclusive('\n').enumerate() {
+        let complete = line.ends_with('\n');
+        let step = line.split(',').next().and_then(|s| s.parse::<u64>().ok());
+        let keep = complete && (i == 0 || step.is_some_and(|s| s <= last_step));
+        if keep {
+            kept.push_str(line);
+        }
+    }
+    if kept.len() == text.len() {
         return Ok(());
     }
-    let keep = buf
-        .iter()
-        .rposition(|&c| c == b'\n')
-        .map_or(0, |i| len - tail + i as u64 + 1);
-    f.set_len(keep)
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, kept)?;
+    std::fs::rename(&tmp, path)
 }
 
 /// A run's scalar log.
@@ -48,10 +50,11 @@ pub struct ScalarLog {
 }
 
 impl ScalarLog {
-    /// Opens (creating) `dir`; appends to an existing `scalars.csv` when resuming (first cutting
-    /// off a partial last row that a killed run left), and starts a new event file beside any
-    /// earlier ones (TensorBoard merges them).
-    pub fn open(dir: &Path) -> Result<Self, LogError> {
+    /// Opens (creating) `dir` for a run at environment step `from_step`; appends to an
+    /// existing `scalars.csv` when resuming, first dropping the rows past `from_step` that a
+    /// killed run left, and starts a new event file beside any earlier ones (TensorBoard merges
+    /// them; its rows past `from_step` stay, as event files are not edited).
+    pub fn open(dir: &Path, from_step: u64) -> Result<Self, LogError> {
         let err = |path: &Path| {
             let path = path.to_path_buf();
             move |source| LogError { path, source }
@@ -60,7 +63,7 @@ impl ScalarLog {
         let csv_path = dir.join("scalars.csv");
         let fresh = !csv_path.exists();
         if !fresh {
-            drop_partial_row(&csv_path).map_err(err(&csv_path))?;
+            keep_rows_up_to(&csv_path, from_step).map_err(err(&csv_path))?;
         }
         let mut csv = OpenOptions::new()
             .create(true)
@@ -102,25 +105,30 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_partial_row_left_by_a_killed_run_is_cut_before_the_next_one() {
+    fn rows_a_killed_run_logged_past_its_checkpoint_are_dropped_on_resume() {
         let dir = tempfile::tempdir().unwrap();
         let csv = dir.path().join("scalars.csv");
-        std::fs::write(&csv, "step,tag,value\n64,train/loss,0.5\n128,train/lo").unwrap();
-        let mut log = ScalarLog::open(dir.path()).unwrap();
-        log.scalar("train/loss", 0.25, 128).unwrap();
+        // checkpoint at 128; the run went on to 192 and was killed in the middle of a row
+        std::fs::write(
+            &csv,
+            "step,tag,value\n64,train/loss,0.5\n128,train/loss,0.4\n192,train/loss,0.3\n256,train/lo",
+        )
+        .unwrap();
+        let mut log = ScalarLog::open(dir.path(), 128).unwrap();
+        log.scalar("train/loss", 0.35, 192).unwrap();
         log.flush().unwrap();
         let text = std::fs::read_to_string(&csv).unwrap();
         assert_eq!(
             text,
-            "step,tag,value\n64,train/loss,0.5\n128,train/loss,0.25\n"
+            "step,tag,value\n64,train/loss,0.5\n128,train/loss,0.4\n192,train/loss,0.35\n"
         );
-        // a clean file is left whole
+        // a file with nothing past the step is left whole
         drop(log);
-        let mut log = ScalarLog::open(dir.path()).unwrap();
-        log.scalar("train/loss", 0.125, 192).unwrap();
+        let mut log = ScalarLog::open(dir.path(), 192).unwrap();
+        log.scalar("train/loss", 0.25, 256).unwrap();
         log.flush().unwrap();
         assert!(std::fs::read_to_string(&csv)
             .unwrap()
-            .ends_with("0.25\n192,train/loss,0.125\n"));
+            .ends_with("0.35\n256,train/loss,0.25\n"));
     }
 }

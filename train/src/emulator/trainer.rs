@@ -458,7 +458,8 @@ impl EmulatorTrainer {
 
     /// All rounds: collect, refit, report accuracy, train the controller, evaluate, checkpoint.
     pub fn run(&mut self) -> Result<RunOutcome, TrainError> {
-        let mut log = ScalarLog::open(&self.paths.log_dir)?;
+        // the emulator trainer always starts at step 0 (it does not resume)
+        let mut log = ScalarLog::open(&self.paths.log_dir, 0)?;
         let total = self.es.collect_steps * self.es.rounds as u64;
         let mut progress = Progress::new(total, 0);
         let started = Instant::now();

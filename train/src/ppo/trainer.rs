@@ -289,7 +289,7 @@ impl PpoTrainer {
     /// Trains to `ppo.total_steps` (or stops after update `stop_after`, as a kill between
     /// checkpoints would), logging to `paths.log_dir` and checkpointing on the way.
     pub fn run(&mut self, stop_after: Option<u64>) -> Result<RunOutcome, TrainError> {
-        let mut log = ScalarLog::open(&self.paths.log_dir)?;
+        let mut log = ScalarLog::open(&self.paths.log_dir, self.counters.global_step)?;
         let updates = self.ppo.total_steps.div_ceil(self.batch_size());
         let mut progress = Progress::new(updates * self.batch_size(), self.counters.global_step);
         let mut last_checkpoint = None;
