@@ -37,7 +37,7 @@ fn trainer(dir: &std::path::Path) -> EmulatorTrainer {
 fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
     let dir = tempfile::tempdir().unwrap();
     let mut t = trainer(dir.path());
-    let mut log = ScalarLog::open(&dir.path().join("runs")).unwrap();
+    let mut log = ScalarLog::open(&dir.path().join("runs"), 0).unwrap();
     t.collect_round().unwrap();
     let before = t.measure_accuracy().unwrap();
     let loss = t.fit_emulator(&mut log).unwrap();
