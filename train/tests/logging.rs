@@ -71,7 +71,7 @@ fn fields(b: &[u8]) -> Vec<(u64, u64, Vec<u8>)> {
 #[test]
 fn event_files_are_well_formed_tfrecords_of_tagged_scalars() {
     let dir = tempfile::tempdir().unwrap();
-    let mut log = ScalarLog::open(dir.path()).unwrap();
+    let mut log = ScalarLog::open(dir.path(), 0).unwrap();
     log.scalar("charts/SPS", 21_000.0, 2048).unwrap();
     log.scalar("eval/rms_acc_w", 0.3627, 4096).unwrap();
     log.flush().unwrap();
