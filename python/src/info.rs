@@ -53,6 +53,15 @@ pub fn single<'py>(py: Python<'py>, info: &Info) -> PyResult<Bound<'py, PyDict>>
     Ok(d)
 }
 
+/// `f` of each environment's info where `present`, the default (zeros, false) elsewhere.
+fn column<T: Default>(infos: &[Info], present: &[bool], f: impl Fn(&Info) -> T) -> Vec<T> {
+    infos
+        .iter()
+        .zip(present)
+        .map(|(i, &p)| if p { f(i) } else { T::default() })
+        .collect()
+}
+
 /// Sets `key` to `values` over environments and `_key` to `mask`.
 fn put<'py, T: numpy::Element + Copy>(
     d: &Bound<'py, PyDict>,
@@ -92,48 +101,32 @@ pub fn batched<'py>(
     if !present.iter().any(|&p| p) {
         return Ok(d);
     }
-    let pick = |f: &dyn Fn(&Info) -> f64| -> Vec<f64> {
-        infos
-            .iter()
-            .zip(present)
-            .map(|(i, &p)| if p { f(i) } else { 0.0 })
-            .collect()
-    };
-    put(&d, "acc_w", pick(&|i| i.acc_w), present)?;
-    put(&d, "roll_acc_w", pick(&|i| i.roll_acc_w), present)?;
-    let rows2 = |f: &dyn Fn(&Info) -> [f64; 2]| -> Vec<[f64; 2]> {
-        infos
-            .iter()
-            .zip(present)
-            .map(|(i, &p)| if p { f(i) } else { [0.0; 2] })
-            .collect()
-    };
-    put_rows(&d, "travel", rows2(&|i| i.travel), present)?;
-    put_rows(&d, "tyre_load", rows2(&|i| i.tyre_load), present)?;
-    let contact: Vec<[bool; 2]> = infos
-        .iter()
-        .zip(present)
-        .map(|(i, &p)| if p { i.contact } else { [false; 2] })
-        .collect();
-    put_rows(&d, "contact", contact, present)?;
-    let cavitated: Vec<i64> = infos
-        .iter()
-        .zip(present)
-        .map(|(i, &p)| if p { i.cavitated_nodes as i64 } else { 0 })
-        .collect();
+    put(&d, "acc_w", column(infos, present, |i| i.acc_w), present)?;
+    put(
+        &d,
+        "roll_acc_w",
+        column(infos, present, |i| i.roll_acc_w),
+        present,
+    )?;
+    put_rows(&d, "travel", column(infos, present, |i| i.travel), present)?;
+    put_rows(
+        &d,
+        "tyre_load",
+        column(infos, present, |i| i.tyre_load),
+        present,
+    )?;
+    put_rows(
+        &d,
+        "contact",
+        column(infos, present, |i| i.contact),
+        present,
+    )?;
+    let cavitated = column(infos, present, |i| i.cavitated_nodes as i64);
     put(&d, "cavitated_nodes", cavitated, present)?;
-    let corner: Vec<[f64; 4]> = infos
-        .iter()
-        .zip(present)
-        .map(|(i, &p)| if p { i.corner_pressure } else { [0.0; 4] })
-        .collect();
+    let corner = column(infos, present, |i| i.corner_pressure);
     put_rows(&d, "corner_pressure", corner, present)?;
-    put_rows(&d, "force", rows2(&|i| i.force), present)?;
-    let clipped: Vec<bool> = infos
-        .iter()
-        .zip(present)
-        .map(|(i, &p)| p && i.action_clipped)
-        .collect();
+    put_rows(&d, "force", column(infos, present, |i| i.force), present)?;
+    let clipped = column(infos, present, |i| i.action_clipped);
     put(&d, "action_clipped", clipped, present)?;
     // text and the episode summary only where an episode ended
     let reason_mask: Vec<bool> = infos
