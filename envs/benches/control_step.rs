@@ -1,7 +1,8 @@
-//! One 5 ms control step of each suspension preset in both physics modes, on a continuous
+//! One 5 ms control step of each suspension preset in both physics modes (nonlinear: the
+//! default integrator, RK4 and Rosenbrock-W), on a continuous
 //! two-track wavy road (exercises every state, never settles).
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use hisrl_envs::physics::{HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings};
+use hisrl_envs::physics::{HalfCarModel, Inputs, Integrator, PhysicsMode, Simulator, StepSettings};
 use hisrl_envs::presets;
 use hisrl_envs::roads::{Road, TrackSample};
 
@@ -34,11 +35,21 @@ fn control_step(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     for name in presets::suspension_names() {
         let model = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
-        for (mode, label) in [
-            (PhysicsMode::Nonlinear, "nonlinear"),
-            (PhysicsMode::Linear, "linear"),
+        for (mode, method, label) in [
+            (PhysicsMode::Nonlinear, Integrator::Auto, "nonlinear"),
+            (PhysicsMode::Nonlinear, Integrator::Rk4, "nonlinear-rk4"),
+            (
+                PhysicsMode::Nonlinear,
+                Integrator::RosenbrockW,
+                "nonlinear-rosenbrock-w",
+            ),
+            (PhysicsMode::Linear, Integrator::Auto, "linear"),
         ] {
-            let mut sim = Simulator::new(model.clone(), mode, StepSettings::default()).unwrap();
+            let settings = StepSettings {
+                method,
+                ..StepSettings::default()
+            };
+            let mut sim = Simulator::new(model.clone(), mode, settings).unwrap();
             let mut road = WavyRoad;
             let inputs = Inputs::default();
             // leave the equilibrium first

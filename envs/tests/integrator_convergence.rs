@@ -4,7 +4,7 @@
 //! at least 10× finer than any default sub-step (those are capped at 2.5/ρ₀ ≈ 0.46 ms for
 //! his-paper, and at 1 ms everywhere).
 use hisrl_envs::metrics::Metrics;
-use hisrl_envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
+use hisrl_envs::physics::{HalfCarModel, Integrator, PhysicsMode, Simulator, StepSettings};
 use hisrl_envs::presets;
 use hisrl_envs::roads::{Iso8608Class, Iso8608Config, Iso8608Road};
 use hisrl_envs::scenario::{record, run_bump, BumpRun, BumpScenario};
@@ -37,6 +37,7 @@ fn bump_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
     let fine = StepSettings {
         max_substep: 1e-5,
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..default.clone()
     };
     for name in presets::suspension_names() {
@@ -45,7 +46,9 @@ fn bump_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
             let reference = run(name, scenario, fine.clone());
             for ((key, a), (_, b)) in peaks(&coarse).iter().zip(peaks(&reference).iter()) {
                 if *b == 0.0 {
-                    assert_eq!(*a, 0.0, "{name} {scenario:?} {key}");
+                    // an exact zero of RK4 (roll on the symmetric bump) is rounding-level
+                    // for the implicit step, whose LU pivots across the mirror plane
+                    assert!(a.abs() < 1e-9, "{name} {scenario:?} {key}: {a}");
                     continue;
                 }
                 let err = (a - b).abs() / b.abs();
@@ -64,11 +67,13 @@ fn a_loose_tolerance_would_fail_the_convergence_check() {
     // guards the test above: the check can fail (error control off, steps at the stability cap)
     let loose = StepSettings {
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..StepSettings::default()
     };
     let fine = StepSettings {
         max_substep: 1e-5,
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..StepSettings::default()
     };
     let a = run("his-paper", BumpScenario::BumpBoth, loose).peak_acc;
@@ -100,6 +105,7 @@ fn random_road_rms_figures_converge_for_every_preset_that_does_not_cavitate() {
     let fine = StepSettings {
         max_substep: 2e-5,
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..default.clone()
     };
     for name in ["passive", "his-paper-precharged", "his-classic"] {

@@ -213,3 +213,38 @@ fn no_aliasing_above_the_low_pass() {
         assert!(est < law, "band {lo}-{hi}: the low-pass must attenuate");
     }
 }
+
+#[test]
+fn between_grid_points_the_road_is_c1_and_its_slope_is_the_derivative_of_its_height() {
+    let cfg = config(Iso8608Class::E, 3);
+    let mut road = Iso8608Road::new(cfg.clone()).unwrap();
+    let dx = cfg.dx;
+    for k in 1..400 {
+        let at = k as f64 * dx;
+        // continuity of the slope across the grid point (a linear interpolation jumps here by
+        // the change of the grid difference, ~1e-2 on class E)
+        let eps = 1e-9 * dx;
+        let (before, after) = (road.sample(at - eps), road.sample(at + eps));
+        for i in 0..2 {
+            assert!(
+                (before.slope[i] - after.slope[i]).abs() < 1e-6,
+                "slope jumps at grid point {k}: {} vs {}",
+                before.slope[i],
+                after.slope[i]
+            );
+        }
+        // central difference over ±1 % of a cell: its own error h² z'''/6 is up to ~2e-4 of
+        // the grid slopes (z''' ≲ 12 |m| / dx²); a wrong slope formula is off by ~1e-2
+        let x = at + 0.37 * dx;
+        let h = 0.01 * dx;
+        let (lo, mid, hi) = (road.sample(x - h), road.sample(x), road.sample(x + h));
+        for i in 0..2 {
+            let d = (hi.height[i] - lo.height[i]) / (2.0 * h);
+            assert!(
+                (d - mid.slope[i]).abs() < 5e-5 + 1e-3 * mid.slope[i].abs(),
+                "slope {} vs derivative {d} at {x}",
+                mid.slope[i]
+            );
+        }
+    }
+}

@@ -4,7 +4,7 @@
 //! pressure floor hold.
 use hisrl_envs::manoeuvre::{Manoeuvre, ManoeuvreKind, G};
 use hisrl_envs::metrics::Metrics;
-use hisrl_envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
+use hisrl_envs::physics::{HalfCarModel, Integrator, PhysicsMode, Simulator, StepSettings};
 use hisrl_envs::presets;
 use hisrl_envs::roads::EventRoad;
 use hisrl_envs::scenario::{record, Trajectory};
@@ -91,6 +91,7 @@ fn fishhook_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
     let fine = StepSettings {
         max_substep: 1e-5,
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..StepSettings::default()
     };
     for name in ["passive", "his-classic", "his-paper-precharged"] {

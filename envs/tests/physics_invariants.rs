@@ -1,6 +1,6 @@
 //! The invariants of `physics.md` › Invariants, each a test, for every preset.
 use hisrl_envs::physics::{
-    HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings, SuspensionConfig,
+    HalfCarModel, Inputs, Integrator, PhysicsMode, Simulator, StepSettings, SuspensionConfig,
 };
 use hisrl_envs::presets;
 use hisrl_envs::roads::EventRoad;
@@ -116,19 +116,40 @@ fn passive_modes_match_the_hand_derived_quarter_cars() {
 #[test]
 fn symmetric_input_gives_zero_roll_in_every_layout() {
     for name in all() {
-        let mut s = sim(name, PhysicsMode::Nonlinear);
-        let traj = run_bump(&mut s, BumpScenario::BumpBoth, &BumpRun::default()).unwrap();
-        assert!(
-            traj.metrics.peak_body > 0.01,
-            "{name}: the bump must move the body"
-        );
-        for row in &traj.rows {
-            assert_eq!(row.heave[1], 0.0, "{name}: roll at t = {}", row.t);
-            assert_eq!(
-                row.heave[2], row.heave[3],
-                "{name}: wheels differ at t = {}",
-                row.t
+        for method in [Integrator::Rk4, Integrator::RosenbrockW] {
+            let m = model(name);
+            let settings = StepSettings {
+                method,
+                ..StepSettings::default()
+            };
+            let mut s = Simulator::new(m, PhysicsMode::Nonlinear, settings).unwrap();
+            let traj = run_bump(&mut s, BumpScenario::BumpBoth, &BumpRun::default()).unwrap();
+            assert!(
+                traj.metrics.peak_body > 0.01,
+                "{name}: the bump must move the body"
             );
+            for row in &traj.rows {
+                match method {
+                    // RK4 only adds mirror-equal terms: exact
+                    Integrator::Rk4 => {
+                        assert_eq!(row.heave[1], 0.0, "{name}: roll at t = {}", row.t);
+                        assert_eq!(row.heave[2], row.heave[3], "{name}: wheels at {}", row.t);
+                    }
+                    // the LU of the implicit step pivots across the mirror plane, so rounding
+                    // (1e-16 of the ~1e-2 m states) leaks into the antisymmetric modes, and the
+                    // switching laws (cavitation floor, friction clamp) amplify it: measured
+                    // ≤ 1.3e-9 (m, rad) on the 1-atm his-paper, ≤ 5e-11 on the precharged ones;
+                    // 1e-8 is 1e-6 of the motion
+                    _ => {
+                        assert!(row.heave[1].abs() < 1e-8, "{name}: roll at t = {}", row.t);
+                        assert!(
+                            (row.heave[2] - row.heave[3]).abs() < 1e-8,
+                            "{name}: wheels at {}",
+                            row.t
+                        );
+                    }
+                }
+            }
         }
     }
 }
@@ -159,6 +180,7 @@ fn energy_drift(m: &HalfCarModel, refine: f64) -> (f64, f64) {
     let settings = StepSettings {
         max_substep: 1e-4 / refine,
         tolerance: 1e3,
+        method: Integrator::Rk4,
         ..StepSettings::default()
     };
     let mut s = Simulator::new(m.clone(), PhysicsMode::Nonlinear, settings).unwrap();

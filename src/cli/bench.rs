@@ -147,7 +147,9 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     count("--threads", threads, MAX_THREADS, "1 to 256")?;
     eprintln!("benchmarking {} ({} s per figure)…", args.env, args.seconds);
-    let nonlinear = single(&mut make(&args.env, &[])?, args.seconds);
+    let mut env = make(&args.env, &[])?;
+    let integrator = env.simulator().integrator().name();
+    let nonlinear = single(&mut env, args.seconds);
     let linear = single(
         &mut make(&args.env, &["physics=\"linear\"".into()])?,
         args.seconds,
@@ -159,6 +161,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear,
+        "env_nonlinear_integrator": integrator,
         "env_linear_steps_per_s": linear,
         "vec_env_steps_per_s": vecn,
         "vec_env_threads": threads,
@@ -173,7 +176,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         println!("{}", to_json(&report, "bench")?);
     } else {
         println!("{} on this machine:", args.env);
-        println!("  one env, nonlinear physics     {nonlinear:>12.0} steps/s");
+        println!("  one env, nonlinear physics     {nonlinear:>12.0} steps/s ({integrator})");
         println!("  one env, linear physics        {linear:>12.0} steps/s");
         println!("  VecEnv of 8, 1 thread          {vec1:>12.0} steps/s");
         println!(

@@ -8,7 +8,7 @@ pub use hydraulic_network::{
 pub use impedance::impedance_response;
 pub use linear::{LinearModel, Mode};
 pub use model::{HalfCarModel, Inputs, Signals, StateLayout};
-pub use simulator::{PhysicsMode, Simulator, StepSettings};
+pub use simulator::{Integrator, PhysicsMode, Simulator, StepSettings};
 pub use suspension::SuspensionConfig;
 pub use vehicle::{StrutConfig, TyreConfig, VehicleConfig};
 
@@ -17,6 +17,7 @@ mod hydraulic_network;
 mod impedance;
 mod linear;
 mod model;
+mod rosenbrock;
 mod simulator;
 mod suspension;
 mod vehicle;

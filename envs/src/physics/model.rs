@@ -141,6 +141,14 @@ pub(crate) struct Scratch {
     dd: Vec<f64>,
 }
 
+impl Scratch {
+    /// Whether the last right-hand side evaluated had a node at the cavitation floor.
+    #[inline]
+    pub(crate) fn any_cavitated(&self) -> bool {
+        self.cavitated.iter().any(|&c| c)
+    }
+}
+
 /// The half car with its suspension, ready to evaluate.
 #[derive(Clone, Debug)]
 pub struct HalfCarModel {
@@ -525,6 +533,20 @@ impl HalfCarModel {
             s.extend(net.nodes.iter().map(|n| 1e5 * n.law.compliance));
         }
         s.extend(std::iter::repeat_n(1e-5, lay.n_flows));
+        s
+    }
+
+    /// [`Self::error_scales`] with each node's content scale taken at its tangent compliance
+    /// at `p₀` (gas and air included): the content that moves the node by 1 bar where it
+    /// sits, so an accumulator's gas volume is not held to the liquid's 1-bar content.
+    pub(crate) fn tangent_error_scales(&self) -> Vec<f64> {
+        let mut s = self.error_scales();
+        if let Some(net) = &self.network {
+            let off = self.layout.content();
+            for (j, n) in net.nodes.iter().enumerate() {
+                s[off + j] = 1e5 * n.law.compliance.max(n.law.tangent_compliance(n.p0));
+            }
+        }
         s
     }
 

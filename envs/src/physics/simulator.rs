@@ -1,6 +1,8 @@
 //! Time stepping of the half car over one control interval: the nonlinear model by classical
-//! RK4 on sub-steps sized from the model's stiffness bound, or the linear model by its exact
-//! discretisation (matrix exponential; inputs held, road heights linear over the interval).
+//! RK4 on sub-steps sized from the model's stiffness bound or by the linearly implicit
+//! Rosenbrock-W method of [`super::rosenbrock`] (precharged networks, see [`Integrator`]), or
+//! the linear model by its exact discretisation (matrix exponential; inputs held, road heights
+//! linear over the interval).
 //!
 //! Sub-steps (nonlinear): classical RK4 with an embedded error estimate and a hard stability
 //! cap. `ρ₀` bounds the Jacobian's spectral radius at the equilibrium volumes for any pressure
@@ -20,6 +22,7 @@ use nalgebra::DMatrix;
 
 use super::linear::LinearModel;
 use super::model::{HalfCarModel, Inputs, RoadInput, Scratch, Signals};
+use super::rosenbrock::RosenbrockW;
 use crate::error::{positive, ConfigError, SimError};
 use crate::roads::Road;
 
@@ -39,16 +42,41 @@ pub enum PhysicsMode {
 pub struct StepSettings {
     /// Control interval [s] (200 Hz by default).
     pub control_dt: f64,
-    /// Largest RK4 sub-step, for accuracy [s].
+    /// Largest RK4 sub-step, for accuracy [s] (Rosenbrock-W sub-steps are bounded by the
+    /// control interval and their error only).
     pub max_substep: f64,
     /// RK4 stability budget `|λ|_max · h` (the RK4 region reaches 2.78 on the real and 2.83
     /// on the imaginary axis; 2.5 keeps a margin) [–].
     pub stability_budget: f64,
-    /// Local error tolerance, relative to the per-state scales [–] (chosen by the
+    /// RK4 local error tolerance, relative to the per-state scales [–] (chosen by the
     /// convergence test: bump peaks within 1 % of a fixed-step RK4 reference at 1e-5 s; at
     /// 30 mm²/s the 1-atm his-paper's cavity collapse on bump-right needs 2e-3: 1e-2 gave 3.0 %,
     /// 3e-3 0.8 %, 2e-3 0.2 % on its peak acceleration).
     pub tolerance: f64,
+    /// Which integrator steps the nonlinear model.
+    pub method: Integrator,
+    /// Local error tolerance of the Rosenbrock-W sub-steps, relative to the per-state scales
+    /// (node contents at their tangent compliance) [–]: 0.1 keeps every bump peak of the
+    /// precharged presets within 0.5 % of the fine RK4 reference (0.3 gave 2.0 % on
+    /// his-classic's lowest pressure, 1.0 gave 3.2 %).
+    pub w_tolerance: f64,
+    /// Control intervals a Rosenbrock-W Jacobian is kept before it is taken again (a rejected
+    /// step takes it again at once) [–]: 16 measured ~8 % faster than 8 on his-classic and as
+    /// accurate; a W-method keeps its order with any Jacobian.
+    pub jacobian_refresh: usize,
+}
+
+/// The integrator of the nonlinear model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Rosenbrock-W for a hydraulic network precharged to at least 1 MPa at every node, RK4
+    /// otherwise (see [`Integrator::resolve`]).
+    Auto,
+    /// Explicit RK4 with an embedded error estimate and the stability cap (the reference).
+    Rk4,
+    /// Linearly implicit ROS34PW2 with a finite-difference Jacobian (see [`super::rosenbrock`]).
+    RosenbrockW,
 }
 
 impl Default for StepSettings {
@@ -58,6 +86,9 @@ impl Default for StepSettings {
             max_substep: 0.001,
             stability_budget: 2.5,
             tolerance: 2e-3,
+            method: Integrator::Auto,
+            w_tolerance: 0.1,
+            jacobian_refresh: 16,
         }
     }
 }
@@ -82,7 +113,51 @@ impl StepSettings {
             });
         }
         positive("step.tolerance", self.tolerance)?;
+        positive("step.w_tolerance", self.w_tolerance)?;
+        if !(1..=1000).contains(&self.jacobian_refresh) {
+            return Err(ConfigError::OutOfRange {
+                field: "step.jacobian_refresh".into(),
+                value: self.jacobian_refresh as f64,
+                accepted: "1…1000 control intervals",
+            });
+        }
         Ok(())
+    }
+}
+
+/// Node pressure at equilibrium [Pa absolute] from which `auto` picks Rosenbrock-W.
+const PRECHARGED: f64 = 1.0e6;
+
+impl Integrator {
+    /// The name as written in settings (`auto`, `rk4`, `rosenbrock-w`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Rk4 => "rk4",
+            Self::RosenbrockW => "rosenbrock-w",
+        }
+    }
+
+    /// The integrator `auto` stands for on `model` (the others stand for themselves). Measured
+    /// on class-C roads at 15 m/s (`hisrl bench`): Rosenbrock-W steps `his-classic` 2× and
+    /// `his-paper-precharged` 1.2× faster than RK4, at bump peaks within 0.5 % of the fine
+    /// reference. RK4 stays faster on the passive car (not stiff: RK4 needs ~6 sub-steps, W
+    /// ~7 plus its Jacobians) and on the 1-atm networks, whose air compliance `K/p²` and
+    /// cavities leave the W-step's error estimate unreliable (58 % on a bump's peak
+    /// acceleration) and make it take small steps anyway.
+    pub fn resolve(self, model: &HalfCarModel) -> Self {
+        match self {
+            Self::Auto => {
+                let precharged =
+                    (0..model.layout().n_nodes).all(|j| model.initial_pressure(j) >= PRECHARGED);
+                if model.layout().n_nodes > 0 && precharged {
+                    Self::RosenbrockW
+                } else {
+                    Self::Rk4
+                }
+            }
+            other => other,
+        }
     }
 }
 
@@ -168,6 +243,11 @@ pub struct Simulator {
     scratch: Scratch,
     signals: Signals,
     linear: Option<DiscreteLinear>,
+    rosenbrock: RosenbrockW,
+    /// The integrator `settings.method` resolved for this model.
+    method: Integrator,
+    /// Step level `k` (`h = control_dt / 2^k`) the next Rosenbrock-W sub-step starts from.
+    level: usize,
 }
 
 impl Simulator {
@@ -196,6 +276,8 @@ impl Simulator {
             (mode == PhysicsMode::Linear).then(|| DiscreteLinear::new(&model, settings.control_dt));
         let x_eq = model.equilibrium();
         let error_scale = model.error_scales();
+        let w_scale = model.tangent_error_scales();
+        let settings_method = settings.method.resolve(&model);
         let mut sim = Self {
             scratch: model.scratch(),
             x: x_eq.clone(),
@@ -218,6 +300,9 @@ impl Simulator {
             dx: vec![0.0; n],
             signals: Signals::default(),
             linear,
+            rosenbrock: RosenbrockW::new(n, &w_scale),
+            method: settings_method,
+            level: 0,
         };
         sim.reset();
         Ok(sim)
@@ -228,6 +313,8 @@ impl Simulator {
         self.x.copy_from_slice(&self.x_eq);
         self.h_last = f64::INFINITY;
         self.err_prev = 1.0;
+        self.rosenbrock.invalidate();
+        self.level = 0;
         self.t = 0.0;
         self.position = 0.0;
         let road = RoadInput::default();
@@ -250,12 +337,17 @@ impl Simulator {
         &self.settings
     }
 
-    /// RK4 sub-steps accepted in the last control interval (nonlinear mode).
+    /// The integrator stepping the nonlinear model (`auto` resolved).
+    pub fn integrator(&self) -> Integrator {
+        self.method
+    }
+
+    /// Sub-steps accepted in the last control interval (nonlinear mode).
     pub fn substeps(&self) -> usize {
         self.substeps
     }
 
-    /// RK4 sub-steps rejected (retried smaller) in the last control interval.
+    /// Sub-steps rejected (retried smaller) in the last control interval.
     pub fn rejected_substeps(&self) -> usize {
         self.rejected
     }
@@ -296,6 +388,7 @@ impl Simulator {
             });
         }
         self.x.copy_from_slice(x);
+        self.rosenbrock.invalidate();
         Ok(())
     }
 
@@ -367,7 +460,21 @@ impl Simulator {
         self.backup.copy_from_slice(&self.x);
         let dt = self.settings.control_dt;
         let end_road = match self.mode {
-            PhysicsMode::Nonlinear => self.step_nonlinear(inputs, road, speed),
+            PhysicsMode::Nonlinear => match self.method {
+                Integrator::Rk4 | Integrator::Auto => self.step_nonlinear(inputs, road, speed),
+                Integrator::RosenbrockW => match self.step_rosenbrock(inputs, road, speed) {
+                    Some(end) => end,
+                    None => {
+                        // a cavity: its collapse is a pressure jump the linearly implicit
+                        // step does not follow; this interval goes to RK4 from its start
+                        self.x.copy_from_slice(&self.backup);
+                        let w_substeps = self.substeps;
+                        let end = self.step_nonlinear(inputs, road, speed);
+                        self.substeps += w_substeps;
+                        end
+                    }
+                },
+            },
             PhysicsMode::Linear => self.step_linear(inputs, road, speed),
         };
         if self.x.iter().any(|v| !v.is_finite()) {
@@ -457,6 +564,89 @@ impl Simulator {
         }
         self.h_last = h;
         r0
+    }
+
+    /// One control interval of Rosenbrock-W sub-steps `h = dt / 2^k`: a step may double only
+    /// where it starts on its own grid, so the sub-steps tile the interval exactly; a rejected
+    /// step first retakes the Jacobian at its start, then halves (or more, by the error).
+    /// `None` when a stage met a cavitated node (the caller redoes the interval by RK4).
+    fn step_rosenbrock(
+        &mut self,
+        inputs: &Inputs,
+        road: &mut dyn Road,
+        speed: f64,
+    ) -> Option<RoadInput> {
+        let dt = self.settings.control_dt;
+        let tol = self.settings.w_tolerance;
+        let w = &mut self.rosenbrock;
+        let max_level = w.max_level();
+        let m = &self.model;
+        let start = Self::road_input(road, self.position, speed);
+        if !w.has_jacobian() || w.jacobian_age >= self.settings.jacobian_refresh {
+            w.refresh_jacobian(m, &self.x, inputs, &start, &mut self.scratch);
+        }
+        let mut fresh = w.jacobian_age == 0;
+        w.jacobian_age += 1;
+        self.substeps = 0;
+        self.rejected = 0;
+        // time in ticks of dt / 2^max_level
+        let full = 1usize << max_level;
+        let mut ticks = 0usize;
+        let mut level = self.level;
+        while ticks < full {
+            let span = 1usize << (max_level - level);
+            let h = dt / (1usize << level) as f64;
+            let x0 = self.position + speed * dt * ticks as f64 / full as f64;
+            let outcome = w.step(
+                m,
+                &self.x,
+                &mut self.x_new,
+                inputs,
+                &mut |theta| Self::road_input(road, x0 + theta * h * speed, speed),
+                level,
+                h,
+                tol,
+                &mut self.scratch,
+            );
+            if outcome.cavitated {
+                return None;
+            }
+            let err = outcome.error;
+            if outcome.solved && (err <= 1.0 || level == max_level) {
+                std::mem::swap(&mut self.x, &mut self.x_new);
+                ticks += span;
+                self.substeps += 1;
+                // the embedded error is O(h³): doubling multiplies it by ~8
+                if err < 0.09 && level > 0 && ticks.is_multiple_of(2 * span) {
+                    level -= 1;
+                } else if err > 0.7 && level < max_level {
+                    level += 1;
+                }
+            } else {
+                self.rejected += 1;
+                if !fresh {
+                    let r = Self::road_input(road, x0, speed);
+                    w.refresh_jacobian(m, &self.x, inputs, &r, &mut self.scratch);
+                    fresh = true;
+                } else {
+                    let mut factor = if !outcome.solved {
+                        0.5
+                    } else if err.is_finite() {
+                        0.9 * err.powf(-1.0 / 3.0)
+                    } else {
+                        0.0
+                    };
+                    level += 1;
+                    while factor < 0.5 && level < max_level {
+                        factor *= 2.0;
+                        level += 1;
+                    }
+                    level = level.min(max_level);
+                }
+            }
+        }
+        self.level = level;
+        Some(Self::road_input(road, self.position + speed * dt, speed))
     }
 
     fn step_linear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {

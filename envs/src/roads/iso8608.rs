@@ -7,7 +7,7 @@
 //! `G(n) = G_d(n₀) n₀² / (n² + n₀₀²)` is the ISO law above `n₀₀`. It is generated exactly
 //! (AR(1): `z_{k+1} = φ z_k + √(σ² (1 − φ²) / 2a) ξ_k`, `φ = e^{−a dx}`) on a fixed grid `dx`
 //! into a ring buffer, smoothed by a one-pole spatial low-pass (anti-alias, tyre enveloping)
-//! and interpolated linearly at the contact points: the road is a function of (seed, x) only.
+//! and interpolated by cubic Hermite splines (C¹) at the contact points: the road is a function of (seed, x) only.
 //! Heights are relative to the profile at x = 0, so a car at equilibrium starts on it level.
 //!
 //! Left/right: `z_i = c + e_i`. The independent parts `e_i` are OU processes with corner
@@ -448,17 +448,42 @@ impl Iso8608Road {
 }
 
 impl Road for Iso8608Road {
-    /// Linear interpolation of the grid at `x` [m] (x < 0 reads x = 0); 0 at x = 0.
+    /// Cubic Hermite (Catmull–Rom) interpolation of the grid at `x` [m] (x < 0 reads x = 0); 0
+    /// at x = 0. With `u = x/dx = k + w` and the grid slopes `m_k = (z_{k+1} − z_{k−1}) / 2`
+    /// (one-sided at k = 0), `z(x) = h₀₀ z_k + h₁₀ m_k + h₀₁ z_{k+1} + h₁₁ m_{k+1}`: height and
+    /// slope are continuous, so the road rate the tyre sees has no jumps at grid points (a
+    /// jump every `dx / v` ≈ 1.3 ms at 15 m/s would make every adaptive integrator step on the
+    /// grid).
     fn sample(&mut self, x: f64) -> TrackSample {
         let u = (x.max(0.0)) / self.cfg.dx;
         let k = u.floor() as usize;
         let w = u - k as f64;
         let a = self.grid(k);
         let b = self.grid(k + 1);
+        let c = self.grid(k + 2);
+        let before = if k == 0 { None } else { Some(self.grid(k - 1)) };
+        let (w2, w3) = (w * w, w * w * w);
+        let (h00, h10, h01, h11) = (
+            2.0 * w3 - 3.0 * w2 + 1.0,
+            w3 - 2.0 * w2 + w,
+            -2.0 * w3 + 3.0 * w2,
+            w3 - w2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * w2 - 6.0 * w,
+            3.0 * w2 - 4.0 * w + 1.0,
+            -6.0 * w2 + 6.0 * w,
+            3.0 * w2 - 2.0 * w,
+        );
         let mut s = TrackSample::default();
         for i in 0..2 {
-            s.height[i] = a[i] + w * (b[i] - a[i]);
-            s.slope[i] = (b[i] - a[i]) / self.cfg.dx;
+            let m0 = match before {
+                Some(z) => 0.5 * (b[i] - z[i]),
+                None => b[i] - a[i],
+            };
+            let m1 = 0.5 * (c[i] - a[i]);
+            s.height[i] = h00 * a[i] + h10 * m0 + h01 * b[i] + h11 * m1;
+            s.slope[i] = (d00 * a[i] + d10 * m0 + d01 * b[i] + d11 * m1) / self.cfg.dx;
         }
         s
     }
