@@ -123,3 +123,92 @@ fn random_road_rms_figures_converge_for_every_preset_that_does_not_cavitate() {
         }
     }
 }
+
+#[test]
+fn a_loose_rosenbrock_tolerance_would_fail_the_convergence_check() {
+    // guards the bump test for the implicit sub-steps: at 30× the default tolerance the
+    // lowest pressure on his-classic's bump drifts by more than 1 %
+    let loose = StepSettings {
+        method: Integrator::RosenbrockW,
+        w_tolerance: 3.0,
+        ..StepSettings::default()
+    };
+    let fine = StepSettings {
+        max_substep: 1e-5,
+        tolerance: 1e3,
+        method: Integrator::Rk4,
+        ..StepSettings::default()
+    };
+    let a = run("his-classic", BumpScenario::BumpBoth, loose);
+    let b = run("his-classic", BumpScenario::BumpBoth, fine);
+    let worst = peaks(&a)
+        .iter()
+        .zip(peaks(&b).iter())
+        .filter(|(_, (_, y))| *y != 0.0)
+        .map(|((_, x), (_, y))| (x - y).abs() / y.abs())
+        .fold(0.0, f64::max);
+    assert!(worst > 0.01, "worst peak error {:.3} %", 100.0 * worst);
+}
+
+#[test]
+fn auto_steps_precharged_networks_implicitly_and_the_rest_by_rk4() {
+    for (name, expected) in [
+        ("passive", Integrator::Rk4),
+        ("his-paper", Integrator::Rk4),
+        ("his-paper-valves", Integrator::Rk4),
+        ("his-paper-precharged", Integrator::RosenbrockW),
+        ("his-classic", Integrator::RosenbrockW),
+    ] {
+        let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+        let s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+        assert_eq!(s.integrator(), expected, "{name}");
+    }
+}
+
+#[test]
+fn a_reset_forgets_the_jacobian_so_a_rerun_repeats_the_first_bit_for_bit() {
+    let m = HalfCarModel::new(&presets::suspension("his-classic").unwrap()).unwrap();
+    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+    // the Jacobian, its age and the step level are history: a reset must drop all three
+    let inputs = hisrl_envs::physics::Inputs::default();
+    let mut trace = |s: &mut Simulator| {
+        let mut road = Iso8608Road::new(Iso8608Config {
+            class: Iso8608Class::A,
+            seed: 11,
+            ..Iso8608Config::default()
+        })
+        .unwrap();
+        let mut out = Vec::new();
+        for _ in 0..300 {
+            s.step(&inputs, &mut road, 10.0).unwrap();
+            out.extend(s.state().iter().map(|v| v.to_bits()));
+        }
+        out
+    };
+    let first = trace(&mut s);
+    s.reset();
+    assert_eq!(first, trace(&mut s));
+}
+
+#[test]
+fn rosenbrock_settings_out_of_range_are_refused_by_name() {
+    for (settings, field) in [
+        (
+            StepSettings {
+                w_tolerance: 0.0,
+                ..StepSettings::default()
+            },
+            "step.w_tolerance",
+        ),
+        (
+            StepSettings {
+                jacobian_refresh: 0,
+                ..StepSettings::default()
+            },
+            "step.jacobian_refresh",
+        ),
+    ] {
+        let err = settings.validate().unwrap_err().to_string();
+        assert!(err.contains(field), "{err}");
+    }
+}
