@@ -780,12 +780,17 @@ fn paper_writes_the_report_table_and_figures() {
         ((col(1) - col(0)) - (peak("HIS") - peak("passive"))).abs() < 1e-9,
         "{peaks:?}"
     );
-    assert!(
-        v["results"]["road-C"]["HIS + QNN"]["rms_acc_w"]
-            .as_f64()
-            .unwrap()
-            > 0.0
-    );
+    // the paper-objective QNN (default: the shipped checkpoints/emulator-paper) and PPO
+    for cfg in ["HIS + QNN", "HIS + PPO"] {
+        assert!(
+            v["results"]["road-C"][cfg]["rms_acc_w"].as_f64().unwrap() > 0.0,
+            "{cfg}"
+        );
+    }
+    assert!(v["paper_policy"]
+        .as_str()
+        .unwrap()
+        .contains("emulator-paper"));
     let md = std::fs::read_to_string(out.join("paper.md")).unwrap();
     assert!(md.contains("Where we agree with the paper"));
     for png in [
@@ -819,6 +824,23 @@ fn paper_writes_the_report_table_and_figures() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(says), "{err}");
     }
+    // a paper-objective QNN of another suspension is refused, naming both
+    let classic = untrained_policy("HisClassic-Active-v0", &[8], 3, &dir.path().join("c.json"));
+    let o = hisrl(&[
+        "paper",
+        "--policy",
+        policy.to_str().unwrap(),
+        "--paper-policy",
+        classic.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("his-classic") && err.contains("his-paper"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -1,7 +1,9 @@
-//! `hisrl paper`: the paper's study end to end on `his-paper` — the passive car, the HIS and
-//! the HIS with a QNN controller on `bump-both`, `bump-right` (10 cm, 15 m/s) and a class-C
-//! random road; peak displacements beside the paper's own numbers (Figs 11–15), ISO 2631
-//! comfort, plots in the style of the paper's figures and a `paper.md` report.
+//! `hisrl paper`: the paper's study end to end on `his-paper` — the passive car, the HIS, the
+//! HIS with the QNN trained for the paper's objective (the emulator trainer, bump position cost)
+//! and, beside it, the HIS with the PPO comfort QNN — on `bump-both`, `bump-right` (10 cm,
+//! 15 m/s) and a class-C random road; peak displacements beside the paper's own numbers
+//! (Figs 11–15), ISO 2631 comfort, plots in the style of the paper's figures and a `paper.md`
+//! report.
 //!
 //! Absolute heights: the paper reports peaks as absolute heights but gives no static heights.
 //! We anchor them on the passive car: the static body and wheel heights are chosen so that our
@@ -12,7 +14,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::envs::controllers::{Controller, Passive};
-use hisrl::envs::env::{env_config, EpisodeSpec, HalfCarEnv, RoadKind};
+use hisrl::envs::env::{env_config, EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl::envs::evaluate::{run_episode, EpisodeRecord};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::roads::Iso8608Class;
@@ -20,7 +22,7 @@ use hisrl::plot::{line_chart, Chart, Series};
 use serde::Serialize;
 
 use super::compare::metric_map;
-use super::controllers::policy_path;
+use super::controllers::{load_policy_file, policy_path};
 use super::output::{create_dir, to_json, write_json, Written};
 use super::paper_sensitivity::{run_sensitivity, sensitivity_markdown};
 use super::train::{self, TrainArgs};
@@ -29,10 +31,15 @@ use super::CliError;
 /// Arguments of `hisrl paper`.
 #[derive(Debug, Args)]
 pub struct PaperArgs {
-    /// The HIS + QNN controller: a policy file or checkpoint directory trained on
+    /// The HIS + PPO comfort controller: a policy file or checkpoint directory trained on
     /// HisPaper-Active-v0.
     #[arg(long, default_value = "checkpoints/ppo-his")]
     policy: PathBuf,
+    /// The HIS + QNN trained for the paper's objective (bump position cost, e.g. by the
+    /// emulator trainer): a policy file or checkpoint directory of an env on `his-paper` with
+    /// active strut forces; run on the env it pins, under each scenario.
+    #[arg(long, default_value = "checkpoints/emulator-paper")]
+    paper_policy: PathBuf,
     /// Train a fresh controller first (PPO, the recipe of checkpoints/ppo-his — the
     /// passive-car config on HisPaper-Active-v0 — into `--out`/train) and use it instead of
     /// `--policy`.
@@ -49,8 +56,8 @@ pub struct PaperArgs {
     json: bool,
 }
 
-/// The three configurations of the study, in order.
-pub const CONFIGS: [&str; 3] = ["passive", "HIS", "HIS + QNN"];
+/// The configurations of the study, in order: the paper's three, then the PPO comfort QNN.
+pub const CONFIGS: [&str; 4] = ["passive", "HIS", "HIS + QNN", "HIS + PPO"];
 
 /// One row of the paper's peak table.
 #[derive(Clone, Copy, Debug)]
@@ -116,16 +123,16 @@ pub struct PeakRow {
     pub label: String,
     /// The paper's values [m].
     pub paper: [f64; 3],
-    /// Our peaks, anchored to the paper's absolute heights [m].
-    pub ours_absolute: [f64; 3],
-    /// Our peak displacements from static equilibrium [m].
-    pub ours_displacement: [f64; 3],
+    /// Our peaks, anchored to the paper's absolute heights, per [`CONFIGS`] [m].
+    pub ours_absolute: [f64; 4],
+    /// Our peak displacements from static equilibrium, per [`CONFIGS`] [m].
+    pub ours_displacement: [f64; 4],
     /// The paper's changes vs passive (HIS, HIS + QNN) [–].
     pub paper_change: [f64; 2],
-    /// Ours [–].
-    pub ours_change: [f64; 2],
-    /// HIS + QNN vs HIS, the paper's and ours (displacement from the same static height) [–].
-    pub qnn_vs_his: [f64; 2],
+    /// Ours (HIS, HIS + QNN, HIS + PPO) [–].
+    pub ours_change: [f64; 3],
+    /// HIS + QNN vs HIS: the paper's, ours, and ours for HIS + PPO (absolute heights) [–].
+    pub qnn_vs_his: [f64; 3],
 }
 
 fn value(results: &Results, scenario: &str, config: &str, metric: &str) -> f64 {
@@ -146,18 +153,22 @@ pub fn peak_table(results: &Results) -> Vec<PeakRow> {
     PAPER_PEAKS
         .iter()
         .map(|p| {
-            let d: [f64; 3] =
+            let d: [f64; 4] =
                 std::array::from_fn(|i| value(results, p.scenario, CONFIGS[i], p.metric));
             let h = if p.body { anchor_body } else { anchor_wheel };
-            let abs: [f64; 3] = std::array::from_fn(|i| h + d[i]);
+            let abs: [f64; 4] = std::array::from_fn(|i| h + d[i]);
             PeakRow {
                 label: p.label.into(),
                 paper: p.paper,
                 ours_absolute: abs,
                 ours_displacement: d,
                 paper_change: [p.paper[1] / p.paper[0] - 1.0, p.paper[2] / p.paper[0] - 1.0],
-                ours_change: [abs[1] / abs[0] - 1.0, abs[2] / abs[0] - 1.0],
-                qnn_vs_his: [p.paper[2] / p.paper[1] - 1.0, abs[2] / abs[1] - 1.0],
+                ours_change: std::array::from_fn(|i| abs[i + 1] / abs[0] - 1.0),
+                qnn_vs_his: [
+                    p.paper[2] / p.paper[1] - 1.0,
+                    abs[2] / abs[1] - 1.0,
+                    abs[3] / abs[1] - 1.0,
+                ],
             }
         })
         .collect()
@@ -174,27 +185,27 @@ fn direction(x: f64) -> &'static str {
 }
 
 /// The report (markdown) from the results and the peak table.
-pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
+pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &str) -> String {
     let mut s = String::from("# The paper's study, reproduced with hisrl\n\n");
     s += &format!(
-        "Passive car (`passive` preset), HIS (`his-paper`, 1 atm, no dampers, zero actuator force) and HIS + QNN (`his-paper` with the active-force QNN `{policy}`), on the paper's 10 cm bump at 15 m/s under both wheels and under the right wheel, and on a class-C random road (held-out seed 10⁹, 10 s). Every run starts in static equilibrium (the settled state the paper plots from t = 3 s on), the bump arrives at 0.5 s.\n\n"
+        "Passive car (`passive` preset), HIS (`his-paper`, 1 atm, no dampers, zero actuator force), HIS + QNN (`his-paper` with ±2 kN strut forces from the QNN `{paper_policy}`, trained for what the paper trained for: body and wheel positions on the bump, through a learned plant emulator, eq 21) and, beside them, HIS + PPO (the same HIS with the QNN `{ppo}`, trained by PPO for ISO 2631 comfort on random roads), on the paper's 10 cm bump at 15 m/s under both wheels and under the right wheel, and on a class-C random road (held-out seed 10⁹, 10 s). Every run starts in static equilibrium (the settled state the paper plots from t = 3 s on), the bump arrives at 0.5 s.\n\n"
     );
     s += "## Peak overshoot (the paper's Figs 11–15)\n\n";
     s += "Absolute heights are anchored: the static body and wheel heights are set so that our passive `bump-both` peaks equal the paper's 0.73 m and 0.30 m; every other absolute number is a prediction. Displacements are from static equilibrium.\n\n";
-    s += "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN [m] | ours displacement [mm] | HIS, HIS+QNN vs passive: paper | ours | HIS+QNN vs HIS: paper / ours |\n|---|---|---|---|---|---|---|\n";
+    s += "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN / HIS+PPO [m] | ours displacement [mm] | HIS, HIS+QNN vs passive: paper | ours | HIS+QNN vs HIS: paper / ours (HIS+PPO vs HIS) |\n|---|---|---|---|---|---|---|\n";
     for r in peaks {
         s += &format!(
-            "| {} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} | {:.1} / {:.1} / {:.1} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % |\n",
+            "| {} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} / {:.3} | {:.1} / {:.1} / {:.1} / {:.1} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % ({:+.1} %) |\n",
             r.label,
             r.paper[0], r.paper[1], r.paper[2],
-            r.ours_absolute[0], r.ours_absolute[1], r.ours_absolute[2],
-            1e3 * r.ours_displacement[0], 1e3 * r.ours_displacement[1], 1e3 * r.ours_displacement[2],
+            r.ours_absolute[0], r.ours_absolute[1], r.ours_absolute[2], r.ours_absolute[3],
+            1e3 * r.ours_displacement[0], 1e3 * r.ours_displacement[1], 1e3 * r.ours_displacement[2], 1e3 * r.ours_displacement[3],
             100.0 * r.paper_change[0], 100.0 * r.paper_change[1],
             100.0 * r.ours_change[0], 100.0 * r.ours_change[1],
-            100.0 * r.qnn_vs_his[0], 100.0 * r.qnn_vs_his[1],
+            100.0 * r.qnn_vs_his[0], 100.0 * r.qnn_vs_his[1], 100.0 * r.qnn_vs_his[2],
         );
     }
-    s += "\n## Comfort (ISO 2631) and travel\n\n| scenario | metric | passive | HIS | HIS + QNN |\n|---|---|---|---|---|\n";
+    s += "\n## Comfort (ISO 2631) and travel\n\n| scenario | metric | passive | HIS | HIS + QNN | HIS + PPO |\n|---|---|---|---|---|---|\n";
     for scenario in ["bump-both", "bump-right", "road-C"] {
         for metric in [
             "rms_acc_w",
@@ -256,6 +267,9 @@ pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
     let his_acc = value(results, "road-C", "HIS", "rms_acc_w")
         / value(results, "road-C", "passive", "rms_acc_w")
         - 1.0;
+    let ppo_acc = value(results, "road-C", "HIS + PPO", "rms_acc_w")
+        / value(results, "road-C", "HIS", "rms_acc_w")
+        - 1.0;
     let qnn_acc = value(results, "road-C", "HIS + QNN", "rms_acc_w")
         / value(results, "road-C", "HIS", "rms_acc_w")
         - 1.0;
@@ -270,10 +284,11 @@ pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
         "Even so the HIS body peaks come out below the passive car's, as in the paper."
     };
     s += &format!(
-        "\nWhy. The paper's circuit is closed at 1 atm without dampers; with the fluid's compressibility and entrained air modelled (`physics.md`), it is soft for the first millimetre of stroke and liquid-stiff after it, so the HIS car rides on a much stiffer suspension than the passive car: on the class-C road its weighted heave acceleration is {:+.0} % against the passive car, and under the one-sided bump the falling chambers cavitate ({:.1} % of the time at the pressure floor). {body_sentence} The paper does not say what its QNN actuates; here it adds ±2 kN strut forces learned by PPO for comfort on random roads (not for bump peaks), and changes the road comfort of the HIS by {:+.0} %. The paper's absolute heights depend on static heights it does not give, so only the anchored comparison and the changes are meaningful.\n",
+        "\nWhy. The paper's circuit is closed at 1 atm without dampers; with the fluid's compressibility and entrained air modelled (`physics.md`), it is soft for the first millimetre of stroke and liquid-stiff after it, so the HIS car rides on a much stiffer suspension than the passive car: on the class-C road its weighted heave acceleration is {:+.0} % against the passive car, and under the one-sided bump the falling chambers cavitate ({:.1} % of the time at the pressure floor). {body_sentence} The paper does not say what its QNN actuates; here both QNNs add ±2 kN strut forces. HIS + QNN learned them for the bump's position peaks (the paper's objective, under the right wheel only) and changes the HIS's random-road comfort by {:+.0} %; HIS + PPO learned them for comfort on random roads (not for bump peaks) and changes it by {:+.0} %. The paper's absolute heights depend on static heights it does not give, so only the anchored comparison and the changes are meaningful.\n",
         100.0 * his_acc,
         100.0 * cav,
-        100.0 * qnn_acc
+        100.0 * qnn_acc,
+        100.0 * ppo_acc
     );
     s += "\nPlots: `body_bump_both.png` (Fig 11), `body_bump_right.png` (Fig 12), `wheel_bump_both.png` (Fig 13), `right_wheel_bump_right.png` (Fig 14), `left_wheel_bump_right.png` (Fig 15), `body_acc_road.png` (random road).\n";
     s
@@ -282,7 +297,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], policy: &str) -> String {
 /// One recorded run of `ctl` on `env_id` under scenario `kind` (bumps: 3 s, bump at 0.5 s;
 /// road: 10 s of class C on held-out seed 10⁹).
 fn run(env_id: &str, kind: RoadKind, ctl: &mut dyn Controller) -> Result<EpisodeRecord, CliError> {
-    run_with(env_id, None, kind, ctl)
+    run_with(env_config(env_id, &[])?, None, kind, ctl)
 }
 
 /// [`run`] on `HisPaper-Active-v0` with another suspension (a preset name or `.toml` path).
@@ -291,16 +306,21 @@ pub fn run_on(
     kind: RoadKind,
     ctl: &mut dyn Controller,
 ) -> Result<EpisodeRecord, CliError> {
-    run_with("HisPaper-Active-v0", Some(suspension), kind, ctl)
+    run_with(
+        env_config("HisPaper-Active-v0", &[])?,
+        Some(suspension),
+        kind,
+        ctl,
+    )
 }
 
+/// One run of `ctl` on `cfg` turned into the scenario `kind` (road, speed, bump, length).
 fn run_with(
-    env_id: &str,
+    mut cfg: EnvConfig,
     suspension: Option<&str>,
     kind: RoadKind,
     ctl: &mut dyn Controller,
 ) -> Result<EpisodeRecord, CliError> {
-    let mut cfg = env_config(env_id, &[])?;
     if let Some(s) = suspension {
         cfg.suspension = s.to_string();
     }
@@ -322,6 +342,33 @@ fn run_with(
     Ok(run_episode(&mut env, ctl, spec, true)?)
 }
 
+/// The env config and the loaded policy of the paper-objective QNN `file`: the env it pins,
+/// which must be `his-paper` with active strut forces like the HIS runs (its observation may
+/// differ, e.g. the full state), and the policy checked against it.
+fn paper_objective_policy(
+    file: &std::path::Path,
+    his_env: &HalfCarEnv,
+) -> Result<(EnvConfig, QnnPolicy), CliError> {
+    let pf = load_policy_file(file)?;
+    let cfg = match &pf.env {
+        Some(pinned) => pinned.config.clone(),
+        None => env_config(&pf.env_id, &[])?,
+    };
+    let his = &his_env.config();
+    if cfg.suspension != his.suspension || cfg.action != his.action {
+        return Err(CliError::Config(hisrl::envs::ConfigError::Override {
+            entry: format!("--paper-policy {}", file.display()),
+            reason: format!(
+                "trained on suspension {:?} with {:?}; the study runs {:?} with {:?}",
+                cfg.suspension, cfg.action, his.suspension, his.action
+            ),
+        }));
+    }
+    let env = HalfCarEnv::new(cfg.clone())?;
+    let qnn = QnnPolicy::load_for(file, &env).map_err(CliError::Policy)?;
+    Ok((cfg, qnn))
+}
+
 /// Runs `hisrl paper`.
 pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
     let policy_arg = if args.train {
@@ -333,7 +380,9 @@ pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
     };
     let file = policy_path(&policy_arg)?;
     let his_env = HalfCarEnv::new(env_config("HisPaper-Active-v0", &[])?)?;
-    let mut qnn = QnnPolicy::load_for(&file, &his_env).map_err(CliError::Policy)?;
+    let mut ppo = QnnPolicy::load_for(&file, &his_env).map_err(CliError::Policy)?;
+    let paper_file = policy_path(&args.paper_policy)?;
+    let (paper_cfg, mut paper_qnn) = paper_objective_policy(&paper_file, &his_env)?;
     let passive_env = HalfCarEnv::new(env_config("Passive-Active-v0", &[])?)?;
     let mut results: Results = BTreeMap::new();
     let mut records: BTreeMap<String, Vec<EpisodeRecord>> = BTreeMap::new();
@@ -347,7 +396,8 @@ pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
         recs.push(run("Passive-Active-v0", kind, &mut p)?);
         let mut h = Passive::new(&his_env);
         recs.push(run("HisPaper-Active-v0", kind, &mut h)?);
-        recs.push(run("HisPaper-Active-v0", kind, &mut qnn)?);
+        recs.push(run_with(paper_cfg.clone(), None, kind, &mut paper_qnn)?);
+        recs.push(run("HisPaper-Active-v0", kind, &mut ppo)?);
         let m = results.entry(name.into()).or_default();
         for (c, r) in CONFIGS.iter().zip(&recs) {
             m.insert((*c).into(), metric_map(&r.summary.metrics));
@@ -355,14 +405,20 @@ pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
         records.insert(name.into(), recs);
     }
     let peaks = peak_table(&results);
-    let mut md = report(&results, &peaks, &file.display().to_string());
+    let mut md = report(
+        &results,
+        &peaks,
+        &paper_file.display().to_string(),
+        &file.display().to_string(),
+    );
     create_dir(&args.out)?;
-    let sensitivity = run_sensitivity(&args.out, &his_env, &mut qnn, &results)?;
+    let sensitivity = run_sensitivity(&args.out, &his_env, &mut ppo, &results)?;
     md.push_str(&sensitivity_markdown(&sensitivity));
     let mut written = Written::default();
     written.push(args.out.join("sensitivity.png"));
     let json = serde_json::json!({
         "policy": file,
+        "paper_policy": paper_file,
         "paper_peaks": peaks,
         "results": results,
         "sensitivity": sensitivity,
@@ -468,7 +524,7 @@ pub fn run_paper(args: PaperArgs) -> Result<(), CliError> {
 mod tests {
     use super::*;
 
-    fn results(peaks: [[f64; 3]; 3]) -> Results {
+    fn results(peaks: [[f64; 3]; 4]) -> Results {
         // peaks[config] = [peak_body, peak_wheel_l, peak_wheel_r], same in both scenarios
         let mut r: Results = BTreeMap::new();
         for s in ["bump-both", "bump-right", "road-C"] {
@@ -493,6 +549,7 @@ mod tests {
             [0.05, 0.10, 0.12],
             [0.04, 0.09, 0.11],
             [0.03, 0.08, 0.10],
+            [0.045, 0.095, 0.115],
         ]));
         assert_eq!(t.len(), 5);
         // body anchor 0.73 − 0.05, wheel anchor 0.30 − 0.12
@@ -503,30 +560,36 @@ mod tests {
             (t[4].ours_absolute[2] - (0.18 + 0.08)).abs() < 1e-12,
             "left wheel row"
         );
-        // changes vs passive: HIS first, then HIS + QNN
+        // changes vs passive: HIS first, then HIS + QNN, then HIS + PPO
         assert!((t[0].ours_change[0] - (0.72 / 0.73 - 1.0)).abs() < 1e-12);
         assert!((t[0].ours_change[1] - (0.71 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].ours_change[2] - (0.725 / 0.73 - 1.0)).abs() < 1e-12);
         assert!((t[0].paper_change[0] - (0.70 / 0.73 - 1.0)).abs() < 1e-12);
-        assert_eq!(t[1].ours_displacement, [0.05, 0.04, 0.03]);
+        // HIS + PPO against the HIS
+        assert!((t[0].qnn_vs_his[2] - (0.725 / 0.72 - 1.0)).abs() < 1e-12);
+        assert_eq!(t[1].ours_displacement, [0.05, 0.04, 0.03, 0.045]);
     }
 
     #[test]
     fn the_report_sorts_rows_by_agreement_in_direction() {
         // lower peaks with HIS and QNN, as the paper: every row agrees
-        let md = report(
-            &results([[0.05, 0.10, 0.12], [0.04, 0.09, 0.11], [0.03, 0.08, 0.10]]),
-            &peak_table(&results([
-                [0.05, 0.10, 0.12],
-                [0.04, 0.09, 0.11],
-                [0.03, 0.08, 0.10],
-            ])),
-            "p",
-        );
+        let four = [
+            [0.05, 0.10, 0.12],
+            [0.04, 0.09, 0.11],
+            [0.03, 0.08, 0.10],
+            [0.06, 0.11, 0.13],
+        ];
+        let md = report(&results(four), &peak_table(&results(four)), "p", "q");
         let differ = md.split("Differ:").nth(1).unwrap();
         assert!(differ.trim_start().starts_with("- none"), "{md}");
         // higher HIS peaks than passive: the HIS rows differ
-        let r = results([[0.05, 0.10, 0.12], [0.08, 0.15, 0.16], [0.03, 0.08, 0.10]]);
-        let md = report(&r, &peak_table(&r), "p");
+        let r = results([
+            [0.05, 0.10, 0.12],
+            [0.08, 0.15, 0.16],
+            [0.03, 0.08, 0.10],
+            [0.03, 0.08, 0.10],
+        ]);
+        let md = report(&r, &peak_table(&r), "p", "q");
         let differ = md.split("Differ:").nth(1).unwrap();
         assert!(differ.contains("HIS vs passive: paper lower"), "{md}");
         assert!(md.contains("| body, right wheel (Fig 12) | 0.70 / 0.67 / 0.66 |"));

@@ -1,4 +1,4 @@
-//! The sensitivity section of `hisrl paper`: the paper's HIS (and HIS + QNN, the shipped
+//! The sensitivity section of `hisrl paper`: the paper's HIS (and HIS + QNN, the shipped PPO
 //! policy unchanged) against the passive car as one unsourced value at a time varies around
 //! `his-paper` — viscosity, precharge, entrained air, pipe diameter, an accumulator — and the
 //! retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive,
@@ -236,7 +236,8 @@ pub fn run_sensitivity(
 pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
     let mut s = String::from(
         "\n## Sensitivity: under which assumptions the paper's claims hold\n\n\
-         One value at a time around `his-paper` (the shipped QNN unchanged); ratios < 1 are the \
+         One value at a time around `his-paper` (the QNN columns run the HIS + PPO policy unchanged \
+         on every variant); ratios < 1 are the \
          paper's direction. Peaks: Fig 11 body (bump-both), Fig 12 body (bump-right), Fig 13 \
          wheel (bump-both), Fig 14 right wheel, Fig 15 left wheel (bump-right). Presets in \
          `variants/variant_NN.toml`; plot `sensitivity.png` (x = the row number).\n\n\

@@ -225,6 +225,16 @@ pub struct EmulatorSection {
     pub minibatch_size: usize,
     /// Horizon H of the controller cost through the emulator (1 = eq 21's one-step rule).
     pub horizon: usize,
+    /// Steps of the emulator's fit: each recorded window is rolled out this far by the
+    /// recorded actions and every prediction scored (1 = the one-step fit; more teaches the
+    /// emulator not to drift over the controller's horizon).
+    #[serde(default = "one_step")]
+    pub fit_horizon: usize,
+    /// Observation entries that no action changes (the road under the wheels): in every
+    /// emulator rollout (fit, accuracy, controller cost) they are set to the recorded values
+    /// instead of predicted. Indices into the observation; empty = none.
+    #[serde(default)]
+    pub exogenous: Vec<usize>,
     /// Controller gradient steps per round.
     pub controller_steps: usize,
     /// Controller Adam learning rate.
@@ -478,6 +488,10 @@ fn validate_ppo(p: &PpoSection) -> Result<(), ConfigError> {
     Ok(())
 }
 
+fn one_step() -> usize {
+    1
+}
+
 fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
     positive(&[
         ("emulator.rounds", e.rounds as f64),
@@ -487,6 +501,7 @@ fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
         ("emulator.emulator_lr", f64::from(e.emulator_lr)),
         ("emulator.minibatch_size", e.minibatch_size as f64),
         ("emulator.horizon", e.horizon as f64),
+        ("emulator.fit_horizon", e.fit_horizon as f64),
         ("emulator.controller_steps", e.controller_steps as f64),
         ("emulator.controller_lr", f64::from(e.controller_lr)),
         ("emulator.max_grad_norm", f64::from(e.max_grad_norm)),

@@ -1,7 +1,10 @@
 //! The specialized-learning trainer at a small size: data collection, the emulator's fit, and
 //! the gradient path (the controller learns through the emulator; the emulator stays frozen).
 use hisrl_train::config::TrainConfig;
-use hisrl_train::emulator::{grads_on_objective, ControllerObjective, EmulatorTrainer, Scales};
+use hisrl_train::emulator::{
+    emulator_loss_and_grad, emulator_rollout, grads_on_objective, ControllerObjective,
+    EmulatorTrainer, Scales,
+};
 use hisrl_train::logging::ScalarLog;
 use hisrl_train::ppo::RunPaths;
 
@@ -105,11 +108,13 @@ fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulato
         action_penalty: 0.0,
         horizon: 2,
         act_dim: 2,
+        exogenous: &[0.0; 12],
     };
     let obs: Vec<f32> = (0..4 * 12)
         .map(|k| ((k * 37 % 11) as f32 - 5.0) / 5.0)
         .collect();
-    let (j, grads) = obj.loss_and_grad(&controller, &obs, 4, &device);
+    let window = vec![obs.clone(); 3];
+    let (j, grads) = obj.loss_and_grad(&controller, &window, 4, &device);
     assert!(j.is_finite() && j > 0.0);
     let g = hisrl_train::adam::gradient_values(&controller, &grads);
     assert!(
@@ -149,4 +154,55 @@ fn a_run_reports_accuracy_evaluates_and_writes_a_policy() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("state.json") && e.contains("emulator"), "{e}");
+}
+
+#[test]
+fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step() {
+    use burn::tensor::Device;
+    use hisrl_train::quaternion::QuaternionMlpConfig;
+    let device = Device::flex();
+    let emulator = QuaternionMlpConfig::new(8, vec![8], 4)
+        .with_seed(5)
+        .init(&device);
+    let scales = Scales {
+        obs_mean: vec![0.0; 4],
+        obs_std: vec![1.0; 4],
+        delta_std: vec![0.5; 4],
+    };
+    // two samples, three recorded steps; entry 3 is exogenous
+    let window: Vec<Vec<f32>> = (0..4)
+        .map(|h| (0..8).map(|k| (h * 8 + k) as f32 * 0.1).collect())
+        .collect();
+    let actions = vec![vec![0.2, -0.1, 0.0, 0.3]; 3];
+    let mask = [0.0, 0.0, 0.0, 1.0];
+    let end = emulator_rollout(&emulator, &window, &actions, &mask, &scales, 2, &device);
+    for b in 0..2 {
+        assert_eq!(
+            end[b * 4 + 3],
+            window[3][b * 4 + 3],
+            "the exogenous entry is the recorded one"
+        );
+        assert_ne!(end[b * 4], window[3][b * 4], "the others are predicted");
+    }
+    let free = emulator_rollout(&emulator, &window, &actions, &[0.0; 4], &scales, 2, &device);
+    assert_ne!(
+        free[3], window[3][3],
+        "without the mask it is predicted too"
+    );
+    // a longer fit window scores more predictions: its loss differs from the one-step loss
+    let ad = Device::flex().autodiff();
+    let emulator = QuaternionMlpConfig::new(8, vec![8], 4)
+        .with_seed(5)
+        .init(&ad);
+    let (one, _) = emulator_loss_and_grad(
+        &emulator,
+        &window[..2],
+        &actions[..1],
+        &mask,
+        &scales,
+        2,
+        &ad,
+    );
+    let (three, _) = emulator_loss_and_grad(&emulator, &window, &actions, &mask, &scales, 2, &ad);
+    assert!(one.is_finite() && three.is_finite() && one != three);
 }

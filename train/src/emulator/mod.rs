@@ -2,7 +2,8 @@
 //! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{
-    emulator_loss_and_grad, emulator_predict, grads_on_objective, ControllerObjective, Scales,
+    emulator_loss_and_grad, emulator_predict, emulator_rollout, grads_on_objective,
+    ControllerObjective, Scales,
 };
 pub use trainer::{EmulatorAccuracy, EmulatorState, EmulatorTrainer};
 

@@ -63,20 +63,47 @@ fn predict(
     obs + out * delta_std
 }
 
-/// Mean squared error of the emulator's scaled residual on one minibatch, and its gradients.
+/// Replaces the exogenous entries of `predicted` (mask 1: road heights and rates, which no
+/// action changes) by the recorded `observed` ones: `p ⊙ (1 − m) + o ⊙ m`.
+fn force_exogenous(predicted: Tensor<2>, observed: Tensor<2>, mask: &Tensor<2>) -> Tensor<2> {
+    let keep = mask.clone().neg().add_scalar(1.0);
+    predicted * keep + observed * mask.clone()
+}
+
+/// Mean squared error of the emulator's scaled residual over recorded windows, and its
+/// gradients: from `obs[0]`, `H = actions.len()` predictions driven by the recorded actions,
+/// each compared with `obs[h]` in units of the one-step spread `σ_Δ`, the exogenous entries
+/// (`exogenous` mask) replaced by the recorded ones between steps. `H = 1` is the one-step fit.
+#[allow(clippy::too_many_arguments)]
 pub fn emulator_loss_and_grad(
     emulator: &QuaternionMlp,
-    obs: &[f32],
-    actions: &[f32],
-    next_obs: &[f32],
+    obs: &[Vec<f32>],
+    actions: &[Vec<f32>],
+    exogenous: &[f32],
     scales: &Scales,
     batch: usize,
     device: &Device,
 ) -> (f32, Gradients) {
-    let o = matrix(obs, batch, device);
-    let target = (matrix(next_obs, batch, device) - o.clone()) / row(&scales.delta_std, device);
-    let out = emulator.forward_linear_output(emulator_input(o, matrix(actions, batch, device)));
-    let loss = (out - target).powi_scalar(2).mean();
+    let delta = row(&scales.delta_std, device);
+    let mask = row(exogenous, device);
+    let mut o = matrix(&obs[0], batch, device);
+    let mut loss: Option<Tensor<1>> = None;
+    for (h, u) in actions.iter().enumerate() {
+        let target = matrix(&obs[h + 1], batch, device);
+        let pred = predict(emulator, o, matrix(u, batch, device), delta.clone());
+        let step = ((pred.clone() - target.clone()) / delta.clone())
+            .powi_scalar(2)
+            .mean()
+            .reshape([1]);
+        loss = Some(match loss {
+            Some(l) => l + step,
+            None => step,
+        });
+        o = force_exogenous(pred, target, &mask);
+    }
+    let loss = loss
+        .unwrap_or_else(|| Tensor::zeros([1], device))
+        .div_scalar(actions.len().max(1) as f32);
     let value = values(loss.clone().detach())
         .first()
         .copied()
@@ -102,6 +129,28 @@ pub fn emulator_predict(
     ))
 }
 
+/// Rolls the emulator from `obs[0]` over `actions` (no gradient), the exogenous entries forced
+/// to the recorded `obs[h]` between steps; the last prediction `[B, d]`.
+pub fn emulator_rollout(
+    emulator: &QuaternionMlp,
+    obs: &[Vec<f32>],
+    actions: &[Vec<f32>],
+    exogenous: &[f32],
+    scales: &Scales,
+    batch: usize,
+    device: &Device,
+) -> Vec<f32> {
+    let emu = emulator.valid();
+    let delta = row(&scales.delta_std, device);
+    let mask = row(exogenous, device);
+    let mut o = matrix(&obs[0], batch, device);
+    for (h, u) in actions.iter().enumerate() {
+        let pred = predict(&emu, o, matrix(u, batch, device), delta.clone());
+        o = force_exogenous(pred, matrix(&obs[h + 1], batch, device), &mask);
+    }
+    values(o)
+}
+
 /// The controller objective's constants.
 #[derive(Clone, Debug)]
 pub struct ControllerObjective<'a> {
@@ -117,15 +166,18 @@ pub struct ControllerObjective<'a> {
     pub horizon: usize,
     /// Actions the controller drives.
     pub act_dim: usize,
+    /// 1 for the exogenous observation entries (forced to the recorded ones), else 0.
+    pub exogenous: &'a [f32],
 }
 
 impl ControllerObjective<'_> {
-    /// `J` on a minibatch of normalised start observations, and its gradients (the
+    /// `J` on a minibatch of recorded windows of normalised observations (`obs[0]` the
+    /// starts, `obs[1..=H]` supplying the exogenous entries), and its gradients (the
     /// controller's: the emulator takes none).
     pub fn loss_and_grad(
         &self,
         ctl: &QuaternionMlp,
-        obs0: &[f32],
+        obs: &[Vec<f32>],
         batch: usize,
         device: &Device,
     ) -> (f32, Gradients) {
@@ -136,11 +188,13 @@ impl ControllerObjective<'_> {
         );
         let delta = row(&self.scales.delta_std, device);
         let w = row(self.weights, device);
-        let mut o = matrix(obs0, batch, device);
+        let mask = row(self.exogenous, device);
+        let mut o = matrix(&obs[0], batch, device);
         let mut cost: Option<Tensor<1>> = None;
-        for _ in 0..self.horizon {
+        for h in 0..self.horizon {
             let u = ctl.forward(o.clone()).slice([0..batch, 0..self.act_dim]);
             o = predict(&emu, o, u.clone(), delta.clone());
+            o = force_exogenous(o, matrix(&obs[h + 1], batch, device), &mask);
             let raw = o.clone() * std.clone() + mean.clone();
             let step = (raw.powi_scalar(2) * w.clone()).sum_dim(1).mean()
                 + u.powi_scalar(2)

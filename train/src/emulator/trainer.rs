@@ -16,7 +16,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::dataset::{collect, Dataset};
-use super::model::{emulator_loss_and_grad, emulator_predict, ControllerObjective, Scales};
+use super::model::{
+    emulator_loss_and_grad, emulator_predict, emulator_rollout, ControllerObjective, Scales,
+};
 use crate::adam::{parameter_values, Adam};
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
 use crate::config::{EmulatorSection, TrainConfig};
@@ -87,6 +89,8 @@ pub struct EmulatorTrainer {
     grad_step: u64,
     round: usize,
     accuracy: EmulatorAccuracy,
+    /// 1 for the exogenous observation entries (`emulator.exogenous`), else 0.
+    exogenous: Vec<f32>,
 }
 
 impl EmulatorTrainer {
@@ -117,6 +121,18 @@ impl EmulatorTrainer {
                 ),
             }
             .into());
+        }
+        if let Some(&bad) = es.exogenous.iter().find(|&&i| i >= obs_dim) {
+            return Err(ConfigError::OutOfRange {
+                field: "emulator.exogenous".into(),
+                value: bad as f64,
+                accepted: "observation indices below the observation's length",
+            }
+            .into());
+        }
+        let mut exogenous = vec![0.0; obs_dim];
+        for &i in &es.exogenous {
+            exogenous[i] = 1.0;
         }
         let device = Device::flex().autodiff();
         let scheme = cfg.network.init_scheme();
@@ -151,6 +167,7 @@ impl EmulatorTrainer {
             grad_step: 0,
             round: 0,
             accuracy: EmulatorAccuracy::default(),
+            exogenous,
             obs_dim,
             act_dim,
             envs,
@@ -278,25 +295,30 @@ impl EmulatorTrainer {
         };
         let device = Device::flex().autodiff();
         let (d, a) = (self.obs_dim, self.act_dim);
-        let mut starts = self.data.starts(1);
+        let horizon = self.es.fit_horizon;
+        let mut starts = self.data.starts(horizon);
         let mut last = 0.0;
         for _ in 0..self.es.emulator_epochs {
             starts.shuffle(&mut self.rng);
             let (mut sum, mut n) = (0.0, 0);
             for chunk in starts.chunks(self.es.minibatch_size) {
-                let (mut o, mut u, mut o1) = (Vec::new(), Vec::new(), Vec::new());
+                let mut o = vec![Vec::new(); horizon + 1];
+                let mut u = vec![Vec::new(); horizon];
                 for &(si, t) in chunk {
                     let s = &self.data.segments[si];
-                    o.extend_from_slice(&s.obs[t * d..(t + 1) * d]);
-                    o1.extend_from_slice(&s.obs[(t + 1) * d..(t + 2) * d]);
-                    u.extend_from_slice(&s.actions[t * a..(t + 1) * a]);
+                    for (h, oh) in o.iter_mut().enumerate() {
+                        oh.extend_from_slice(&s.obs[(t + h) * d..(t + h + 1) * d]);
+                    }
+                    for (h, uh) in u.iter_mut().enumerate() {
+                        uh.extend_from_slice(&s.actions[(t + h) * a..(t + h + 1) * a]);
+                    }
                 }
-                let (o, o1) = (self.normalised(&o), self.normalised(&o1));
+                let o: Vec<Vec<f32>> = o.iter().map(|oh| self.normalised(oh)).collect();
                 let (loss, grads) = emulator_loss_and_grad(
                     &self.emulator,
                     &o,
                     &u,
-                    &o1,
+                    &self.exogenous,
                     &scales,
                     chunk.len(),
                     &device,
@@ -342,25 +364,39 @@ impl EmulatorTrainer {
             }
             (o, u)
         };
+        // over the entries the emulator predicts (the exogenous ones are recorded inputs)
+        let predicted: Vec<bool> = self.exogenous.iter().map(|&m| m == 0.0).collect();
         let mse = |x: &[f32], y: &[f32]| {
-            x.iter()
-                .zip(y)
-                .map(|(p, q)| f64::from(p - q).powi(2))
-                .sum::<f64>()
-                / x.len() as f64
+            let (mut sum, mut count) = (0.0, 0usize);
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                if predicted[i % d] {
+                    sum += f64::from(p - q).powi(2);
+                    count += 1;
+                }
+            }
+            sum / count.max(1) as f64
         };
         let (o0, u0) = gather(0);
         let o0 = self.normalised(&o0);
         let (o1, _) = gather(1);
         let o1 = self.normalised(&o1);
         let pred1 = emulator_predict(&self.emulator, &o0, &u0, &scales, b, &device);
-        let mut pred = o0.clone();
+        let (mut window, mut actions) = (vec![o0.clone()], Vec::new());
         for h in 0..steps {
-            let (_, u) = gather(h);
-            pred = emulator_predict(&self.emulator, &pred, &u, &scales, b, &device);
+            let (o, _) = gather(h + 1);
+            window.push(self.normalised(&o));
+            actions.push(gather(h).1);
         }
-        let (on, _) = gather(steps);
-        let on = self.normalised(&on);
+        let pred = emulator_rollout(
+            &self.emulator,
+            &window,
+            &actions,
+            &self.exogenous,
+            &scales,
+            b,
+            &device,
+        );
+        let on = window[steps].clone();
         Some(EmulatorAccuracy {
             one_step_mse: mse(&pred1, &o1),
             one_step_persistence_mse: mse(&o0, &o1),
@@ -389,16 +425,21 @@ impl EmulatorTrainer {
             action_penalty: self.es.action_penalty,
             horizon: self.es.horizon,
             act_dim: self.act_dim,
+            exogenous: &self.exogenous,
         };
+        let h = self.es.horizon;
         let tail = (self.es.controller_steps / 10).max(1);
         let mut recent = 0.0;
         for step in 0..self.es.controller_steps {
-            let mut o = Vec::with_capacity(self.es.minibatch_size * d);
+            let mut o = vec![Vec::with_capacity(self.es.minibatch_size * d); h + 1];
             for _ in 0..self.es.minibatch_size {
                 let (si, t) = starts[self.rng.random_range(0..starts.len())];
-                o.extend_from_slice(&self.data.segments[si].obs[t * d..(t + 1) * d]);
+                let obs = &self.data.segments[si].obs;
+                for (k, ok) in o.iter_mut().enumerate() {
+                    ok.extend_from_slice(&obs[(t + k) * d..(t + k + 1) * d]);
+                }
             }
-            let o = self.normalised(&o);
+            let o: Vec<Vec<f32>> = o.iter().map(|ok| self.normalised(ok)).collect();
             let (j, grads) =
                 obj.loss_and_grad(&self.controller, &o, self.es.minibatch_size, &device);
             (self.controller, _) = self.controller_adam.step(
