@@ -171,7 +171,7 @@ fn a_reset_forgets_the_jacobian_so_a_rerun_repeats_the_first_bit_for_bit() {
     let mut s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
     // the Jacobian, its age and the step level are history: a reset must drop all three
     let inputs = hisrl_envs::physics::Inputs::default();
-    let mut trace = |s: &mut Simulator| {
+    let trace = |s: &mut Simulator| {
         let mut road = Iso8608Road::new(Iso8608Config {
             class: Iso8608Class::A,
             seed: 11,
