@@ -47,7 +47,7 @@ enum Command {
     Train(train::TrainArgs),
     /// Evaluate a checkpoint or policy file against passive on held-out roads: eval.json.
     Eval(eval::EvalArgs),
-    /// The paper's study: passive vs HIS vs HIS + QNN on its bumps and a random road, beside its numbers.
+    /// The paper's study: passive vs HIS vs HIS + QNN (the paper's objective) vs HIS + PPO on its bumps and a random road, beside its numbers.
     Paper(paper::PaperArgs),
     /// Throughput figures of the environment, the policy and training on this machine.
     Bench(bench::BenchArgs),
