@@ -182,6 +182,9 @@ fn a_reset_forgets_the_jacobian_so_a_rerun_repeats_the_first_bit_for_bit() {
         for _ in 0..300 {
             s.step(&inputs, &mut road, 10.0).unwrap();
             out.extend(s.state().iter().map(|v| v.to_bits()));
+            // a Jacobian kept over the reset shows in the work: its first step is rejected
+            // once more before the retaken Jacobian gives the same bits
+            out.extend([s.substeps() as u64, s.rejected_substeps() as u64]);
         }
         out
     };
