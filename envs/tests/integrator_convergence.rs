@@ -22,6 +22,16 @@ fn peaks(m: &Metrics) -> [(&'static str, f64); 8] {
     ]
 }
 
+/// Conventional fixed-step RK4 at `h` [s]: a loose tolerance accepts every step at the cap.
+fn fixed_step_rk4(h: f64) -> StepSettings {
+    StepSettings {
+        max_substep: h,
+        tolerance: 1e3,
+        method: Integrator::Rk4,
+        ..StepSettings::default()
+    }
+}
+
 fn run(name: &str, scenario: BumpScenario, settings: StepSettings) -> Metrics {
     let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
     let mut s = Simulator::new(m, PhysicsMode::Nonlinear, settings).unwrap();
@@ -33,13 +43,7 @@ fn run(name: &str, scenario: BumpScenario, settings: StepSettings) -> Metrics {
 #[test]
 fn bump_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
     let default = StepSettings::default();
-    // a loose tolerance accepts every step, so h sits at its cap: fixed-step RK4 at 1e-5 s
-    let fine = StepSettings {
-        max_substep: 1e-5,
-        tolerance: 1e3,
-        method: Integrator::Rk4,
-        ..default.clone()
-    };
+    let fine = fixed_step_rk4(1e-5);
     for name in presets::suspension_names() {
         for scenario in [BumpScenario::BumpBoth, BumpScenario::BumpRight] {
             let coarse = run(name, scenario, default.clone());
@@ -70,12 +74,7 @@ fn a_loose_tolerance_would_fail_the_convergence_check() {
         method: Integrator::Rk4,
         ..StepSettings::default()
     };
-    let fine = StepSettings {
-        max_substep: 1e-5,
-        tolerance: 1e3,
-        method: Integrator::Rk4,
-        ..StepSettings::default()
-    };
+    let fine = fixed_step_rk4(1e-5);
     let a = run("his-paper", BumpScenario::BumpBoth, loose).peak_acc;
     let b = run("his-paper", BumpScenario::BumpBoth, fine).peak_acc;
     assert!((a - b).abs() / b > 0.01, "{a} vs {b}");
@@ -102,12 +101,7 @@ fn random_road_rms_figures_converge_for_every_preset_that_does_not_cavitate() {
     // tolerances 2e-3…2e-5 and fixed steps 2e-5…5e-6 s (3.04–3.27 m/s², measured): no
     // integrator setting converges it, so its random-road figures carry that uncertainty.
     let default = StepSettings::default();
-    let fine = StepSettings {
-        max_substep: 2e-5,
-        tolerance: 1e3,
-        method: Integrator::Rk4,
-        ..default.clone()
-    };
+    let fine = fixed_step_rk4(2e-5);
     for name in ["passive", "his-paper-precharged", "his-classic"] {
         for class in [Iso8608Class::C, Iso8608Class::E] {
             let a = road_rms(name, class, default.clone());
@@ -133,12 +127,7 @@ fn a_loose_rosenbrock_tolerance_would_fail_the_convergence_check() {
         w_tolerance: 3.0,
         ..StepSettings::default()
     };
-    let fine = StepSettings {
-        max_substep: 1e-5,
-        tolerance: 1e3,
-        method: Integrator::Rk4,
-        ..StepSettings::default()
-    };
+    let fine = fixed_step_rk4(1e-5);
     let a = run("his-classic", BumpScenario::BumpBoth, loose);
     let b = run("his-classic", BumpScenario::BumpBoth, fine);
     let worst = peaks(&a)

@@ -3,7 +3,7 @@
 use hisrl_train::config::TrainConfig;
 use hisrl_train::emulator::{
     emulator_loss_and_grad, emulator_rollout, grads_on_objective, ControllerObjective,
-    EmulatorTrainer, Scales,
+    EmulatorTrainer, Scales, Windows,
 };
 use hisrl_train::logging::ScalarLog;
 use hisrl_train::ppo::RunPaths;
@@ -175,7 +175,12 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         .collect();
     let actions = vec![vec![0.2, -0.1, 0.0, 0.3]; 3];
     let mask = [0.0, 0.0, 0.0, 1.0];
-    let end = emulator_rollout(&emulator, &window, &actions, &mask, &scales, 2, &device);
+    let all = Windows {
+        obs: &window,
+        actions: &actions,
+        batch: 2,
+    };
+    let end = emulator_rollout(&emulator, all, &mask, &scales, &device);
     for b in 0..2 {
         assert_eq!(
             end[b * 4 + 3],
@@ -184,7 +189,7 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         );
         assert_ne!(end[b * 4], window[3][b * 4], "the others are predicted");
     }
-    let free = emulator_rollout(&emulator, &window, &actions, &[0.0; 4], &scales, 2, &device);
+    let free = emulator_rollout(&emulator, all, &[0.0; 4], &scales, &device);
     assert_ne!(
         free[3], window[3][3],
         "without the mask it is predicted too"
@@ -194,15 +199,12 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
     let emulator = QuaternionMlpConfig::new(8, vec![8], 4)
         .with_seed(5)
         .init(&ad);
-    let (one, _) = emulator_loss_and_grad(
-        &emulator,
-        &window[..2],
-        &actions[..1],
-        &mask,
-        &scales,
-        2,
-        &ad,
-    );
-    let (three, _) = emulator_loss_and_grad(&emulator, &window, &actions, &mask, &scales, 2, &ad);
+    let first = Windows {
+        obs: &window[..2],
+        actions: &actions[..1],
+        batch: 2,
+    };
+    let (one, _) = emulator_loss_and_grad(&emulator, first, &mask, &scales, &ad);
+    let (three, _) = emulator_loss_and_grad(&emulator, all, &mask, &scales, &ad);
     assert!(one.is_finite() && three.is_finite() && one != three);
 }

@@ -3,7 +3,7 @@
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{
     emulator_loss_and_grad, emulator_predict, emulator_rollout, grads_on_objective,
-    ControllerObjective, Scales,
+    ControllerObjective, Scales, Windows,
 };
 pub use trainer::{EmulatorAccuracy, EmulatorState, EmulatorTrainer};
 

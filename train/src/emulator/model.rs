@@ -70,20 +70,29 @@ fn force_exogenous(predicted: Tensor<2>, observed: Tensor<2>, mask: &Tensor<2>) 
     predicted * keep + observed * mask.clone()
 }
 
+/// Recorded windows of `H` steps, `batch` samples each, normalised observations.
+#[derive(Clone, Copy, Debug)]
+pub struct Windows<'a> {
+    /// `obs[h]`, `[batch × d]`, for h = 0..=H.
+    pub obs: &'a [Vec<f32>],
+    /// The recorded actions `actions[h]`, `[batch × a]`, for h = 0..H.
+    pub actions: &'a [Vec<f32>],
+    /// Samples per step.
+    pub batch: usize,
+}
+
 /// Mean squared error of the emulator's scaled residual over recorded windows, and its
-/// gradients: from `obs[0]`, `H = actions.len()` predictions driven by the recorded actions,
-/// each compared with `obs[h]` in units of the one-step spread `σ_Δ`, the exogenous entries
-/// (`exogenous` mask) replaced by the recorded ones between steps. `H = 1` is the one-step fit.
-#[allow(clippy::too_many_arguments)]
+/// gradients: from `obs[0]`, `H` predictions driven by the recorded actions, each compared
+/// with `obs[h]` in units of the one-step spread `σ_Δ`, the exogenous entries (`exogenous`
+/// mask) replaced by the recorded ones between steps. `H = 1` is the one-step fit.
 pub fn emulator_loss_and_grad(
     emulator: &QuaternionMlp,
-    obs: &[Vec<f32>],
-    actions: &[Vec<f32>],
+    w: Windows<'_>,
     exogenous: &[f32],
     scales: &Scales,
-    batch: usize,
     device: &Device,
 ) -> (f32, Gradients) {
+    let (obs, actions, batch) = (w.obs, w.actions, w.batch);
     let delta = row(&scales.delta_std, device);
     let mask = row(exogenous, device);
     let mut o = matrix(&obs[0], batch, device);
@@ -133,13 +142,12 @@ pub fn emulator_predict(
 /// to the recorded `obs[h]` between steps; the last prediction `[B, d]`.
 pub fn emulator_rollout(
     emulator: &QuaternionMlp,
-    obs: &[Vec<f32>],
-    actions: &[Vec<f32>],
+    w: Windows<'_>,
     exogenous: &[f32],
     scales: &Scales,
-    batch: usize,
     device: &Device,
 ) -> Vec<f32> {
+    let (obs, actions, batch) = (w.obs, w.actions, w.batch);
     let emu = emulator.valid();
     let delta = row(&scales.delta_std, device);
     let mask = row(exogenous, device);

@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 use super::dataset::{collect, Dataset};
 use super::model::{
     emulator_loss_and_grad, emulator_predict, emulator_rollout, ControllerObjective, Scales,
+    Windows,
 };
 use crate::adam::{parameter_values, Adam};
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
@@ -314,13 +315,16 @@ impl EmulatorTrainer {
                     }
                 }
                 let o: Vec<Vec<f32>> = o.iter().map(|oh| self.normalised(oh)).collect();
+                let windows = Windows {
+                    obs: &o,
+                    actions: &u,
+                    batch: chunk.len(),
+                };
                 let (loss, grads) = emulator_loss_and_grad(
                     &self.emulator,
-                    &o,
-                    &u,
+                    windows,
                     &self.exogenous,
                     &scales,
-                    chunk.len(),
                     &device,
                 );
                 (self.emulator, _) = self.emulator_adam.step(
@@ -387,15 +391,12 @@ impl EmulatorTrainer {
             window.push(self.normalised(&o));
             actions.push(gather(h).1);
         }
-        let pred = emulator_rollout(
-            &self.emulator,
-            &window,
-            &actions,
-            &self.exogenous,
-            &scales,
-            b,
-            &device,
-        );
+        let windows = Windows {
+            obs: &window,
+            actions: &actions,
+            batch: b,
+        };
+        let pred = emulator_rollout(&self.emulator, windows, &self.exogenous, &scales, &device);
         let on = window[steps].clone();
         Some(EmulatorAccuracy {
             one_step_mse: mse(&pred1, &o1),
