@@ -253,8 +253,12 @@ where
             ctx.draw_series(LineSeries::new(pts, style))?
         };
         if !s.name.is_empty() {
+            // the swatch as the line is drawn: one stroke, or two with a gap for a dashed one
+            let (first_end, second_start) = if s.dashed { (12, 18) } else { (15, 15) };
             anno.label(s.name.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(3))
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (first_end, 0)], color.stroke_width(3))
+                    + PathElement::new(vec![(second_start, 0), (30, 0)], color.stroke_width(3))
             });
         }
     }
