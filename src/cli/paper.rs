@@ -22,7 +22,7 @@ use hisrl::plot::{line_chart, Chart, Series};
 use serde::Serialize;
 
 use super::compare::metric_map;
-use super::controllers::{load_policy_file, policy_path};
+use super::controllers::{load_policy_file, policy_env, policy_path};
 use super::output::{create_dir, to_json, write_json, Written};
 use super::paper_sensitivity::{run_sensitivity, sensitivity_markdown};
 use super::train::{self, TrainArgs};
@@ -342,19 +342,15 @@ fn run_with(
     Ok(run_episode(&mut env, ctl, spec, true)?)
 }
 
-/// The env config and the loaded policy of the paper-objective QNN `file`: the env it pins,
-/// which must be `his-paper` with active strut forces like the HIS runs (its observation may
-/// differ, e.g. the full state), and the policy checked against it.
+/// The env config and the loaded policy of the paper-objective QNN `file`: the env it pins
+/// ([`policy_env`]), which must be `his-paper` with active strut forces like the HIS runs (its
+/// observation may differ, e.g. the full state), and the policy checked against it.
 fn paper_objective_policy(
     file: &std::path::Path,
     his_env: &HalfCarEnv,
 ) -> Result<(EnvConfig, QnnPolicy), CliError> {
-    let pf = load_policy_file(file)?;
-    let cfg = match &pf.env {
-        Some(pinned) => pinned.config.clone(),
-        None => env_config(&pf.env_id, &[])?,
-    };
-    let his = &his_env.config();
+    let env = policy_env(&load_policy_file(file)?, file, None, &[], false)?;
+    let (cfg, his) = (env.config(), his_env.config());
     if cfg.suspension != his.suspension || cfg.action != his.action {
         return Err(CliError::Config(hisrl::envs::ConfigError::Override {
             entry: format!("--paper-policy {}", file.display()),
@@ -364,9 +360,8 @@ fn paper_objective_policy(
             ),
         }));
     }
-    let env = HalfCarEnv::new(cfg.clone())?;
     let qnn = QnnPolicy::load_for(file, &env).map_err(CliError::Policy)?;
-    Ok((cfg, qnn))
+    Ok((cfg.clone(), qnn))
 }
 
 /// Runs `hisrl paper`.

@@ -114,13 +114,12 @@ impl StepSettings {
         }
         positive("step.tolerance", self.tolerance)?;
         positive("step.w_tolerance", self.w_tolerance)?;
-        if !(1..=1000).contains(&self.jacobian_refresh) {
-            return Err(ConfigError::OutOfRange {
-                field: "step.jacobian_refresh".into(),
-                value: self.jacobian_refresh as f64,
-                accepted: "1…1000 control intervals",
-            });
-        }
+        crate::limits::count(
+            "step.jacobian_refresh",
+            self.jacobian_refresh,
+            1000,
+            "1…1000 control intervals",
+        )?;
         Ok(())
     }
 }
@@ -277,7 +276,7 @@ impl Simulator {
         let x_eq = model.equilibrium();
         let error_scale = model.error_scales();
         let w_scale = model.tangent_error_scales();
-        let settings_method = settings.method.resolve(&model);
+        let method = settings.method.resolve(&model);
         let mut sim = Self {
             scratch: model.scratch(),
             x: x_eq.clone(),
@@ -301,7 +300,7 @@ impl Simulator {
             signals: Signals::default(),
             linear,
             rosenbrock: RosenbrockW::new(n, &w_scale),
-            method: settings_method,
+            method,
             level: 0,
         };
         sim.reset();
@@ -581,8 +580,8 @@ impl Simulator {
         let w = &mut self.rosenbrock;
         let max_level = w.max_level();
         let m = &self.model;
-        let start = Self::road_input(road, self.position, speed);
         if !w.has_jacobian() || w.jacobian_age >= self.settings.jacobian_refresh {
+            let start = Self::road_input(road, self.position, speed);
             w.refresh_jacobian(m, &self.x, inputs, &start, &mut self.scratch);
         }
         let mut fresh = w.jacobian_age == 0;

@@ -63,6 +63,29 @@ impl Dataset {
         v
     }
 
+    /// The recorded windows of `steps` transitions at `starts` (as from [`Self::starts`]),
+    /// raw and batch-major: `obs[h]` holds every start's observation `t + h` (h = 0..=steps),
+    /// `actions[h]` its action `t + h` (h = 0..steps).
+    pub fn windows(
+        &self,
+        starts: &[(usize, usize)],
+        steps: usize,
+    ) -> (Vec<Vec<f32>>, Vec<Vec<f32>>) {
+        let (d, a) = (self.obs_dim, self.act_dim);
+        let mut obs = vec![Vec::with_capacity(starts.len() * d); steps + 1];
+        let mut actions = vec![Vec::with_capacity(starts.len() * a); steps];
+        for &(si, t) in starts {
+            let s = &self.segments[si];
+            for (h, o) in obs.iter_mut().enumerate() {
+                o.extend_from_slice(&s.obs[(t + h) * d..(t + h + 1) * d]);
+            }
+            for (h, u) in actions.iter_mut().enumerate() {
+                u.extend_from_slice(&s.actions[(t + h) * a..(t + h + 1) * a]);
+            }
+        }
+        (obs, actions)
+    }
+
     /// Observation statistics over every stored observation.
     pub fn obs_stats(&self) -> RunningMeanVar {
         let mut rms = RunningMeanVar::new(self.obs_dim);

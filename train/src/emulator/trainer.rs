@@ -295,7 +295,6 @@ impl EmulatorTrainer {
             return Ok(f32::NAN);
         };
         let device = Device::flex().autodiff();
-        let (d, a) = (self.obs_dim, self.act_dim);
         let horizon = self.es.fit_horizon;
         let mut starts = self.data.starts(horizon);
         let mut last = 0.0;
@@ -303,17 +302,7 @@ impl EmulatorTrainer {
             starts.shuffle(&mut self.rng);
             let (mut sum, mut n) = (0.0, 0);
             for chunk in starts.chunks(self.es.minibatch_size) {
-                let mut o = vec![Vec::new(); horizon + 1];
-                let mut u = vec![Vec::new(); horizon];
-                for &(si, t) in chunk {
-                    let s = &self.data.segments[si];
-                    for (h, oh) in o.iter_mut().enumerate() {
-                        oh.extend_from_slice(&s.obs[(t + h) * d..(t + h + 1) * d]);
-                    }
-                    for (h, uh) in u.iter_mut().enumerate() {
-                        uh.extend_from_slice(&s.actions[(t + h) * a..(t + h + 1) * a]);
-                    }
-                }
+                let (o, u) = self.data.windows(chunk, horizon);
                 let o: Vec<Vec<f32>> = o.iter().map(|oh| self.normalised(oh)).collect();
                 let windows = Windows {
                     obs: &o,
@@ -348,7 +337,6 @@ impl EmulatorTrainer {
     pub fn measure_accuracy(&mut self) -> Option<EmulatorAccuracy> {
         let scales = self.scales.clone()?;
         let device = Device::flex();
-        let (d, a) = (self.obs_dim, self.act_dim);
         let steps = self.es.horizon.max(20);
         let starts = self.holdout.starts(steps);
         let stride = (starts.len() / 2000).max(1);
@@ -357,17 +345,9 @@ impl EmulatorTrainer {
             return None;
         }
         let b = picked.len();
-        let gather = |off: usize| -> (Vec<f32>, Vec<f32>) {
-            let (mut o, mut u) = (Vec::new(), Vec::new());
-            for &(si, t) in &picked {
-                let s = &self.holdout.segments[si];
-                o.extend_from_slice(&s.obs[(t + off) * d..(t + off + 1) * d]);
-                if off < steps {
-                    u.extend_from_slice(&s.actions[(t + off) * a..(t + off + 1) * a]);
-                }
-            }
-            (o, u)
-        };
+        let (window, actions) = self.holdout.windows(&picked, steps);
+        let window: Vec<Vec<f32>> = window.iter().map(|o| self.normalised(o)).collect();
+        let d = self.obs_dim;
         // over the entries the emulator predicts (the exogenous ones are recorded inputs)
         let predicted: Vec<bool> = self.exogenous.iter().map(|&m| m == 0.0).collect();
         let mse = |x: &[f32], y: &[f32]| {
@@ -380,30 +360,21 @@ impl EmulatorTrainer {
             }
             sum / count.max(1) as f64
         };
-        let (o0, u0) = gather(0);
-        let o0 = self.normalised(&o0);
-        let (o1, _) = gather(1);
-        let o1 = self.normalised(&o1);
-        let pred1 = emulator_predict(&self.emulator, &o0, &u0, &scales, b, &device);
-        let (mut window, mut actions) = (vec![o0.clone()], Vec::new());
-        for h in 0..steps {
-            let (o, _) = gather(h + 1);
-            window.push(self.normalised(&o));
-            actions.push(gather(h).1);
-        }
+        let (o0, o1) = (&window[0], &window[1]);
+        let pred1 = emulator_predict(&self.emulator, o0, &actions[0], &scales, b, &device);
         let windows = Windows {
             obs: &window,
             actions: &actions,
             batch: b,
         };
         let pred = emulator_rollout(&self.emulator, windows, &self.exogenous, &scales, &device);
-        let on = window[steps].clone();
+        let on = &window[steps];
         Some(EmulatorAccuracy {
-            one_step_mse: mse(&pred1, &o1),
-            one_step_persistence_mse: mse(&o0, &o1),
+            one_step_mse: mse(&pred1, o1),
+            one_step_persistence_mse: mse(o0, o1),
             steps,
-            multi_step_mse: mse(&pred, &on),
-            multi_step_persistence_mse: mse(&o0, &on),
+            multi_step_mse: mse(&pred, on),
+            multi_step_persistence_mse: mse(o0, on),
         })
     }
 
@@ -414,7 +385,6 @@ impl EmulatorTrainer {
             return Ok(f32::NAN);
         };
         let device = Device::flex().autodiff();
-        let d = self.obs_dim;
         let starts = self.data.starts(self.es.horizon);
         if starts.is_empty() {
             return Ok(f32::NAN);
@@ -432,14 +402,10 @@ impl EmulatorTrainer {
         let tail = (self.es.controller_steps / 10).max(1);
         let mut recent = 0.0;
         for step in 0..self.es.controller_steps {
-            let mut o = vec![Vec::with_capacity(self.es.minibatch_size * d); h + 1];
-            for _ in 0..self.es.minibatch_size {
-                let (si, t) = starts[self.rng.random_range(0..starts.len())];
-                let obs = &self.data.segments[si].obs;
-                for (k, ok) in o.iter_mut().enumerate() {
-                    ok.extend_from_slice(&obs[(t + k) * d..(t + k + 1) * d]);
-                }
-            }
+            let picked: Vec<(usize, usize)> = (0..self.es.minibatch_size)
+                .map(|_| starts[self.rng.random_range(0..starts.len())])
+                .collect();
+            let (o, _) = self.data.windows(&picked, h);
             let o: Vec<Vec<f32>> = o.iter().map(|ok| self.normalised(ok)).collect();
             let (j, grads) =
                 obj.loss_and_grad(&self.controller, &o, self.es.minibatch_size, &device);
