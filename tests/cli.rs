@@ -448,8 +448,29 @@ fn bench_json_has_the_figures() {
         "vec_env_steps_per_s",
         "vec_env_threads",
         "ppo_env_steps_per_s",
+        "env_nonlinear_substeps_per_step",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+}
+
+#[test]
+fn bench_all_has_a_row_per_registered_env_with_its_integrator_work() {
+    let o = hisrl(&["bench", "--env", "all", "--seconds", "0.02", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["envs"].as_array().unwrap();
+    let ids: Vec<&str> = rows.iter().map(|r| r["env"].as_str().unwrap()).collect();
+    assert_eq!(ids, hisrl::envs::env::env_ids());
+    for r in rows {
+        for key in [
+            "env_nonlinear_steps_per_s",
+            "env_nonlinear_substeps_per_step",
+            "env_linear_steps_per_s",
+        ] {
+            assert!(r[key].as_f64().unwrap() > 0.0, "{key} of {}", r["env"]);
+        }
+        assert!(r["env_nonlinear_rejected_per_step"].as_f64().unwrap() >= 0.0);
     }
 }
 

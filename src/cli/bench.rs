@@ -1,14 +1,15 @@
-//! `hisrl bench`: throughput on this machine — one `HisPaper-Active-v0` in nonlinear and
+//! `hisrl bench`: throughput on this machine — one env (`--env`) in nonlinear and
 //! linear physics, single thread; a `VecEnv` of 8 on 1 and on all threads; the frozen QNN
 //! policy (16 → 64 → 64 → 4) per action against burn's batch-1 forward of the same network;
 //! the full PPO loop (rollouts + updates) of the default training config.
-//! Wall-clock figures: for the benchmark report, never for tests.
+//! `--env all` gives the one-env figures (with the integrator's sub-steps per control step) of
+//! every registered env. Wall-clock figures: for the benchmark report, never for tests.
 use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use clap::Args;
 use hisrl::envs::controllers::{Controller, PlantView};
-use hisrl::envs::env::{make, Env, HalfCarEnv, VecEnv};
+use hisrl::envs::env::{env_ids, make, Env, HalfCarEnv, VecEnv};
 use hisrl::envs::limits::{count, positive_at_most, MAX_THREADS};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::envs::ConfigError;
@@ -22,7 +23,8 @@ use super::CliError;
 /// Arguments of `hisrl bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Environment id (the PPO figure runs the default training recipe on it).
+    /// Environment id (the PPO figure runs the default training recipe on it), or `all` for
+    /// the one-env figures of every registered env.
     #[arg(long, default_value = "HisClassic-Active-v0")]
     env: String,
     /// Seconds of stepping per figure.
@@ -36,21 +38,36 @@ pub struct BenchArgs {
     json: bool,
 }
 
-/// Steps `env` with a fixed action pattern for about `seconds`; steps per second.
-fn single(env: &mut HalfCarEnv, seconds: f64) -> f64 {
+/// One env's stepping figure: throughput and the integrator work behind it.
+#[derive(Clone, Copy, Debug)]
+struct Stepping {
+    /// Control steps per second [1/s].
+    steps_per_s: f64,
+    /// Accepted integrator sub-steps per control step [–] (0 in linear physics).
+    substeps: f64,
+    /// Rejected (retried) sub-steps per control step [–].
+    rejected: f64,
+}
+
+/// Steps `env` with a fixed action pattern for about `seconds`.
+fn single(env: &mut HalfCarEnv, seconds: f64) -> Stepping {
     let n = env.action_space().dim();
     let mut obs = vec![0.0; env.observation_space().dim()];
     env.reset_into(Some(0), &mut obs);
     let action: Vec<f32> = (0..n).map(|i| 0.1 * (i as f32 + 1.0)).collect();
     let start = Instant::now();
-    let mut steps = 0u64;
+    let (mut steps, mut substeps, mut rejected) = (0u64, 0u64, 0u64);
     while start.elapsed().as_secs_f64() < seconds {
         for _ in 0..200 {
             match env.step_into(&action, &mut obs) {
-                Ok(t) if t.terminated || t.truncated => {
-                    env.reset_into(None, &mut obs);
+                Ok(t) => {
+                    let sim = env.simulator();
+                    substeps += sim.substeps() as u64;
+                    rejected += sim.rejected_substeps() as u64;
+                    if t.terminated || t.truncated {
+                        env.reset_into(None, &mut obs);
+                    }
                 }
-                Ok(_) => {}
                 Err(_) => {
                     env.reset_into(None, &mut obs);
                 }
@@ -58,7 +75,59 @@ fn single(env: &mut HalfCarEnv, seconds: f64) -> f64 {
         }
         steps += 200;
     }
-    steps as f64 / start.elapsed().as_secs_f64()
+    let elapsed = start.elapsed().as_secs_f64();
+    Stepping {
+        steps_per_s: steps as f64 / elapsed,
+        substeps: substeps as f64 / steps as f64,
+        rejected: rejected as f64 / steps as f64,
+    }
+}
+
+/// `hisrl bench --env all`: the one-env figures of every registered env.
+fn every_env(seconds: f64, json: bool) -> Result<(), CliError> {
+    let mut rows = Vec::new();
+    for id in env_ids() {
+        eprintln!("  {id}…");
+        let mut env = make(id, &[])?;
+        let integrator = env.simulator().integrator().name();
+        let nonlinear = single(&mut env, seconds);
+        let linear = single(&mut make(id, &["physics=\"linear\"".into()])?, seconds);
+        rows.push(serde_json::json!({
+            "env": id,
+            "env_nonlinear_steps_per_s": nonlinear.steps_per_s,
+            "env_nonlinear_integrator": integrator,
+            "env_nonlinear_substeps_per_step": nonlinear.substeps,
+            "env_nonlinear_rejected_per_step": nonlinear.rejected,
+            "env_linear_steps_per_s": linear.steps_per_s,
+        }));
+    }
+    if json {
+        println!(
+            "{}",
+            to_json(&serde_json::json!({ "envs": rows }), "bench")?
+        );
+        return Ok(());
+    }
+    println!(
+        "one env, one thread, on this machine (sub-steps: accepted + rejected per control step):"
+    );
+    println!(
+        "  {:<24} {:>12} {:>13} {:>16} {:>12}",
+        "env", "nonlinear/s", "integrator", "sub-steps", "linear/s"
+    );
+    for r in &rows {
+        let f = |k: &str| r[k].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "  {:<24} {:>12.0} {:>13} {:>9.1} + {:<4.1} {:>12.0}",
+            r["env"].as_str().unwrap_or(""),
+            f("env_nonlinear_steps_per_s"),
+            r["env_nonlinear_integrator"].as_str().unwrap_or(""),
+            f("env_nonlinear_substeps_per_step"),
+            f("env_nonlinear_rejected_per_step"),
+            f("env_linear_steps_per_s"),
+        );
+    }
+    Ok(())
 }
 
 fn vector(id: &str, threads: usize, seconds: f64) -> Result<f64, CliError> {
@@ -147,21 +216,27 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     count("--threads", threads, MAX_THREADS, "1 to 256")?;
     eprintln!("benchmarking {} ({} s per figure)…", args.env, args.seconds);
+    if args.env == "all" {
+        return every_env(args.seconds, args.json);
+    }
     let mut env = make(&args.env, &[])?;
     let integrator = env.simulator().integrator().name();
     let nonlinear = single(&mut env, args.seconds);
     let linear = single(
         &mut make(&args.env, &["physics=\"linear\"".into()])?,
         args.seconds,
-    );
+    )
+    .steps_per_s;
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
     let ppo = ppo_figure(&args.env, args.seconds)?;
     let report = serde_json::json!({
         "env": args.env,
-        "env_nonlinear_steps_per_s": nonlinear,
+        "env_nonlinear_steps_per_s": nonlinear.steps_per_s,
         "env_nonlinear_integrator": integrator,
+        "env_nonlinear_substeps_per_step": nonlinear.substeps,
+        "env_nonlinear_rejected_per_step": nonlinear.rejected,
         "env_linear_steps_per_s": linear,
         "vec_env_steps_per_s": vecn,
         "vec_env_threads": threads,
@@ -176,7 +251,10 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         println!("{}", to_json(&report, "bench")?);
     } else {
         println!("{} on this machine:", args.env);
-        println!("  one env, nonlinear physics     {nonlinear:>12.0} steps/s ({integrator})");
+        println!(
+            "  one env, nonlinear physics     {:>12.0} steps/s ({integrator}, {:.1} sub-steps + {:.1} rejected per step)",
+            nonlinear.steps_per_s, nonlinear.substeps, nonlinear.rejected
+        );
         println!("  one env, linear physics        {linear:>12.0} steps/s");
         println!("  VecEnv of 8, 1 thread          {vec1:>12.0} steps/s");
         println!(
