@@ -2,12 +2,19 @@
 //! (`scalars.csv`: `step,tag,value`) under `runs/<name>/`.
 //!
 //! tensorboard-rs panics on I/O errors, so the directory is created and probed for
-//! writability here first, and only `add_scalar`/`flush` are used.
+//! writability here first, and only scalar summaries, one session event and `flush` are
+//! written.
+//!
+//! A resumed run starts its event file with a `SessionLog START` event at the step after its
+//! checkpoint: TensorBoard then drops the points at that step and later that the killed run
+//! logged in its earlier files (its "orphaned data" purge), as the CSV drops those rows.
 use std::fs::OpenOptions;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use tensorboard_rs::summary_writer::SummaryWriter;
+use tensorboard_proto::event::{Event, SessionLog, SessionLog_SessionStatus};
+use tensorboard_rs::summary::scalar;
+use tensorboard_rs::summary_writer::FileWriter;
 
 /// Why the scalar log could not be opened or written.
 #[derive(Debug, thiserror::Error)]
@@ -45,15 +52,16 @@ fn keep_rows_up_to(path: &Path, last_step: u64) -> std::io::Result<()> {
 /// A run's scalar log.
 pub struct ScalarLog {
     dir: PathBuf,
-    tensorboard: SummaryWriter,
+    tensorboard: FileWriter,
     csv: std::fs::File,
 }
 
 impl ScalarLog {
     /// Opens (creating) `dir` for a run at environment step `from_step`; appends to an
     /// existing `scalars.csv` when resuming, first dropping the rows past `from_step` that a
-    /// killed run left, and starts a new event file beside any earlier ones (TensorBoard merges
-    /// them; its rows past `from_step` stay, as event files are not edited).
+    /// killed run left, and starts a new event file beside any earlier ones. Event files are
+    /// not edited: a resumed run's file opens with a `SessionLog START` at `from_step + 1`,
+    /// which makes TensorBoard drop the earlier files' points past `from_step`.
     pub fn open(dir: &Path, from_step: u64) -> Result<Self, LogError> {
         let err = |path: &Path| {
             let path = path.to_path_buf();
@@ -73,8 +81,16 @@ impl ScalarLog {
         if fresh {
             writeln!(csv, "step,tag,value").map_err(err(&csv_path))?;
         }
+        let mut tensorboard = FileWriter::new(dir);
+        if from_step > 0 {
+            let mut session = SessionLog::new();
+            session.set_status(SessionLog_SessionStatus::START);
+            let mut start = Event::new();
+            start.set_session_log(session);
+            tensorboard.add_event(&start, (from_step + 1) as usize);
+        }
         Ok(Self {
-            tensorboard: SummaryWriter::new(dir),
+            tensorboard,
             dir: dir.to_path_buf(),
             csv,
         })
@@ -83,7 +99,7 @@ impl ScalarLog {
     /// Records `value` under `tag` at environment step `step`.
     pub fn scalar(&mut self, tag: &str, value: f64, step: u64) -> Result<(), LogError> {
         self.tensorboard
-            .add_scalar(tag, value as f32, step as usize);
+            .add_summary(scalar(tag, value as f32), step as usize);
         writeln!(self.csv, "{step},{tag},{value}").map_err(|source| LogError {
             path: self.dir.join("scalars.csv"),
             source,

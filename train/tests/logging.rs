@@ -3,6 +3,8 @@
 //! event names the file version and each later one carries a `Summary` with a tagged
 //! `simple_value`. Parsed here by hand, so CI checks what `scripts/check_tensorboard.py` checks
 //! with TensorBoard's own `EventAccumulator`.
+use std::path::Path;
+
 use hisrl_train::logging::ScalarLog;
 
 /// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78), bitwise.
@@ -68,15 +70,9 @@ fn fields(b: &[u8]) -> Vec<(u64, u64, Vec<u8>)> {
     out
 }
 
-#[test]
-fn event_files_are_well_formed_tfrecords_of_tagged_scalars() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut log = ScalarLog::open(dir.path(), 0).unwrap();
-    log.scalar("charts/SPS", 21_000.0, 2048).unwrap();
-    log.scalar("eval/rms_acc_w", 0.3627, 4096).unwrap();
-    log.flush().unwrap();
-    drop(log);
-    let file = std::fs::read_dir(dir.path())
+/// The records of the one event file in `dir`, each checked against its two CRCs.
+fn records(dir: &Path) -> Vec<Vec<u8>> {
+    let file = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
         .find(|p| {
@@ -110,6 +106,18 @@ fn event_files_are_well_formed_tfrecords_of_tagged_scalars() {
         events.push(data.to_vec());
         at += 16 + len;
     }
+    events
+}
+
+#[test]
+fn event_files_are_well_formed_tfrecords_of_tagged_scalars() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut log = ScalarLog::open(dir.path(), 0).unwrap();
+    log.scalar("charts/SPS", 21_000.0, 2048).unwrap();
+    log.scalar("eval/rms_acc_w", 0.3627, 4096).unwrap();
+    log.flush().unwrap();
+    drop(log);
+    let events = records(dir.path());
     assert_eq!(events.len(), 3, "file version + two scalars");
     let first = fields(&events[0]);
     assert!(first
@@ -145,5 +153,37 @@ fn event_files_are_well_formed_tfrecords_of_tagged_scalars() {
     assert_eq!(
         csv,
         "step,tag,value\n2048,charts/SPS,21000\n4096,eval/rms_acc_w,0.3627\n"
+    );
+}
+
+#[test]
+fn a_resumed_log_opens_with_a_session_start_just_past_its_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut log = ScalarLog::open(dir.path(), 4096).unwrap();
+    log.scalar("charts/SPS", 20_000.0, 6144).unwrap();
+    log.flush().unwrap();
+    drop(log);
+    let events = records(dir.path());
+    assert_eq!(events.len(), 3, "file version, session start, one scalar");
+    let start = fields(&events[1]);
+    let step = start.iter().find(|(n, _, _)| *n == 2).unwrap();
+    // TensorBoard purges earlier points at steps >= this one: the killed run's past 4096
+    assert_eq!(u64::from_le_bytes(step.2[..8].try_into().unwrap()), 4097);
+    let session = &start
+        .iter()
+        .find(|(n, _, _)| *n == 7)
+        .expect("Event.session_log")
+        .2;
+    let status = fields(session);
+    assert_eq!(status.len(), 1);
+    assert_eq!(
+        (status[0].0, status[0].1),
+        (1, 0),
+        "SessionLog.status, a varint"
+    );
+    assert_eq!(
+        u64::from_le_bytes(status[0].2[..8].try_into().unwrap()),
+        1,
+        "START"
     );
 }
