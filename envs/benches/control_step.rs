@@ -1,5 +1,5 @@
 //! One 5 ms control step of each suspension preset in both physics modes (nonlinear: the
-//! default integrator, RK4 and Rosenbrock-W), on a continuous
+//! default integrator, RK4, Rosenbrock-W and exponential), on a continuous
 //! two-track wavy road (exercises every state, never settles).
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use hisrl_envs::physics::{HalfCarModel, Inputs, Integrator, PhysicsMode, Simulator, StepSettings};
@@ -42,6 +42,11 @@ fn control_step(c: &mut Criterion) {
                 PhysicsMode::Nonlinear,
                 Integrator::RosenbrockW,
                 "nonlinear-rosenbrock-w",
+            ),
+            (
+                PhysicsMode::Nonlinear,
+                Integrator::Exponential,
+                "nonlinear-exponential",
             ),
             (PhysicsMode::Linear, Integrator::Auto, "linear"),
         ] {

@@ -42,25 +42,39 @@ fn run(name: &str, scenario: BumpScenario, settings: StepSettings) -> Metrics {
 
 #[test]
 fn bump_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
-    let default = StepSettings::default();
     let fine = fixed_step_rk4(1e-5);
+    // the default of every preset, and on the precharged networks (exponential by default)
+    // Rosenbrock-W too, the exponential step's fallback
+    let w = StepSettings {
+        method: Integrator::RosenbrockW,
+        ..StepSettings::default()
+    };
     for name in presets::suspension_names() {
+        let precharged = matches!(name, "his-classic" | "his-paper-precharged");
+        let mut settings = vec![StepSettings::default()];
+        if precharged {
+            settings.push(w.clone());
+        }
         for scenario in [BumpScenario::BumpBoth, BumpScenario::BumpRight] {
-            let coarse = run(name, scenario, default.clone());
             let reference = run(name, scenario, fine.clone());
-            for ((key, a), (_, b)) in peaks(&coarse).iter().zip(peaks(&reference).iter()) {
-                if *b == 0.0 {
-                    // an exact zero of RK4 (roll on the symmetric bump) is rounding-level
-                    // for the implicit step, whose LU pivots across the mirror plane
-                    assert!(a.abs() < 1e-9, "{name} {scenario:?} {key}: {a}");
-                    continue;
+            for st in &settings {
+                let coarse = run(name, scenario, st.clone());
+                let method = st.method.name();
+                for ((key, a), (_, b)) in peaks(&coarse).iter().zip(peaks(&reference).iter()) {
+                    if *b == 0.0 {
+                        // an exact zero of RK4 (roll on the symmetric bump) is rounding-level
+                        // for the implicit and exponential steps, whose LU and matrix
+                        // exponentials are not mirror-exact
+                        assert!(a.abs() < 1e-9, "{name} {scenario:?} {method} {key}: {a}");
+                        continue;
+                    }
+                    let err = (a - b).abs() / b.abs();
+                    assert!(
+                        err < 0.01,
+                        "{name} {scenario:?} {method} {key}: {a} vs {b} ({:.3} %)",
+                        100.0 * err
+                    );
                 }
-                let err = (a - b).abs() / b.abs();
-                assert!(
-                    err < 0.01,
-                    "{name} {scenario:?} {key}: {a} vs {b} ({:.3} %)",
-                    100.0 * err
-                );
             }
         }
     }
@@ -81,7 +95,7 @@ fn a_loose_tolerance_would_fail_the_convergence_check() {
 }
 
 /// RMS figures of `name` over 5 s of an ISO road of `class` at 15 m/s.
-fn road_rms(name: &str, class: Iso8608Class, settings: StepSettings) -> [f64; 3] {
+fn road_rms(name: &str, class: Iso8608Class, speed: f64, settings: StepSettings) -> [f64; 3] {
     let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
     let mut s = Simulator::new(m, PhysicsMode::Nonlinear, settings).unwrap();
     let mut road = Iso8608Road::new(Iso8608Config {
@@ -90,7 +104,7 @@ fn road_rms(name: &str, class: Iso8608Class, settings: StepSettings) -> [f64; 3]
         ..Iso8608Config::default()
     })
     .unwrap();
-    let m = record(&mut s, &mut road, None, 15.0, 5.0).unwrap().metrics;
+    let m = record(&mut s, &mut road, None, speed, 5.0).unwrap().metrics;
     [m.rms_acc_w, m.rms_travel_l, m.rms_tyre_dyn]
 }
 
@@ -103,16 +117,24 @@ fn random_road_rms_figures_converge_for_every_preset_that_does_not_cavitate() {
     let default = StepSettings::default();
     let fine = fixed_step_rk4(2e-5);
     for name in ["passive", "his-paper-precharged", "his-classic"] {
-        for class in [Iso8608Class::C, Iso8608Class::E] {
-            let a = road_rms(name, class, default.clone());
-            let b = road_rms(name, class, fine.clone());
+        // 40 m/s: the road's cut-off at 320 Hz, the exponential step's road floor in use
+        for (class, speed) in [
+            (Iso8608Class::C, 15.0),
+            (Iso8608Class::E, 15.0),
+            (Iso8608Class::C, 40.0),
+        ] {
+            let a = road_rms(name, class, speed, default.clone());
+            let b = road_rms(name, class, speed, fine.clone());
             for (k, (x, y)) in a.iter().zip(&b).enumerate() {
                 let err = (x - y).abs() / y.abs();
                 // 1 %, as for the bump peaks; measured ≤ 0.1 %. On roads the sub-steps sit
                 // mostly at their stability cap, so this guards the cap and any other
                 // integrator (a Rosenbrock-W step per control interval with the equilibrium
                 // Jacobian missed it by 22 % on his-paper-precharged), not the tolerance.
-                assert!(err < 0.01, "{name} {class:?} figure {k}: {x} vs {y}");
+                assert!(
+                    err < 0.01,
+                    "{name} {class:?} {speed} m/s figure {k}: {x} vs {y}"
+                );
             }
         }
     }
@@ -140,13 +162,31 @@ fn a_loose_rosenbrock_tolerance_would_fail_the_convergence_check() {
 }
 
 #[test]
-fn auto_steps_precharged_networks_implicitly_and_the_rest_by_rk4() {
+fn a_loose_exponential_tolerance_would_fail_the_convergence_check() {
+    // guards the bump test for the exponential sub-steps: at 1.5× the default tolerance the
+    // lowest pressure on his-classic's bump drifts by more than 1 % (measured 1.4 %)
+    let loose = StepSettings {
+        exp_tolerance: 0.3,
+        ..StepSettings::default()
+    };
+    let a = run("his-classic", BumpScenario::BumpBoth, loose);
+    let b = run("his-classic", BumpScenario::BumpBoth, fixed_step_rk4(1e-5));
+    let err = (a.min_pressure.unwrap() - b.min_pressure.unwrap()) / b.min_pressure.unwrap();
+    assert!(
+        err.abs() > 0.01,
+        "lowest pressure off by {:.3} %",
+        100.0 * err
+    );
+}
+
+#[test]
+fn auto_steps_precharged_networks_exponentially_and_the_rest_by_rk4() {
     for (name, expected) in [
         ("passive", Integrator::Rk4),
         ("his-paper", Integrator::Rk4),
         ("his-paper-valves", Integrator::Rk4),
-        ("his-paper-precharged", Integrator::RosenbrockW),
-        ("his-classic", Integrator::RosenbrockW),
+        ("his-paper-precharged", Integrator::Exponential),
+        ("his-classic", Integrator::Exponential),
     ] {
         let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
         let s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
@@ -155,14 +195,28 @@ fn auto_steps_precharged_networks_implicitly_and_the_rest_by_rk4() {
 }
 
 #[test]
-fn a_reset_forgets_the_jacobian_so_a_rerun_repeats_the_first_bit_for_bit() {
+fn a_reset_forgets_the_integrator_history_so_a_rerun_repeats_the_first_bit_for_bit() {
+    // class E ends the first run with the exponential step below its top level
+    for (method, class) in [
+        (Integrator::RosenbrockW, Iso8608Class::A),
+        (Integrator::Exponential, Iso8608Class::E),
+    ] {
+        reset_repeats(method, class);
+    }
+}
+
+fn reset_repeats(method: Integrator, class: Iso8608Class) {
     let m = HalfCarModel::new(&presets::suspension("his-classic").unwrap()).unwrap();
-    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
-    // the Jacobian, its age and the step level are history: a reset must drop all three
+    let settings = StepSettings {
+        method,
+        ..StepSettings::default()
+    };
+    let mut s = Simulator::new(m, PhysicsMode::Nonlinear, settings).unwrap();
+    // W's Jacobian, its age and the step levels are history: a reset must drop them
     let inputs = hisrl_envs::physics::Inputs::default();
     let trace = |s: &mut Simulator| {
         let mut road = Iso8608Road::new(Iso8608Config {
-            class: Iso8608Class::A,
+            class,
             seed: 11,
             ..Iso8608Config::default()
         })
@@ -179,12 +233,19 @@ fn a_reset_forgets_the_jacobian_so_a_rerun_repeats_the_first_bit_for_bit() {
     };
     let first = trace(&mut s);
     s.reset();
-    assert_eq!(first, trace(&mut s));
+    assert_eq!(first, trace(&mut s), "{}", method.name());
 }
 
 #[test]
-fn rosenbrock_settings_out_of_range_are_refused_by_name() {
+fn implicit_and_exponential_settings_out_of_range_are_refused_by_name() {
     for (settings, field) in [
+        (
+            StepSettings {
+                exp_tolerance: f64::NAN,
+                ..StepSettings::default()
+            },
+            "step.exp_tolerance",
+        ),
         (
             StepSettings {
                 w_tolerance: 0.0,

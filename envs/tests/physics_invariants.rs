@@ -116,7 +116,11 @@ fn passive_modes_match_the_hand_derived_quarter_cars() {
 #[test]
 fn symmetric_input_gives_zero_roll_in_every_layout() {
     for name in all() {
-        for method in [Integrator::Rk4, Integrator::RosenbrockW] {
+        for method in [
+            Integrator::Rk4,
+            Integrator::RosenbrockW,
+            Integrator::Exponential,
+        ] {
             let m = model(name);
             let settings = StepSettings {
                 method,
@@ -135,7 +139,8 @@ fn symmetric_input_gives_zero_roll_in_every_layout() {
                         assert_eq!(row.heave[1], 0.0, "{name}: roll at t = {}", row.t);
                         assert_eq!(row.heave[2], row.heave[3], "{name}: wheels at {}", row.t);
                     }
-                    // the LU of the implicit step pivots across the mirror plane, so rounding
+                    // the LU of the implicit step pivots across the mirror plane, and the
+                    // exponential's matrix exponentials are not mirror-exact either, so rounding
                     // (1e-16 of the ~1e-2 m states) leaks into the antisymmetric modes, and the
                     // switching laws (cavitation floor, friction clamp) amplify it: measured
                     // ≤ 1.3e-9 (m, rad) on the 1-atm his-paper, ≤ 5e-11 on the precharged ones;

@@ -215,17 +215,39 @@ impl NodeLaw {
         }
         // Newton on f(p) = K/p + V_gas(p) − C (p − p_atm) − φ, convex and decreasing. Start:
         // the gas volume that the isothermal root leaves beside air and liquid, inverted through
-        // the polytropic law (exact when the gas dominates). From the right of the root one step
-        // lands left of it (the tangent of a convex function lies below it); from the left the
-        // iterates rise monotonically; never below the precharge, where f ≥ 0. Quadratic
-        // convergence: a step below 1e-9 p leaves an error at rounding level.
-        let rest = self.air / isothermal - c * (isothermal - self.p_atm);
-        let gas_guess = phi - rest;
-        let mut p = if gas_guess > 0.0 {
-            self.acc_precharge * (self.acc_volume / gas_guess).powf(self.acc_index)
-        } else {
-            isothermal
+        // the polytropic law, then that split once more at the pressure it gives. Each split is
+        // a fixed-point step of contraction n p (K/p² + C) / V_gas (≈ 4e-8 for an accumulator
+        // at 2 MPa), so the second pressure is already close; its gas volume is known exactly,
+        // so a Newton step from it needs no power. Newton's error after a step s is at most
+        // |f''/2f'| s² ≤ s²/p here, so a step below 1e-6 p leaves under 1e-12 p. Otherwise the
+        // iteration goes on: from the right of the root one step lands left of it (the tangent
+        // of a convex function lies below it); from the left the iterates rise monotonically;
+        // never below the precharge, where f ≥ 0.
+        let split = |p: f64| phi - (self.air / p - c * (p - self.p_atm));
+        let from_gas = |gas: f64| {
+            (self.acc_precharge * (self.acc_volume / gas).powf(self.acc_index))
+                .max(self.acc_precharge)
         };
+        let mut p = isothermal;
+        let gas = split(isothermal);
+        if gas > 0.0 {
+            let first = from_gas(gas);
+            let gas = split(first);
+            if gas > 0.0 {
+                let second = from_gas(gas);
+                // the gas volume at `second` is `gas`, or the shell where the stop clamped it
+                let gas = gas.min(self.acc_volume);
+                let f = self.air / second + gas - c * (second - self.p_atm) - phi;
+                let slope = self.air / (second * second) + gas / (self.acc_index * second) + c;
+                let step = f / slope;
+                p = (second + step).max(self.acc_precharge);
+                if step.abs() <= 1e-6 * p {
+                    return p;
+                }
+            } else {
+                p = first;
+            }
+        }
         p = p.max(self.acc_precharge);
         for _ in 0..50 {
             let gas = self.gas_volume(p);
@@ -332,10 +354,16 @@ mod tests {
     fn pressure_inverts_the_free_volume_law_on_every_branch() {
         for l in laws() {
             let acc = l.acc_index;
-            for p in [2.0e4, 1.0e5, 1.0e6, 1.49e6, 1.51e6, 5.0e6, 2.0e7] {
+            for p in [
+                2.0e4, 1.0e5, 1.0e6, 1.49e6, 1.51e6, 1.6e6, 2.0e6, 5.0e6, 2.0e7, 1.0e8,
+            ] {
                 let (back, cav) = l.pressure(l.free_volume(p));
-                // closed-form root: only rounding error, relative 1e-9 is generous
-                assert!(((back - p) / p).abs() < 1e-9, "acc={acc} p={p} back={back}");
+                // closed-form roots and the polytropic solve (error ≤ 1e-12 p by its Newton
+                // bound) leave rounding only: 1e-11 is the bound plus the free volume's rounding
+                assert!(
+                    ((back - p) / p).abs() < 1e-11,
+                    "acc={acc} p={p} back={back}"
+                );
                 assert!(!cav);
             }
         }

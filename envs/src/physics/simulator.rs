@@ -1,8 +1,9 @@
 //! Time stepping of the half car over one control interval: the nonlinear model by classical
-//! RK4 on sub-steps sized from the model's stiffness bound or by the linearly implicit
-//! Rosenbrock-W method of [`super::rosenbrock`] (precharged networks, see [`Integrator`]), or
-//! the linear model by its exact discretisation (matrix exponential; inputs held, road heights
-//! linear over the interval).
+//! RK4 on sub-steps sized from the model's stiffness bound, by the linearly implicit
+//! Rosenbrock-W method of [`super::rosenbrock`], or by the exponential integrator of
+//! [`super::exponential`] (precharged networks, see [`Integrator`]; an interval it cannot take
+//! goes to Rosenbrock-W, and one with a cavity on to RK4), or the linear model by its exact
+//! discretisation (matrix exponential; inputs held, road heights linear over the interval).
 //!
 //! Sub-steps (nonlinear): classical RK4 with an embedded error estimate and a hard stability
 //! cap. `ρ₀` bounds the Jacobian's spectral radius at the equilibrium volumes for any pressure
@@ -20,6 +21,7 @@
 //! stay bit-reproducible.
 use nalgebra::DMatrix;
 
+use super::exponential::{self, Exponential};
 use super::linear::LinearModel;
 use super::model::{HalfCarModel, Inputs, RoadInput, Scratch, Signals};
 use super::rosenbrock::RosenbrockW;
@@ -60,6 +62,12 @@ pub struct StepSettings {
     /// precharged presets within 0.5 % of the fine RK4 reference (0.3 gave 2.0 % on
     /// his-classic's lowest pressure, 1.0 gave 3.2 %).
     pub w_tolerance: f64,
+    /// Local error tolerance of the exponential sub-steps, relative to the Rosenbrock-W scales
+    /// with pipe flow at 20 cm³/s [–]; it bounds the exponential-Euler error `h φ₂ ΔN`, which
+    /// over-estimates the ETD2RK step's own. Chosen by the convergence test: 0.2 keeps every
+    /// bump peak of the precharged presets within 0.3 % of the fine RK4 reference; 0.3 gave
+    /// 1.4 % on his-classic's lowest pressure on bump-both.
+    pub exp_tolerance: f64,
     /// Control intervals a Rosenbrock-W Jacobian is kept before it is taken again (a rejected
     /// step takes it again at once) [–]: 16 measured ~8 % faster than 8 on his-classic and as
     /// accurate; a W-method keeps its order with any Jacobian.
@@ -70,13 +78,16 @@ pub struct StepSettings {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Integrator {
-    /// Rosenbrock-W for a hydraulic network precharged to at least 1 MPa at every node, RK4
+    /// Exponential for a hydraulic network precharged to at least 1 MPa at every node, RK4
     /// otherwise (see [`Integrator::resolve`]).
     Auto,
     /// Explicit RK4 with an embedded error estimate and the stability cap (the reference).
     Rk4,
     /// Linearly implicit ROS34PW2 with a finite-difference Jacobian (see [`super::rosenbrock`]).
     RosenbrockW,
+    /// ETD2RK about the equilibrium linear model (see [`super::exponential`]); an interval it
+    /// cannot take goes to Rosenbrock-W.
+    Exponential,
 }
 
 impl Default for StepSettings {
@@ -88,6 +99,7 @@ impl Default for StepSettings {
             tolerance: 2e-3,
             method: Integrator::Auto,
             w_tolerance: 0.1,
+            exp_tolerance: 0.2,
             jacobian_refresh: 16,
         }
     }
@@ -114,6 +126,7 @@ impl StepSettings {
         }
         positive("step.tolerance", self.tolerance)?;
         positive("step.w_tolerance", self.w_tolerance)?;
+        positive("step.exp_tolerance", self.exp_tolerance)?;
         crate::limits::count(
             "step.jacobian_refresh",
             self.jacobian_refresh,
@@ -128,29 +141,32 @@ impl StepSettings {
 const PRECHARGED: f64 = 1.0e6;
 
 impl Integrator {
-    /// The name as written in settings (`auto`, `rk4`, `rosenbrock-w`).
+    /// The name as written in settings (`auto`, `rk4`, `rosenbrock-w`, `exponential`).
     pub fn name(self) -> &'static str {
         match self {
             Self::Auto => "auto",
             Self::Rk4 => "rk4",
             Self::RosenbrockW => "rosenbrock-w",
+            Self::Exponential => "exponential",
         }
     }
 
     /// The integrator `auto` stands for on `model` (the others stand for themselves). Measured
-    /// on class-C roads at 15 m/s (`hisrl bench`): Rosenbrock-W steps `his-classic` 2× and
-    /// `his-paper-precharged` 1.2× faster than RK4, at bump peaks within 0.5 % of the fine
-    /// reference. RK4 stays faster on the passive car (not stiff: RK4 needs ~6 sub-steps, W
-    /// ~7 plus its Jacobians) and on the 1-atm networks, whose air compliance `K/p²` and
-    /// cavities leave the W-step's error estimate unreliable (58 % on a bump's peak
-    /// acceleration) and make it take small steps anyway.
+    /// one simulator on class-C roads at 15 m/s: the exponential steps `his-classic` ~3×
+    /// faster than Rosenbrock-W (2.7 against 8.1 sub-steps per 5 ms) and `his-paper-precharged`
+    /// ~1.3×, at bump peaks within 0.3 % of the fine reference. RK4 stays on the passive car
+    /// (the exponential steps it ~3× faster, but every shipped passive figure would move; left
+    /// for its own change) and on the 1-atm networks, whose air compliance `K/p²` is far from
+    /// any linear model and whose cavities hand every interval to the fallbacks (the
+    /// exponential and Rosenbrock-W both run it at half RK4's speed, and W's estimate missed a
+    /// bump's peak acceleration by 58 %).
     pub fn resolve(self, model: &HalfCarModel) -> Self {
         match self {
             Self::Auto => {
                 let precharged =
                     (0..model.layout().n_nodes).all(|j| model.initial_pressure(j) >= PRECHARGED);
                 if model.layout().n_nodes > 0 && precharged {
-                    Self::RosenbrockW
+                    Self::Exponential
                 } else {
                     Self::Rk4
                 }
@@ -243,6 +259,10 @@ pub struct Simulator {
     signals: Signals,
     linear: Option<DiscreteLinear>,
     rosenbrock: RosenbrockW,
+    /// The exponential integrator, when `method` is [`Integrator::Exponential`].
+    exponential: Option<Box<Exponential>>,
+    /// Step level the next exponential sub-step starts from.
+    exp_level: usize,
     /// The integrator `settings.method` resolved for this model.
     method: Integrator,
     /// Step level `k` (`h = control_dt / 2^k`) the next Rosenbrock-W sub-step starts from.
@@ -277,6 +297,17 @@ impl Simulator {
         let error_scale = model.error_scales();
         let w_scale = model.tangent_error_scales();
         let method = settings.method.resolve(&model);
+        let exponential = (mode == PhysicsMode::Nonlinear && method == Integrator::Exponential)
+            .then(|| {
+                // pipe flow at 20 cm³/s rather than 10: the flows carry the valves' quadratic
+                // loss, the largest remainder, and 10 cm³/s took 1.4× the sub-steps on
+                // his-classic for bump peaks no closer to the reference (measured 0.76 % against
+                // 0.27 % on its lowest pressure; 40 cm³/s gave 2.0 %)
+                let mut scale = w_scale.clone();
+                let lay = model.layout();
+                scale[lay.flow()..].iter_mut().for_each(|s| *s *= 2.0);
+                Box::new(Exponential::new(&model.linear_model(), &scale))
+            });
         let mut sim = Self {
             scratch: model.scratch(),
             x: x_eq.clone(),
@@ -300,6 +331,8 @@ impl Simulator {
             signals: Signals::default(),
             linear,
             rosenbrock: RosenbrockW::new(n, &w_scale),
+            exponential,
+            exp_level: 0,
             method,
             level: 0,
         };
@@ -314,6 +347,7 @@ impl Simulator {
         self.err_prev = 1.0;
         self.rosenbrock.invalidate();
         self.level = 0;
+        self.exp_level = 0;
         self.t = 0.0;
         self.position = 0.0;
         let road = RoadInput::default();
@@ -461,15 +495,15 @@ impl Simulator {
         let end_road = match self.mode {
             PhysicsMode::Nonlinear => match self.method {
                 Integrator::Rk4 | Integrator::Auto => self.step_nonlinear(inputs, road, speed),
-                Integrator::RosenbrockW => match self.step_rosenbrock(inputs, road, speed) {
+                Integrator::RosenbrockW => self.step_implicit(inputs, road, speed),
+                Integrator::Exponential => match self.step_exponential(inputs, road, speed) {
                     Some(end) => end,
                     None => {
-                        // a cavity: its collapse is a pressure jump the linearly implicit
-                        // step does not follow; this interval goes to RK4 from its start
                         self.x.copy_from_slice(&self.backup);
-                        let w_substeps = self.substeps;
-                        let end = self.step_nonlinear(inputs, road, speed);
-                        self.substeps += w_substeps;
+                        let (e_substeps, e_rejected) = (self.substeps, self.rejected);
+                        let end = self.step_implicit(inputs, road, speed);
+                        self.substeps += e_substeps;
+                        self.rejected += e_rejected;
                         end
                     }
                 },
@@ -484,6 +518,92 @@ impl Simulator {
         self.position += speed * dt;
         self.refresh_signals(inputs, &end_road);
         Ok(&self.signals)
+    }
+
+    /// One control interval by Rosenbrock-W, or by RK4 where W meets a cavity.
+    fn step_implicit(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {
+        match self.step_rosenbrock(inputs, road, speed) {
+            Some(end) => end,
+            None => {
+                // a cavity: its collapse is a pressure jump the linearly implicit
+                // step does not follow; this interval goes to RK4 from its start
+                self.x.copy_from_slice(&self.backup);
+                let w_substeps = self.substeps;
+                let end = self.step_nonlinear(inputs, road, speed);
+                self.substeps += w_substeps;
+                end
+            }
+        }
+    }
+
+    /// One control interval of exponential sub-steps `h = dt / 2^k` (levels as in
+    /// [`Self::step_rosenbrock`]); `None` when a sub-step met a cavity or was rejected at the
+    /// deepest level (the caller redoes the interval by Rosenbrock-W).
+    fn step_exponential(
+        &mut self,
+        inputs: &Inputs,
+        road: &mut dyn Road,
+        speed: f64,
+    ) -> Option<RoadInput> {
+        let dt = self.settings.control_dt;
+        let tol = self.settings.exp_tolerance;
+        let e = self
+            .exponential
+            .as_deref_mut()
+            .expect("exponential method has its integrator");
+        let max_level = exponential::MAX_LEVEL;
+        self.substeps = 0;
+        self.rejected = 0;
+        let full = 1usize << max_level;
+        let mut ticks = 0usize;
+        // no sub-step spans more road than its interpolant follows
+        let floor = (0..max_level)
+            .find(|&k| speed * dt / (1usize << k) as f64 <= exponential::ROAD_SPAN)
+            .unwrap_or(max_level);
+        let mut level = self.exp_level.max(floor);
+        let mut start = Self::road_input(road, self.position, speed);
+        while ticks < full {
+            let span = 1usize << (max_level - level);
+            let h = dt / (1usize << level) as f64;
+            let x0 = self.position + speed * dt * ticks as f64 / full as f64;
+            let (outcome, end) = e.step(
+                &self.model,
+                &self.x,
+                &mut self.x_new,
+                inputs,
+                &start,
+                &mut |theta| Self::road_input(road, x0 + theta * h * speed, speed),
+                level,
+                h,
+                tol,
+                &mut self.scratch,
+            );
+            if outcome.cavitated {
+                return None;
+            }
+            let err = outcome.error;
+            if err <= 1.0 {
+                std::mem::swap(&mut self.x, &mut self.x_new);
+                start = end;
+                ticks += span;
+                self.substeps += 1;
+                // the estimate is O(h²): doubling multiplies it by ~4
+                if err < 0.17 && level > floor && ticks.is_multiple_of(2 * span) {
+                    level -= 1;
+                } else if err > 0.7 && level < max_level {
+                    level += 1;
+                }
+            } else {
+                self.rejected += 1;
+                if level == max_level || !err.is_finite() {
+                    self.exp_level = max_level;
+                    return None;
+                }
+                level += 1;
+            }
+        }
+        self.exp_level = level;
+        Some(start)
     }
 
     fn step_nonlinear(&mut self, inputs: &Inputs, road: &mut dyn Road, speed: f64) -> RoadInput {

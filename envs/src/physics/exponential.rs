@@ -1,0 +1,366 @@
+//! Exponential sub-steps about the static-equilibrium linear model: the stiff, lightly damped
+//! liquid and pipe modes are propagated exactly by matrix exponentials computed once per step
+//! size, the road by quadrature of its exact response, and only the nonlinear remainder is
+//! explicit (ETD2RK, Cox & Matthews, J. Comput. Phys. 176 (2002) 430–455, eq. (22)).
+//!
+//! With `y = x − x_eq`, the model `ẏ = f(x, t)` is split as
+//!
+//! ```text
+//! f(x, t) = A y + B_road r(t) + N(x, t)
+//! ```
+//!
+//! (`A`, `B_road` of [`super::linear`]; `r = [x_gl, x_gr, ẋ_gl, ẋ_gr]`; `N` holds everything
+//! nonlinear — gas law, valves, turbulence, stops, lift-off, friction — and the held inputs).
+//! One sub-step of size `h` from `y_n`:
+//!
+//! ```text
+//! R   = Σ_k G_k r(t_n + θ_k h),  G_k = ∫₀^h e^{(h−s)A} B_road ℓ_k(s/h) ds     road
+//! a   = e^{hA} y_n + h φ₁(hA) N(y_n, t_n) + R               exponential Euler (ETD1)
+//! y⁺  = a + h φ₂(hA) [N(a, t_n + h) − N(y_n, t_n)]          ETD2RK
+//! err = h φ₂(hA) [N(a) − N(y_n)]                            ETD1 − ETD2, per state scale
+//! ```
+//!
+//! Evaluated without forming `N`: as `h φ₁(hA) A = e^{hA} − I` and `h φ₂(hA) A = φ₁(hA) − I`,
+//!
+//! ```text
+//! a − y_n = h φ₁ (f₀ − B_road r₀) + R
+//! y⁺ − a  = h φ₂ (f₁ − f₀ − B_road (r₁ − r₀)) − (φ₁ − I)(a − y_n)
+//! ```
+//!
+//! with `f₀ = f(x_n, t_n)`, `f₁ = f(x_eq + a, t_n + h)`: three n × n products per sub-step and
+//! no cancellation between `e^{hA} y_n` and the remainder.
+//!
+//! `φ₁(z) = (e^z − 1)/z`, `φ₂(z) = (e^z − 1 − z)/z²`, taken from the exponential of the
+//! block matrix `[[hA, I, 0], [0, 0, I], [0, 0, 0]]` (Al-Mohy & Higham 2011, Thm 2.1). The
+//! road term integrates the exact kernel `e^{(h−s)A} B_road` (whose liquid modes ring at up to
+//! 700 Hz) against the degree-5 interpolant of the road at six Gauss–Lobatto nodes: exact for
+//! a road polynomial in time, so the only error is the interpolant's. The nodes' ends are
+//! shared with the neighbouring sub-steps (five road samples per sub-step), and no sub-step
+//! spans more than [`ROAD_SPAN`] of road (0.6 wavelengths of the 8 cycles/m low-pass).
+use nalgebra::DMatrix;
+
+use super::linear::LinearModel;
+use super::model::{HalfCarModel, Inputs, RoadInput, Scratch};
+
+/// Deepest halving of the control interval before the step is handed on.
+pub(crate) const MAX_LEVEL: usize = 4;
+
+/// Longest stretch of road one sub-step spans [m]: 0.6 wavelengths of the road's 8 cycles/m
+/// low-pass, over which the degree-5 interpolant of the road at the six nodes is within
+/// ~5e-4 of a sine at that cut-off (a unit test checks it).
+pub(crate) const ROAD_SPAN: f64 = 0.075;
+
+/// Six-point Gauss–Lobatto nodes on [0, 1], where the road is sampled and interpolated
+/// (Abramowitz & Stegun 25.4.32, Table 25.6: ±1, ±0.765055323929465, ±0.285231516480645 on
+/// [−1, 1]); their spread keeps the interpolant's error near its minimum and includes both
+/// ends.
+#[allow(clippy::excessive_precision)]
+const LOBATTO: [f64; 6] = [
+    0.0,
+    0.5 * (1.0 - 0.765_055_323_929_464_7),
+    0.5 * (1.0 - 0.285_231_516_480_645_1),
+    0.5 * (1.0 + 0.285_231_516_480_645_1),
+    0.5 * (1.0 + 0.765_055_323_929_464_7),
+    1.0,
+];
+
+/// Road input `[x_gl, x_gr, ẋ_gl, ẋ_gr]` as a vector.
+#[inline]
+fn road_vector(r: &RoadInput) -> [f64; 4] {
+    [r.height[0], r.height[1], r.rate[0], r.rate[1]]
+}
+
+/// `out += G r` for a row-major n × 4 `G`.
+#[inline]
+fn add_road(g: &[f64], r: &[f64; 4], out: &mut [f64]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        let gi = &g[4 * i..4 * i + 4];
+        *o += gi[0] * r[0] + gi[1] * r[1] + gi[2] * r[2] + gi[3] * r[3];
+    }
+}
+
+/// The propagators of one step size, row-major.
+#[derive(Clone, Debug)]
+struct Level {
+    /// `h φ₁(hA)` (n × n).
+    phi1: Vec<f64>,
+    /// `[h φ₂(hA) | −(φ₁(hA) − I)]` (n × 2n).
+    correction: Vec<f64>,
+    /// `∫₀^h e^{(h−s)A} B_road ℓ_k(s/h) ds` per Lobatto node `k` (n × 4 each).
+    road: Vec<Vec<f64>>,
+}
+
+/// What one sub-step reports.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct StepOutcome {
+    /// Error norm relative to the tolerance (≤ 1 accepts) [–].
+    pub error: f64,
+    /// Whether either evaluation met a node at the cavitation floor.
+    pub cavitated: bool,
+}
+
+/// State of the exponential integrator: the linear model, the propagators per step level
+/// (computed on first use) and buffers.
+#[derive(Clone, Debug)]
+pub(crate) struct Exponential {
+    n: usize,
+    /// `A` and `B_road` of the linear model.
+    a: DMatrix<f64>,
+    b_road: DMatrix<f64>,
+    /// `B_road` row-major (n × 4).
+    b_road_rows: Vec<f64>,
+    levels: Vec<Option<Level>>,
+    stage: Vec<f64>,
+    f0: Vec<f64>,
+    f1: Vec<f64>,
+    /// `[f₁ − f₀ − B Δr ; a − y]`, the correction's operand.
+    joint: Vec<f64>,
+    scale: Vec<f64>,
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    let (r, c) = m.shape();
+    (0..r * c).map(|i| m[(i / c, i % c)]).collect()
+}
+
+/// `Σ a_i b_i` over four running partial sums (vectorises; the order is fixed, so the bits
+/// are the same on every run).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ra.iter().zip(rb) {
+        tail += x * y;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+impl Exponential {
+    /// An integrator about the linear model `lin` with per-state error scales `scale`.
+    pub fn new(lin: &LinearModel, scale: &[f64]) -> Self {
+        let n = lin.a.nrows();
+        Self {
+            n,
+            a: lin.a.clone(),
+            b_road: lin.b_road.clone(),
+            b_road_rows: row_major(&lin.b_road),
+            levels: vec![None; MAX_LEVEL + 1],
+            stage: vec![0.0; n],
+            f0: vec![0.0; n],
+            f1: vec![0.0; n],
+            joint: vec![0.0; 2 * n],
+            scale: scale.to_vec(),
+        }
+    }
+
+    /// Builds the propagators of `level` (`h` [s]) on first use.
+    fn build(&mut self, level: usize, h: f64) {
+        if self.levels[level].is_some() {
+            return;
+        }
+        let n = self.n;
+        let mut big = DMatrix::<f64>::zeros(3 * n, 3 * n);
+        big.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
+        for i in 0..n {
+            big[(i, n + i)] = 1.0;
+            big[(n + i, 2 * n + i)] = 1.0;
+        }
+        let e = big.exp();
+        let phi1 = e.view((0, n), (n, n)).into_owned();
+        let phi2 = e.view((0, 2 * n), (n, n)).into_owned();
+        let mut correction = DMatrix::<f64>::zeros(n, 2 * n);
+        correction.view_mut((0, 0), (n, n)).copy_from(&(phi2 * h));
+        correction
+            .view_mut((0, n), (n, n))
+            .copy_from(&(DMatrix::identity(n, n) - &phi1));
+        // the road weights: G_k = ∫₀^h e^{(h−s)A} B ℓ_k(s/h) ds for the Lagrange basis ℓ_k
+        // of the nodes, ℓ_k(θ) = Σ_j c_jk θ^j, and ∫₀^h e^{(h−s)A} B θ^j ds = j! h φ_{j+1}(hA) B
+        // = (j!/h^j) H_{j+1}, with H_j = h^j φ_j(hA) B the blocks of exp(h M) for
+        // M = [[A, B, 0, …], [0, 0, I₄, …], …, [0, …, 0]] (Al-Mohy & Higham 2011, Thm 2.1)
+        let p = LOBATTO.len();
+        let m = n + 4 * p;
+        let mut chain = DMatrix::<f64>::zeros(m, m);
+        chain.view_mut((0, 0), (n, n)).copy_from(&(&self.a * h));
+        chain
+            .view_mut((0, n), (n, 4))
+            .copy_from(&(&self.b_road * h));
+        for j in 0..4 * (p - 1) {
+            chain[(n + j, n + 4 + j)] = h;
+        }
+        let chain = chain.exp();
+        let vandermonde = DMatrix::from_fn(p, p, |k, j| LOBATTO[k].powi(j as i32));
+        let coef = vandermonde
+            .try_inverse()
+            .expect("distinct nodes: the Vandermonde matrix is regular");
+        let mut factorial = 1.0;
+        let mut moments = Vec::with_capacity(p);
+        for j in 0..p {
+            if j > 0 {
+                factorial *= j as f64;
+            }
+            let block = chain.view((0, n + 4 * j), (n, 4)).into_owned();
+            moments.push(block * (factorial / h.powi(j as i32)));
+        }
+        let road = (0..p)
+            .map(|k| {
+                let g = (0..p).fold(DMatrix::<f64>::zeros(n, 4), |acc, j| {
+                    acc + &moments[j] * coef[(j, k)]
+                });
+                row_major(&g)
+            })
+            .collect();
+        self.levels[level] = Some(Level {
+            phi1: row_major(&(phi1 * h)),
+            correction: row_major(&correction),
+            road,
+        });
+    }
+
+    /// One sub-step of size `h = control_dt / 2^level` from `x` into `x_new`, with the road
+    /// `road0` at its start; `road_at(θ)` gives the road at the fraction `θ` of the sub-step.
+    /// Returns the outcome and the road at the end. The linear model's equilibrium drops out:
+    /// only increments of the state are propagated.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        model: &HalfCarModel,
+        x: &[f64],
+        x_new: &mut [f64],
+        inputs: &Inputs,
+        road0: &RoadInput,
+        road_at: &mut dyn FnMut(f64) -> RoadInput,
+        level: usize,
+        h: f64,
+        tolerance: f64,
+        sc: &mut Scratch,
+    ) -> (StepOutcome, RoadInput) {
+        let n = self.n;
+        self.build(level, h);
+        let r0 = road_vector(road0);
+        model.derivative(x, inputs, road0, &mut self.f0, sc);
+        let mut cavitated = sc.any_cavitated();
+        for i in 0..n {
+            let b = &self.b_road_rows[4 * i..4 * i + 4];
+            self.stage[i] =
+                self.f0[i] - (b[0] * r0[0] + b[1] * r0[1] + b[2] * r0[2] + b[3] * r0[3]);
+        }
+        let lv = self.levels[level].as_ref().expect("built above");
+        // a − y = h φ₁ (f₀ − B r₀) + R, kept in the second half of `joint`
+        let (df, da) = self.joint.split_at_mut(n);
+        for (i, d) in da.iter_mut().enumerate() {
+            *d = dot(&lv.phi1[i * n..(i + 1) * n], &self.stage);
+        }
+        add_road(&lv.road[0], &r0, da);
+        for k in 1..LOBATTO.len() - 1 {
+            add_road(&lv.road[k], &road_vector(&road_at(LOBATTO[k])), da);
+        }
+        let road1 = road_at(1.0);
+        let r1 = road_vector(&road1);
+        add_road(&lv.road[LOBATTO.len() - 1], &r1, da);
+        for i in 0..n {
+            self.stage[i] = x[i] + da[i];
+        }
+        model.derivative(&self.stage, inputs, &road1, &mut self.f1, sc);
+        cavitated |= sc.any_cavitated();
+        let dr = [r1[0] - r0[0], r1[1] - r0[1], r1[2] - r0[2], r1[3] - r0[3]];
+        for i in 0..n {
+            let b = &self.b_road_rows[4 * i..4 * i + 4];
+            df[i] = self.f1[i]
+                - self.f0[i]
+                - (b[0] * dr[0] + b[1] * dr[1] + b[2] * dr[2] + b[3] * dr[3]);
+        }
+        let mut err: f64 = 0.0;
+        for i in 0..n {
+            let corr = dot(&lv.correction[i * 2 * n..(i + 1) * 2 * n], &self.joint);
+            x_new[i] = self.stage[i] + corr;
+            err = err.max(corr.abs() / self.scale[i]);
+        }
+        let outcome = StepOutcome {
+            error: err / tolerance,
+            cavitated,
+        };
+        (outcome, road1)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    fn integrator(name: &str) -> (Exponential, DMatrix<f64>, DMatrix<f64>) {
+        let m = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
+        let lin = m.linear_model();
+        let n = lin.a.nrows();
+        (Exponential::new(&lin, &vec![1.0; n]), lin.a, lin.b_road)
+    }
+
+    #[test]
+    fn the_phi_functions_satisfy_their_recurrences() {
+        // h φ₁(hA) A = e^{hA} − I and h φ₂(hA) A = φ₁(hA) − I, which the step relies on
+        let (mut e, a, _) = integrator("his-classic");
+        let n = a.nrows();
+        let h = 0.005;
+        e.build(0, h);
+        let lv = e.levels[0].as_ref().unwrap();
+        let phi1 = DMatrix::from_row_slice(n, n, &lv.phi1);
+        let corr = DMatrix::from_row_slice(n, 2 * n, &lv.correction);
+        let hphi2 = corr.view((0, 0), (n, n)).into_owned();
+        let one_minus_phi1 = corr.view((0, n), (n, n)).into_owned();
+        let exp = (&a * h).exp();
+        let id = DMatrix::<f64>::identity(n, n);
+        // entries of A reach 1e13 (liquid nodes), so compare against the size of each side
+        let rel = |x: &DMatrix<f64>, y: &DMatrix<f64>| (x - y).norm() / y.norm().max(1.0);
+        assert!(rel(&(&phi1 * &a), &(&exp - &id)) < 1e-9);
+        assert!(rel(&(&hphi2 * &a), &(-&one_minus_phi1)) < 1e-9);
+    }
+
+    #[test]
+    fn the_road_quadrature_matches_the_exact_response_to_a_sine() {
+        // exact: the road as an oscillator state z = [sin ωt, cos ωt] beside the car,
+        // d/dt [y; z] = [[A, B S], [0, Ω]] [y; z], from y = 0, z = [0, 1]
+        let (mut e, a, b) = integrator("his-classic");
+        let n = a.nrows();
+        // 15 m/s: 5 ms spans the road span; 40 m/s: the floor level 2, 1.25 ms
+        for (level, f_hz) in [(0, 10.0), (0, 60.0), (0, 120.0), (2, 320.0)] {
+            let h = 0.005 / f64::from(1 << level);
+            assert!(
+                f_hz * h <= ROAD_SPAN * 8.0,
+                "at most 0.6 periods of the cut-off"
+            );
+            e.build(level, h);
+            let w = 2.0 * std::f64::consts::PI * f_hz;
+            let mut big = DMatrix::<f64>::zeros(n + 2, n + 2);
+            big.view_mut((0, 0), (n, n)).copy_from(&a);
+            for r in 0..n {
+                // left track: height sin ωt (z₀), rate ω cos ωt (z₁)
+                big[(r, n)] = b[(r, 0)];
+                big[(r, n + 1)] = w * b[(r, 2)];
+            }
+            big[(n, n + 1)] = w;
+            big[(n + 1, n)] = -w;
+            let exact = (big * h).exp().view((0, n + 1), (n, 1)).into_owned();
+            let mut quad = vec![0.0; n];
+            let lv = e.levels[level].as_ref().unwrap();
+            for (k, &th) in LOBATTO.iter().enumerate() {
+                let t = th * h;
+                let r = [(w * t).sin(), 0.0, w * (w * t).cos(), 0.0];
+                add_road(&lv.road[k], &r, &mut quad);
+            }
+            let err = (0..n)
+                .map(|i| (quad[i] - exact[i]).abs())
+                .fold(0.0, f64::max);
+            let size = exact.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            // the rule is exact for a road polynomial of degree 5 over the sub-step; a sine of
+            // ≤ 0.6 periods is one to ~5e-4 (10 Hz: measured 3e-11, 120 Hz 4e-4)
+            assert!(err <= 1e-3 * size, "{f_hz} Hz: {err:e} of {size:e}");
+        }
+    }
+}
