@@ -27,8 +27,8 @@
 //! y⁺ − a  = h φ₂ (f₁ − f₀ − B_road (r₁ − r₀)) − (φ₁ − I)(a − y_n)
 //! ```
 //!
-//! with `f₀ = f(x_n, t_n)`, `f₁ = f(x_eq + a, t_n + h)`: three n × n products per sub-step and
-//! no cancellation between `e^{hA} y_n` and the remainder.
+//! with `f₀ = f(x_n, t_n)`, `f₁ = f(x_n + (a − y_n), t_n + h)`: three n × n products per
+//! sub-step, no cancellation between `e^{hA} y_n` and the remainder, and no use of `x_eq`.
 //!
 //! `φ₁(z) = (e^z − 1)/z`, `φ₂(z) = (e^z − 1 − z)/z²`, taken from the exponential of the
 //! block matrix `[[hA, I, 0], [0, 0, I], [0, 0, 0]]` (Al-Mohy & Higham 2011, Thm 2.1). The
@@ -70,12 +70,18 @@ fn road_vector(r: &RoadInput) -> [f64; 4] {
     [r.height[0], r.height[1], r.rate[0], r.rate[1]]
 }
 
+/// Row `i` of a row-major n × 4 `G` times `r`.
+#[inline]
+fn row4(g: &[f64], i: usize, r: &[f64; 4]) -> f64 {
+    let gi = &g[4 * i..4 * i + 4];
+    gi[0] * r[0] + gi[1] * r[1] + gi[2] * r[2] + gi[3] * r[3]
+}
+
 /// `out += G r` for a row-major n × 4 `G`.
 #[inline]
 fn add_road(g: &[f64], r: &[f64; 4], out: &mut [f64]) {
     for (i, o) in out.iter_mut().enumerate() {
-        let gi = &g[4 * i..4 * i + 4];
-        *o += gi[0] * r[0] + gi[1] * r[1] + gi[2] * r[2] + gi[3] * r[3];
+        *o += row4(g, i, r);
     }
 }
 
@@ -247,9 +253,7 @@ impl Exponential {
         model.derivative(x, inputs, road0, &mut self.f0, sc);
         let mut cavitated = sc.any_cavitated();
         for i in 0..n {
-            let b = &self.b_road_rows[4 * i..4 * i + 4];
-            self.stage[i] =
-                self.f0[i] - (b[0] * r0[0] + b[1] * r0[1] + b[2] * r0[2] + b[3] * r0[3]);
+            self.stage[i] = self.f0[i] - row4(&self.b_road_rows, i, &r0);
         }
         let lv = self.levels[level].as_ref().expect("built above");
         // a − y = h φ₁ (f₀ − B r₀) + R, kept in the second half of `joint`
@@ -271,10 +275,7 @@ impl Exponential {
         cavitated |= sc.any_cavitated();
         let dr = [r1[0] - r0[0], r1[1] - r0[1], r1[2] - r0[2], r1[3] - r0[3]];
         for i in 0..n {
-            let b = &self.b_road_rows[4 * i..4 * i + 4];
-            df[i] = self.f1[i]
-                - self.f0[i]
-                - (b[0] * dr[0] + b[1] * dr[1] + b[2] * dr[2] + b[3] * dr[3]);
+            df[i] = self.f1[i] - self.f0[i] - row4(&self.b_road_rows, i, &dr);
         }
         let mut err: f64 = 0.0;
         for i in 0..n {
