@@ -234,6 +234,53 @@ impl DiscreteLinear {
     }
 }
 
+/// Sub-steps `control_dt / 2^k` that tile a control interval exactly, in ticks of
+/// `control_dt / 2^max_level`: a step may double only where it starts on its own grid.
+#[derive(Clone, Copy, Debug)]
+struct DyadicTiling {
+    max_level: usize,
+    ticks: usize,
+}
+
+impl DyadicTiling {
+    fn new(max_level: usize) -> Self {
+        Self {
+            max_level,
+            ticks: 0,
+        }
+    }
+
+    /// Whether the interval is covered.
+    fn done(&self) -> bool {
+        self.ticks >= 1usize << self.max_level
+    }
+
+    /// The sub-step at `level` [s].
+    fn h(&self, dt: f64, level: usize) -> f64 {
+        dt / (1usize << level) as f64
+    }
+
+    /// Distance travelled from the interval start to the next sub-step [m].
+    fn offset(&self, speed: f64, dt: f64) -> f64 {
+        speed * dt * self.ticks as f64 / (1usize << self.max_level) as f64
+    }
+
+    /// Takes an accepted sub-step at `level` with error norm `err`; the next level: one
+    /// coarser when `err < coarsen`, above `floor` and on the coarser grid, one finer when
+    /// `err > 0.7`.
+    fn accept(&mut self, level: usize, err: f64, coarsen: f64, floor: usize) -> usize {
+        let span = 1usize << (self.max_level - level);
+        self.ticks += span;
+        if err < coarsen && level > floor && self.ticks.is_multiple_of(2 * span) {
+            level - 1
+        } else if err > 0.7 && level < self.max_level {
+            level + 1
+        } else {
+            level
+        }
+    }
+}
+
 /// Steps one half car through time.
 #[derive(Clone, Debug)]
 pub struct Simulator {
@@ -554,18 +601,16 @@ impl Simulator {
         let max_level = exponential::MAX_LEVEL;
         self.substeps = 0;
         self.rejected = 0;
-        let full = 1usize << max_level;
-        let mut ticks = 0usize;
+        let mut tiling = DyadicTiling::new(max_level);
         // no sub-step spans more road than its interpolant follows
         let floor = (0..max_level)
             .find(|&k| speed * dt / (1usize << k) as f64 <= exponential::ROAD_SPAN)
             .unwrap_or(max_level);
         let mut level = self.exp_level.max(floor);
         let mut start = Self::road_input(road, self.position, speed);
-        while ticks < full {
-            let span = 1usize << (max_level - level);
-            let h = dt / (1usize << level) as f64;
-            let x0 = self.position + speed * dt * ticks as f64 / full as f64;
+        while !tiling.done() {
+            let h = tiling.h(dt, level);
+            let x0 = self.position + tiling.offset(speed, dt);
             let (outcome, end) = e.step(
                 &self.model,
                 &self.x,
@@ -585,14 +630,9 @@ impl Simulator {
             if err <= 1.0 {
                 std::mem::swap(&mut self.x, &mut self.x_new);
                 start = end;
-                ticks += span;
                 self.substeps += 1;
                 // the estimate is O(h²): doubling multiplies it by ~4
-                if err < 0.17 && level > floor && ticks.is_multiple_of(2 * span) {
-                    level -= 1;
-                } else if err > 0.7 && level < max_level {
-                    level += 1;
-                }
+                level = tiling.accept(level, err, 0.17, floor);
             } else {
                 self.rejected += 1;
                 if level == max_level || !err.is_finite() {
@@ -708,14 +748,11 @@ impl Simulator {
         w.jacobian_age += 1;
         self.substeps = 0;
         self.rejected = 0;
-        // time in ticks of dt / 2^max_level
-        let full = 1usize << max_level;
-        let mut ticks = 0usize;
+        let mut tiling = DyadicTiling::new(max_level);
         let mut level = self.level;
-        while ticks < full {
-            let span = 1usize << (max_level - level);
-            let h = dt / (1usize << level) as f64;
-            let x0 = self.position + speed * dt * ticks as f64 / full as f64;
+        while !tiling.done() {
+            let h = tiling.h(dt, level);
+            let x0 = self.position + tiling.offset(speed, dt);
             let outcome = w.step(
                 m,
                 &self.x,
@@ -733,14 +770,9 @@ impl Simulator {
             let err = outcome.error;
             if outcome.solved && (err <= 1.0 || level == max_level) {
                 std::mem::swap(&mut self.x, &mut self.x_new);
-                ticks += span;
                 self.substeps += 1;
                 // the embedded error is O(h³): doubling multiplies it by ~8
-                if err < 0.09 && level > 0 && ticks.is_multiple_of(2 * span) {
-                    level -= 1;
-                } else if err > 0.7 && level < max_level {
-                    level += 1;
-                }
+                level = tiling.accept(level, err, 0.09, 0);
             } else {
                 self.rejected += 1;
                 if !fresh {
