@@ -152,14 +152,14 @@ impl Integrator {
     }
 
     /// The integrator `auto` stands for on `model` (the others stand for themselves). Measured
-    /// one simulator on class-C roads at 15 m/s: the exponential steps `his-classic` ~3×
-    /// faster than Rosenbrock-W (2.7 against 8.1 sub-steps per 5 ms) and `his-paper-precharged`
-    /// ~1.3×, at bump peaks within 0.3 % of the fine reference. RK4 stays on the passive car
-    /// (the exponential steps it ~3× faster, but every shipped passive figure would move; left
-    /// for its own change) and on the 1-atm networks, whose air compliance `K/p²` is far from
-    /// any linear model and whose cavities hand every interval to the fallbacks (the
-    /// exponential and Rosenbrock-W both run it at half RK4's speed, and W's estimate missed a
-    /// bump's peak acceleration by 58 %).
+    /// on one simulator, class-C roads at 15 m/s: the exponential steps `his-classic` ~5×
+    /// faster than Rosenbrock-W (2.2 against 8.1 sub-steps per 5 ms) and `his-paper-precharged`
+    /// ~2×, at bump peaks within 0.3 % of the fine reference. RK4 stays on the passive car (the
+    /// exponential steps it ~4× faster, but every shipped passive figure would move; left for
+    /// its own change) and on the 1-atm networks: their balancing pistons ring at 124 Hz on the
+    /// entrained air's spring `K/p²`, which no fixed linear model follows, and their cavities
+    /// hand intervals to the fallbacks. The exponential and Rosenbrock-W both run them at half
+    /// RK4's speed and miss bump-right's peak acceleration by 48 % and 58 %.
     pub fn resolve(self, model: &HalfCarModel) -> Self {
         match self {
             Self::Auto => {
