@@ -43,16 +43,16 @@ fn run(name: &str, scenario: BumpScenario, settings: StepSettings) -> Metrics {
 #[test]
 fn bump_peaks_are_within_one_percent_of_a_fine_fixed_step_rk4_reference() {
     let fine = fixed_step_rk4(1e-5);
-    // the default of every preset, and on the precharged networks (exponential by default)
-    // Rosenbrock-W too, the exponential step's fallback
+    // the default of every preset, and where that is the exponential step Rosenbrock-W too,
+    // its fallback
     let w = StepSettings {
         method: Integrator::RosenbrockW,
         ..StepSettings::default()
     };
     for name in presets::suspension_names() {
-        let precharged = matches!(name, "his-classic" | "his-paper-precharged");
+        let model = HalfCarModel::new(&presets::suspension(name).unwrap()).unwrap();
         let mut settings = vec![StepSettings::default()];
-        if precharged {
+        if Integrator::Auto.resolve(&model) == Integrator::Exponential {
             settings.push(w.clone());
         }
         for scenario in [BumpScenario::BumpBoth, BumpScenario::BumpRight] {
