@@ -396,6 +396,10 @@ fn compare_writes_json_markdown_and_plots_with_cis() {
     assert_eq!(v["roads"]["set"], "test");
     assert_eq!(v["early_terminations"]["skyhook"], serde_json::json!({}));
     assert!(v["scenarios"]["bump-right"]["skyhook"]["peak_body"].is_number());
+    // on the flat road nothing moves the passive car: whatever moves there is a controller's
+    let flat = &v["scenarios"]["flat"]["passive"];
+    assert!(flat["peak_roll"].as_f64().unwrap() < 1e-9, "{flat}");
+    assert!(flat["rms_acc_w"].as_f64().unwrap() < 1e-6, "{flat}");
     // the manoeuvres: a held 0.4 g turn rolls the body, the fishhook ends back upright
     let corner = &v["scenarios"]["cornering"]["passive"];
     assert!(corner["steady_roll"].as_f64().unwrap() > 0.01, "{corner}");

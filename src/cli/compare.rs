@@ -143,8 +143,18 @@ const MANOEUVRE_METRICS: &[&str] = &[
     "max_travel",
 ];
 
-/// The paper's bumps (10 cm, 15 m/s) and the driver manoeuvres on a flat road.
-const SCENARIOS: [FixedScenario; 4] = [
+/// What a controller does on its own: a car at rest on a flat road does not move, so any roll,
+/// acceleration or force here is the controller's (a lean, a limit cycle, chatter).
+const FLAT_METRICS: &[&str] = &[
+    "steady_roll",
+    "peak_roll",
+    "peak_roll_rate",
+    "rms_acc_w",
+    "rms_force_hf",
+];
+
+/// The paper's bumps (10 cm, 15 m/s), a flat road, and the driver manoeuvres on a flat road.
+const SCENARIOS: [FixedScenario; 5] = [
     FixedScenario {
         kind: RoadKind::BumpBoth,
         name: "bump-both",
@@ -160,6 +170,16 @@ const SCENARIOS: [FixedScenario; 4] = [
         lateral_g: 0.0,
         heading: "10 cm, 15 m/s",
         metrics: BUMP_METRICS,
+    },
+    FixedScenario {
+        // a turn of 0 g: the flat road with nothing else
+        kind: RoadKind::Cornering,
+        name: "flat",
+        seconds: 5.0,
+        lateral_g: 0.0,
+        heading: "flat road at 15 m/s for 5 s, no turn: all motion is the controller's own; \
+                  steady_roll over the last second",
+        metrics: FLAT_METRICS,
     },
     FixedScenario {
         kind: RoadKind::Cornering,
