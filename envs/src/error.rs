@@ -59,6 +59,16 @@ pub enum ConfigError {
     /// A structural inconsistency of the hydraulic network.
     #[error("hydraulic network: {0}")]
     Network(String),
+    /// A mirror-symmetric policy was asked for on an environment without a mirror image.
+    #[error(
+        "`network.mirror` needs an environment with a left-right mirror image; {env}: {reason}"
+    )]
+    NoMirror {
+        /// The environment id.
+        env: String,
+        /// What has no mirror image.
+        reason: String,
+    },
     /// A TOML preset or config file that does not parse.
     #[error("cannot parse {what}")]
     Parse {

@@ -201,3 +201,86 @@ fn a_pinned_env_from_before_a_new_config_field_still_matches() {
     let old: hisrl_envs::env::PinnedEnv = serde_json::from_value(v).unwrap();
     assert_eq!(old.first_difference(&pinned), None);
 }
+
+/// A 16 → 16 → 4 policy of distinct weights for `HisClassic-Active-v0` with the lateral group,
+/// mirror-symmetric under its env's mirror, with a symmetrised normaliser.
+fn mirrored_policy() -> (HalfCarEnv, PolicyFile) {
+    let env = make("HisClassic-Active-v0", &["observation.lateral=true".into()]).unwrap();
+    let mirror = env.mirror().unwrap();
+    let mut f = PolicyFile::zeros(&env.config().id, &env.config_hash(), 16, 2, &[16]);
+    let mut x = 0.2f32;
+    for l in &mut f.layers {
+        for m in [&mut l.r, &mut l.i, &mut l.j, &mut l.k] {
+            for w in m.iter_mut().flatten() {
+                x = (x * 5.71).sin();
+                *w = x / 2.0;
+            }
+        }
+        for b in &mut l.bias {
+            x = (x * 5.71).sin();
+            *b = x / 4.0;
+        }
+    }
+    let mut mean: Vec<f64> = (0..16).map(|i| 0.01 * i as f64).collect();
+    let mut var: Vec<f64> = (0..16).map(|i| 0.5 + 0.1 * i as f64).collect();
+    mirror.observation.symmetrize(&mut mean, &mut var);
+    f.obs_norm = Some(hisrl_envs::policy::NormalizerFile { mean, var });
+    f.observation = env.observation_names().to_vec();
+    f.mirror = Some(mirror);
+    (env, f)
+}
+
+#[test]
+fn a_mirror_symmetric_policy_gives_the_mirrored_car_the_mirrored_action() {
+    let (_, f) = mirrored_policy();
+    let m = f.mirror.clone().unwrap();
+    let mut p = QnnPolicy::from_file(f.clone(), "mirrored");
+    let plant = PlantView {
+        state: &[],
+        road: [0.0; 2],
+    };
+    let obs: Vec<f32> = (0..16).map(|i| (i as f32 * 0.77).cos() * 0.6).collect();
+    let mut mirrored = vec![0.0; 16];
+    m.observation.apply(&obs, &mut mirrored);
+    let (mut a, mut b) = ([0.0f32; 2], [0.0f32; 2]);
+    p.act(&obs, &plant, &mut a);
+    p.act(&mirrored, &plant, &mut b);
+    // exact: the two halves of the mean are the same two network passes in the other order
+    // (f32 addition commutes)
+    assert_eq!([b[1], b[0]], a);
+    // a symmetric observation (the car at rest) gets equal forces: no roll moment
+    let mut rest = [0.0f32; 16];
+    rest[0] = 0.3;
+    rest[4] = 0.2;
+    rest[8] = 0.2;
+    p.act(&rest, &plant, &mut a);
+    assert_eq!(a[0], a[1]);
+    // the same network without the symmetry does not do that: the test can fail
+    let mut plain = f;
+    plain.mirror = None;
+    QnnPolicy::from_file(plain, "plain").act(&rest, &plant, &mut b);
+    assert_ne!(b[0], b[1]);
+}
+
+#[test]
+fn a_mirror_that_does_not_fit_the_file_is_an_error_naming_it() {
+    let (env, f) = mirrored_policy();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.json");
+    f.save(&path).unwrap();
+    let loaded = QnnPolicy::load_for(&path, &env).unwrap();
+    assert_eq!(loaded.file().mirror, f.mirror);
+    let mut asym = f.clone();
+    asym.obs_norm.as_mut().unwrap().mean[4] += 0.5;
+    asym.save(&path).unwrap();
+    let e = QnnPolicy::load(&path).unwrap_err().to_string();
+    assert!(e.contains("obs_norm entries 4 and 8"), "{e}");
+    let mut broken = f;
+    broken.mirror.as_mut().unwrap().observation.source[4] = 9;
+    broken.save(&path).unwrap();
+    let e = QnnPolicy::load(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("mirror.observation") && e.contains("m.json"),
+        "{e}"
+    );
+}

@@ -76,7 +76,7 @@ pub fn load_policy_file(path: &Path) -> Result<PolicyFile, CliError> {
 
 /// `untrained` for a trained policy: the same architecture at its initialisation (same seed,
 /// scheme and output gain) with the same observation normaliser, so the comparison isolates what
-/// training changed in the weights.
+/// training changed in the weights (mirror-symmetric too, when it is).
 pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
     let hidden: Vec<usize> = trained.layers[..trained.layers.len().saturating_sub(1)]
         .iter()
@@ -91,6 +91,7 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
         .to_policy_file(&trained.env_id, &trained.env_config_hash, trained.act_dim);
     file.observation = trained.observation.clone();
     file.obs_norm = trained.obs_norm.clone();
+    file.mirror = trained.mirror.clone();
     Box::new(QnnPolicy::from_file(file, "untrained"))
 }
 

@@ -147,6 +147,11 @@ pub struct NetworkSection {
     pub he_init: bool,
     /// Factor on the actor's initial output-layer weights (small: start near zero force).
     pub actor_output_gain: f32,
+    /// A mirror-symmetric actor (PPO): the mean action is `½ (μ(x) + P_a μ(P_o x))` with the
+    /// env's left–right mirror `P` and a symmetric normaliser, so the mirrored car gets the
+    /// mirrored action and a symmetric state (the car at rest) no roll moment.
+    #[serde(default)]
+    pub mirror: bool,
 }
 
 /// PPO hyperparameters.
@@ -406,10 +411,21 @@ impl TrainConfig {
         }
         // the environment it names, with its overrides, builds: a bad id or override is found
         // here, before a caller acts on the config (e.g. replaces a previous run)
-        hisrl_envs::env::HalfCarEnv::new(hisrl_envs::env::env_config(
+        let env = hisrl_envs::env::HalfCarEnv::new(hisrl_envs::env::env_config(
             &self.env.id,
             &self.env.set,
         )?)?;
+        if self.network.mirror {
+            if self.ppo().is_none() {
+                return Err(ConfigError::Override {
+                    entry: "network.mirror=true".into(),
+                    reason: "a mirror-symmetric actor is trained by PPO only (accepted with \
+                             algorithm = \"ppo\")"
+                        .into(),
+                });
+            }
+            env.mirror()?;
+        }
         Ok(())
     }
 

@@ -181,9 +181,32 @@ fn config_errors_name_the_field() {
 
 #[test]
 fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_update() {
-    // log π(a|s) as the rollout computes it (frozen f32 actor) against the burn graph's: at the
-    // acting parameters the ratio is 1, so approx_kl ≈ 0 and nothing is clipped; a shifted
-    // old log-probability moves approx_kl by the expected amount.
+    ratio_one_before_any_update(None);
+}
+
+#[test]
+fn a_mirror_symmetric_actor_has_the_same_mean_in_the_loss_as_in_the_step_loop() {
+    // a 12-entry observation mirrored as the sensors layout is: roll entries negated, the two
+    // corner groups of four swapped; the two forces swapped
+    let mut source: Vec<usize> = (0..4).collect();
+    source.extend(8..12);
+    source.extend(4..8);
+    let mut sign = vec![1.0f32; 12];
+    sign[1] = -1.0;
+    sign[3] = -1.0;
+    ratio_one_before_any_update(Some(hisrl_envs::env::Mirror {
+        observation: hisrl_envs::env::SignedPermutation { source, sign },
+        action: hisrl_envs::env::SignedPermutation {
+            source: vec![1, 0],
+            sign: vec![1.0, 1.0],
+        },
+    }));
+}
+
+/// log π(a|s) as the rollout computes it (frozen f32 actor, mirror-symmetric under `mirror`)
+/// against the burn graph's: at the acting parameters the ratio is 1, so approx_kl ≈ 0 and
+/// nothing is clipped; a shifted old log-probability moves approx_kl by the expected amount.
+fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>) {
     use burn::tensor::Device;
     use hisrl_envs::controllers::{Controller, PlantView};
     use hisrl_envs::policy::{PolicyFile, QnnPolicy};
@@ -196,6 +219,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
     let log_std = agent.log_std_values();
     let mut file = PolicyFile::zeros("", "", 12, 2, &[]);
     file.layers = agent.actor_layers();
+    file.mirror = mirror.clone();
     let mut actor = QnnPolicy::from_file(file, "actor");
     let plant = PlantView {
         state: &[],
@@ -231,7 +255,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
         ent: 0.0,
         clip_value: false,
     };
-    let (_, stats) = ppo_loss(&agent, &mb, c, &device);
+    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), &device);
     // burn vs frozen forward agree to 1e-5 (parity test), so log-ratios are ≲ 1e-4 and the
     // KL estimate ≈ ½ l² ≲ 1e-8
     assert!(stats.approx_kl.abs() < 1e-8, "{}", stats.approx_kl);
@@ -247,7 +271,7 @@ fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_upda
     assert!((stats.entropy - h).abs() < 1e-5);
     // old log-probabilities 0.1 higher: log ratio −0.1 everywhere, KL ≈ e^−0.1 − 1 + 0.1
     mb.old_log_probs.iter_mut().for_each(|l| *l += 0.1);
-    let (_, stats) = ppo_loss(&agent, &mb, c, &device);
+    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), &device);
     let want = (-0.1f32).exp() - 1.0 + 0.1;
     assert!(
         (stats.approx_kl - want).abs() < 1e-5,

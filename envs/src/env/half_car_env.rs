@@ -219,6 +219,18 @@ impl HalfCarEnv {
         &self.obs_names
     }
 
+    /// The left–right mirror image of its observations and actions (see
+    /// [`super::mirror_of`]); an error when it has none.
+    pub fn mirror(&self) -> Result<super::Mirror, ConfigError> {
+        let v = &self.sim.model().config().vehicle;
+        super::mirror_of(
+            &self.cfg.id,
+            &self.obs_names,
+            self.cfg.action.mode,
+            [v.half_track_left, v.half_track_right],
+        )
+    }
+
     /// The simulator (true state for oracle controllers, model for LQR design).
     pub fn simulator(&self) -> &Simulator {
         &self.sim

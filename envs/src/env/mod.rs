@@ -6,6 +6,7 @@ pub use config::{
     RewardConfig, RoadKind, RoadSpec,
 };
 pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
+pub use mirror::{mirror_of, Mirror, SignedPermutation};
 pub use pinned::PinnedEnv;
 pub use registry::{apply_override, env_config, env_ids, make};
 pub use spaces::BoxSpace;
@@ -17,6 +18,7 @@ pub use wrappers::{
 mod check;
 mod config;
 mod half_car_env;
+mod mirror;
 mod pinned;
 mod registry;
 mod spaces;

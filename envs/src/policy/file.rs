@@ -103,6 +103,11 @@ pub struct PolicyFile {
     /// Training metadata.
     #[serde(default)]
     pub metadata: PolicyMetadata,
+    /// Mirror symmetry (absent: none): the action is `½ (μ(x) + P_a μ(P_o x))` on the
+    /// normalised observation `x`, with the normaliser symmetric under `P_o`, so the mirrored
+    /// car gets the mirrored action.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirror: Option<crate::env::Mirror>,
 }
 
 /// A policy file that cannot be used.
@@ -322,6 +327,44 @@ impl PolicyFile {
                 ));
             }
         }
+        if let Some(m) = &self.mirror {
+            self.validate_mirror(m).map_err(shape)?;
+        }
+        Ok(())
+    }
+
+    /// Checks that `m` maps this file's observations and actions onto themselves, with the
+    /// action scaling and the normaliser symmetric under it.
+    fn validate_mirror(&self, m: &crate::env::Mirror) -> Result<(), String> {
+        if let Some(d) = m.observation.defect(self.obs_dim) {
+            return Err(format!("mirror.observation: {d}"));
+        }
+        if let Some(d) = m.action.defect(self.act_dim) {
+            return Err(format!("mirror.action: {d}"));
+        }
+        let a = &m.action;
+        for i in 0..self.act_dim {
+            let j = a.source[i];
+            if self.action_scale[i] != self.action_scale[j]
+                || self.action_bias[i] != a.sign[i] * self.action_bias[j]
+            {
+                return Err(format!(
+                    "action_scale and action_bias of entries {i} and {j} are not mirror images"
+                ));
+            }
+        }
+        if let Some(n) = &self.obs_norm {
+            let o = &m.observation;
+            for i in 0..self.obs_dim {
+                let j = o.source[i];
+                if n.mean[i] != f64::from(o.sign[i]) * n.mean[j] || n.var[i] != n.var[j] {
+                    return Err(format!(
+                        "obs_norm entries {i} and {j} are not mirror images (a mirror-symmetric \
+                         policy needs symmetric statistics)"
+                    ));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -407,6 +450,7 @@ impl PolicyFile {
             action_scale: vec![1.0; act_dim],
             action_bias: vec![0.0; act_dim],
             metadata: PolicyMetadata::default(),
+            mirror: None,
         }
     }
 }

@@ -58,6 +58,11 @@ pub struct QnnPolicy {
     norm: Option<Vec<(f32, f32)>>,
     a: Vec<f32>,
     b: Vec<f32>,
+    /// Normalised observation, its mirror image and the first network output (mirror
+    /// symmetry).
+    x: Vec<f32>,
+    x_mirror: Vec<f32>,
+    y: Vec<f32>,
 }
 
 impl QnnPolicy {
@@ -98,6 +103,9 @@ impl QnnPolicy {
             norm,
             a: vec![0.0; width],
             b: vec![0.0; width],
+            x: vec![0.0; file.obs_dim],
+            x_mirror: vec![0.0; file.obs_dim],
+            y: vec![0.0; file.act_dim],
             file,
         }
     }
@@ -147,27 +155,8 @@ impl QnnPolicy {
     pub fn forward_blocked(&mut self, x: &[f32]) -> &[f32] {
         let n = self.layers[0].n_in * 4;
         self.a[..n].copy_from_slice(&x[..n]);
-        let width = self.run();
+        let width = run(&self.layers, &mut self.a, &mut self.b);
         &self.b[..width]
-    }
-
-    /// Runs the layers on `self.a` (blocked input) into `self.b`; returns the output width.
-    #[inline]
-    fn run(&mut self) -> usize {
-        let last = self.layers.len() - 1;
-        let mut width = 0;
-        for (l, layer) in self.layers.iter().enumerate() {
-            let n_in = layer.n_in * 4;
-            width = layer.n_out * 4;
-            layer.forward(&self.a[..n_in], &mut self.b[..width]);
-            for v in &mut self.b[..width] {
-                *v = fast_tanh(*v);
-            }
-            if l < last {
-                std::mem::swap(&mut self.a, &mut self.b);
-            }
-        }
-        width
     }
 }
 
@@ -177,22 +166,61 @@ impl Controller for QnnPolicy {
     }
     fn reset(&mut self) {}
     fn act(&mut self, obs: &[f32], _plant: &PlantView, action: &mut [f32]) {
-        // normalise, then reorder quaternion groups [q0 | q1 | …] to component blocks
-        let groups = self.file.obs_dim / 4;
-        for g in 0..groups {
-            for c in 0..4 {
-                let mut v = obs[4 * g + c];
-                if let Some(norm) = &self.norm {
-                    let (m, s) = norm[4 * g + c];
-                    v = ((v - m) * s).clamp(-10.0, 10.0);
-                }
-                self.a[c * groups + g] = v;
+        let n = self.file.obs_dim;
+        for (i, x) in self.x.iter_mut().enumerate() {
+            *x = obs[i];
+            if let Some(norm) = &self.norm {
+                let (m, s) = norm[i];
+                *x = ((*x - m) * s).clamp(-10.0, 10.0);
             }
         }
-        self.run();
+        block(&self.x, &mut self.a[..n]);
+        run(&self.layers, &mut self.a, &mut self.b);
+        let act_dim = self.file.act_dim;
+        self.y.copy_from_slice(&self.b[..act_dim]);
+        if let Some(m) = &self.file.mirror {
+            // ½ (μ(x) + P_a μ(P_o x)): the mirrored observation gets the mirrored action
+            m.observation.apply(&self.x, &mut self.x_mirror);
+            block(&self.x_mirror, &mut self.a[..n]);
+            run(&self.layers, &mut self.a, &mut self.b);
+            for (i, y) in self.y.iter_mut().enumerate() {
+                *y = 0.5 * (*y + m.action.sign[i] * self.b[m.action.source[i]]);
+            }
+        }
         let f = &self.file;
-        for i in 0..f.act_dim {
-            action[i] = (self.b[i] * f.action_scale[i] + f.action_bias[i]).clamp(-1.0, 1.0);
+        for i in 0..act_dim {
+            action[i] = (self.y[i] * f.action_scale[i] + f.action_bias[i]).clamp(-1.0, 1.0);
+        }
+    }
+}
+
+/// Runs `layers` on `a` (blocked input) into `b` (ping-ponging the two); returns the output
+/// width.
+#[inline]
+fn run(layers: &[Layer], a: &mut Vec<f32>, b: &mut Vec<f32>) -> usize {
+    let last = layers.len() - 1;
+    let mut width = 0;
+    for (l, layer) in layers.iter().enumerate() {
+        let n_in = layer.n_in * 4;
+        width = layer.n_out * 4;
+        layer.forward(&a[..n_in], &mut b[..width]);
+        for v in &mut b[..width] {
+            *v = fast_tanh(*v);
+        }
+        if l < last {
+            std::mem::swap(a, b);
+        }
+    }
+    width
+}
+
+/// Reorders quaternion groups `[q0 | q1 | …]` of `x` into component blocks `[r | i | j | k]`.
+#[inline]
+fn block(x: &[f32], out: &mut [f32]) {
+    let groups = x.len() / 4;
+    for g in 0..groups {
+        for c in 0..4 {
+            out[c * groups + g] = x[4 * g + c];
         }
     }
 }

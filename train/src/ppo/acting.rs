@@ -5,6 +5,7 @@
 //! a = μ(s) + σ ⊙ ε,  ε ~ N(0, I),   log π(a|s) = −Σ_i (ε_i²/2 + ln σ_i) − (n/2) ln 2π
 //! ```
 use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::env::Mirror;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -23,12 +24,13 @@ pub struct GaussianActor {
 }
 
 impl GaussianActor {
-    /// Freezes `agent`'s actor and noise.
-    pub fn freeze(agent: &Agent, obs_dim: usize) -> Self {
+    /// Freezes `agent`'s actor (mirror-symmetric under `mirror`, if given) and noise.
+    pub fn freeze(agent: &Agent, obs_dim: usize, mirror: Option<Mirror>) -> Self {
         let log_std = agent.log_std_values();
         let act_dim = log_std.len();
         let mut file = PolicyFile::zeros("", "", obs_dim, act_dim, &[]);
         file.layers = agent.actor_layers();
+        file.mirror = mirror;
         Self {
             actor: QnnPolicy::from_file(file, "actor"),
             std: log_std.iter().map(|l| l.exp()).collect(),

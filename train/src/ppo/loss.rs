@@ -8,6 +8,7 @@
 //! L   = L_π + c_V L_V − c_H H
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
+use hisrl_envs::env::Mirror;
 
 use super::rollout::Rollout;
 use crate::adam::values;
@@ -122,18 +123,55 @@ fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
     Tensor::from_data(TensorData::new(v.to_vec(), [rows, cols]), device)
 }
 
-/// The loss tensor (scalar) of `batch` under `agent`, and its diagnostics.
+/// The action mean `[b × act_dim]` of `b` normalised observations: the actor's, or with
+/// `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)` (`QnnPolicy` acts the same).
+fn action_mean(
+    agent: &Agent,
+    obs: &[f32],
+    b: usize,
+    act_dim: usize,
+    mirror: Option<&Mirror>,
+    device: &Device,
+) -> Tensor<2> {
+    let mu = agent
+        .actor
+        .forward(tensor2(obs, b, device))
+        .slice([0..b, 0..act_dim]);
+    let Some(m) = mirror else {
+        return mu;
+    };
+    let d = obs.len() / b.max(1);
+    let mut mirrored = vec![0.0f32; obs.len()];
+    for (x, y) in obs.chunks(d).zip(mirrored.chunks_mut(d)) {
+        m.observation.apply(x, y);
+    }
+    // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
+    let mut p_t = vec![0.0f32; act_dim * act_dim];
+    for i in 0..act_dim {
+        p_t[m.action.source[i] * act_dim + i] = m.action.sign[i];
+    }
+    let mu_mirrored = agent
+        .actor
+        .forward(tensor2(&mirrored, b, device))
+        .slice([0..b, 0..act_dim])
+        .matmul(tensor2(&p_t, act_dim, device));
+    (mu + mu_mirrored).mul_scalar(0.5)
+}
+
+/// The loss tensor (scalar) of `batch` under `agent` (its actor mirror-symmetric under
+/// `mirror`, if given), and its diagnostics.
 pub fn ppo_loss(
     agent: &Agent,
     batch: &Minibatch,
     c: LossCoefficients,
+    mirror: Option<&Mirror>,
     device: &Device,
 ) -> (Tensor<1>, LossStats) {
     let b = batch.size;
     let act_dim = batch.actions.len() / b;
     let obs = tensor2(&batch.obs, b, device);
     let actions = tensor2(&batch.actions, b, device);
-    let mu = agent.actor.forward(obs.clone()).slice([0..b, 0..act_dim]);
+    let mu = action_mean(agent, &batch.obs, b, act_dim, mirror, device);
     let log_std = agent.log_std.val().reshape([1, act_dim]);
     let z = (actions - mu) / log_std.clone().exp();
     let log_prob = (z.powi_scalar(2).mul_scalar(-0.5) - log_std.clone())

@@ -2,7 +2,7 @@
 //! wrappers over its vector env: running observation statistics (updated on real steps only),
 //! and rewards divided by the running standard deviation of each environment's discounted
 //! return, clipped to ±10.
-use hisrl_envs::env::RunningMeanVar;
+use hisrl_envs::env::{RunningMeanVar, SignedPermutation};
 
 /// Bound of a scaled reward.
 const REWARD_CLIP: f64 = 10.0;
@@ -12,6 +12,9 @@ const REWARD_CLIP: f64 = 10.0;
 pub struct ObservationNormalizer {
     /// The statistics (saved in checkpoints and exported with the policy).
     pub rms: RunningMeanVar,
+    /// The observations' mirror image, for a mirror-symmetric actor: the statistics are kept
+    /// symmetric under it.
+    pub mirror: Option<SignedPermutation>,
 }
 
 impl ObservationNormalizer {
@@ -20,6 +23,9 @@ impl ObservationNormalizer {
     pub fn observe(&mut self, raw: &[f32], update: bool, out: &mut [f32]) {
         if update {
             self.rms.update(raw);
+            if let Some(m) = &self.mirror {
+                m.symmetrize(&mut self.rms.mean, &mut self.rms.var);
+            }
         }
         out.copy_from_slice(raw);
         self.rms.normalize(out);
@@ -87,6 +93,7 @@ mod tests {
     fn reset_steps_leave_the_observation_statistics_alone() {
         let mut n = ObservationNormalizer {
             rms: RunningMeanVar::new(4),
+            mirror: None,
         };
         let mut out = [0.0; 4];
         n.observe(&[1.0; 4], true, &mut out);

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use burn::tensor::Device;
-use hisrl_envs::env::{env_config, Env, HalfCarEnv, PinnedEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{env_config, Env, HalfCarEnv, Mirror, PinnedEnv, RunningMeanVar, VecEnv};
 use hisrl_envs::policy::PolicyFile;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -80,6 +80,8 @@ pub struct PpoTrainer {
     agent: Agent,
     adam: Adam,
     obs_norm: ObservationNormalizer,
+    /// The env's mirror image, for a mirror-symmetric actor (`network.mirror`).
+    mirror: Option<Mirror>,
     reward_scale: RewardScaler,
     rng: ChaCha8Rng,
     counters: Counters,
@@ -206,13 +208,18 @@ impl PpoTrainer {
             .map(|_| HalfCarEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let env = envs[0].pinned(&cfg.env.set);
+        let mirror = cfg.network.mirror.then(|| envs[0].mirror()).transpose()?;
         let envs = VecEnv::new(envs, cfg.env.threads)?;
         let n = cfg.env.num_envs;
         Ok(Self {
             rollout: Rollout::new(n, ppo.rollout_steps, envs.obs_dim(), envs.act_dim()),
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
             reward_scale: RewardScaler::new(state.ret_rms, ppo.gamma, n),
-            obs_norm: ObservationNormalizer { rms: state.obs_rms },
+            obs_norm: ObservationNormalizer {
+                rms: state.obs_rms,
+                mirror: mirror.as_ref().map(|m| m.observation.clone()),
+            },
+            mirror,
             counters: Counters {
                 global_step: state.global_step,
                 update: state.update,
@@ -251,7 +258,7 @@ impl PpoTrainer {
 
     /// The frozen actor with the current normaliser and metadata.
     pub fn policy_file(&self) -> PolicyFile {
-        export_policy(
+        let mut file = export_policy(
             &self.agent.actor_layers(),
             self.envs.act_dim(),
             &self.env,
@@ -263,7 +270,9 @@ impl PpoTrainer {
                 steps: self.counters.global_step,
                 git_commit: self.git_commit.clone(),
             },
-        )
+        );
+        file.mirror = self.mirror.clone();
+        file
     }
 
     fn checkpoint(&self) -> Checkpoint {
@@ -370,7 +379,7 @@ impl PpoTrainer {
             self.reward_scale.restart();
             self.fresh_process = false;
         }
-        let mut actor = GaussianActor::freeze(&self.agent, d);
+        let mut actor = GaussianActor::freeze(&self.agent, d, self.mirror.clone());
         let mut actions = vec![0.0f32; n * a];
         let r = &mut self.rollout;
         for t in 0..t_max {
@@ -444,7 +453,8 @@ impl PpoTrainer {
             let (mut epoch_kl, mut epoch_batches) = (0.0, 0);
             for chunk in idx.chunks(p.minibatch_size) {
                 let mb = Minibatch::gather(r, chunk, p.normalize_advantages);
-                let (loss, stats) = ppo_loss(&self.agent, &mb, coeffs, &device);
+                let (loss, stats) =
+                    ppo_loss(&self.agent, &mb, coeffs, self.mirror.as_ref(), &device);
                 let grads = loss.backward();
                 let (agent, norm) = self
                     .adam
