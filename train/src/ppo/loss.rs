@@ -124,7 +124,8 @@ fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
 }
 
 /// The action mean `[b × act_dim]` of `b` normalised observations: the actor's, or with
-/// `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)` (`QnnPolicy` acts the same).
+/// `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)` (`QnnPolicy` acts the same), from
+/// one forward pass over `[x; P_o x]`.
 fn action_mean(
     agent: &Agent,
     obs: &[f32],
@@ -133,29 +134,33 @@ fn action_mean(
     mirror: Option<&Mirror>,
     device: &Device,
 ) -> Tensor<2> {
-    let mu = agent
-        .actor
-        .forward(tensor2(obs, b, device))
-        .slice([0..b, 0..act_dim]);
     let Some(m) = mirror else {
-        return mu;
+        return agent
+            .actor
+            .forward(tensor2(obs, b, device))
+            .slice([0..b, 0..act_dim]);
     };
     let d = obs.len() / b.max(1);
-    let mut mirrored = vec![0.0f32; obs.len()];
-    for (x, y) in obs.chunks(d).zip(mirrored.chunks_mut(d)) {
+    let mut both = obs.to_vec();
+    both.resize(2 * obs.len(), 0.0);
+    let (x, mirrored) = both.split_at_mut(obs.len());
+    for (x, y) in x.chunks(d).zip(mirrored.chunks_mut(d)) {
         m.observation.apply(x, y);
     }
+    let mu = agent
+        .actor
+        .forward(tensor2(&both, 2 * b, device))
+        .slice([0..2 * b, 0..act_dim]);
     // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
     let mut p_t = vec![0.0f32; act_dim * act_dim];
     for i in 0..act_dim {
         p_t[m.action.source[i] * act_dim + i] = m.action.sign[i];
     }
-    let mu_mirrored = agent
-        .actor
-        .forward(tensor2(&mirrored, b, device))
-        .slice([0..b, 0..act_dim])
+    let mu_mirrored = mu
+        .clone()
+        .slice([b..2 * b, 0..act_dim])
         .matmul(tensor2(&p_t, act_dim, device));
-    (mu + mu_mirrored).mul_scalar(0.5)
+    (mu.slice([0..b, 0..act_dim]) + mu_mirrored).mul_scalar(0.5)
 }
 
 /// The loss tensor (scalar) of `batch` under `agent` (its actor mirror-symmetric under
