@@ -90,7 +90,7 @@ impl QuaternionMlp {
     /// Output `[batch, 4⌈act/4⌉]` (blocked, after tanh) for observations `[batch, d_input]` in
     /// quaternion groups.
     pub fn forward(&self, obs: Tensor<2>) -> Tensor<2> {
-        self.forward_linear_output(obs).tanh()
+        tanh(self.forward_linear_output(obs))
     }
 
     /// The same without the final tanh (a linear output layer, for value heads).
@@ -102,7 +102,7 @@ impl QuaternionMlp {
         for (l, layer) in self.layers.iter().enumerate() {
             x = layer.forward(x);
             if l < last {
-                x = x.tanh();
+                x = tanh(x);
             }
         }
         x
@@ -126,6 +126,20 @@ impl QuaternionMlp {
         f.layers = layers;
         f
     }
+}
+
+/// `tanh(x) = 1 − 2/(e^{2x} + 1)` on `x` clamped to ±15 (the formula of the frozen
+/// `QnnPolicy`; the clamp keeps `e^{2x}` and its gradient finite, and `tanh′(15) ≈ 4e-13`).
+/// Burn's own `tanh` calls libm's `tanhf` per element, and its autodiff again in the backward
+/// pass: that was 52 % of a PPO run's trainer thread (perf, 16 envs of `HisClassic-Active-v0`).
+fn tanh(x: Tensor<2>) -> Tensor<2> {
+    x.clamp(-15.0, 15.0)
+        .mul_scalar(2.0)
+        .exp()
+        .add_scalar(1.0)
+        .recip()
+        .mul_scalar(-2.0)
+        .add_scalar(1.0)
 }
 
 /// Column order that turns quaternion groups `[q0 | q1 | …]` into component blocks
