@@ -170,31 +170,38 @@ fn ending_early_never_pays() {
 }
 
 #[test]
-fn flat_episodes_are_drawn_from_the_road_seed_and_are_quiet() {
-    use hisrl_envs::env::{env_config, EpisodeSpec, HalfCarEnv};
+fn flat_episodes_are_drawn_from_the_road_seed_are_quiet_and_only_on_training_roads() {
+    use hisrl_envs::env::{env_config, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
     use hisrl_envs::roads::Iso8608Class;
     let cfg = env_config("Passive-Active-v0", &["road.flat_probability=0.5".into()]).unwrap();
     let mut env = HalfCarEnv::new(cfg).unwrap();
     let mut obs = vec![0.0; env.observation_space().dim()];
-    let mut quiet = 0;
-    for seed in 0..20u64 {
-        let spec = EpisodeSpec {
-            class: Iso8608Class::E,
-            speed: 20.0,
-            road_seed: seed,
-        };
-        env.reset_to(spec, &mut obs).unwrap();
-        let mut peak: f64 = 0.0;
-        for _ in 0..200 {
-            env.step_into(&[0.0, 0.0], &mut obs).unwrap();
-            peak = peak.max(env.simulator().signals().acc_body.abs());
+    let mut quiet_among = |seeds: &mut dyn Iterator<Item = u64>| {
+        let mut quiet = 0;
+        for road_seed in seeds {
+            let spec = EpisodeSpec {
+                class: Iso8608Class::E,
+                speed: 20.0,
+                road_seed,
+            };
+            env.reset_to(spec, &mut obs).unwrap();
+            let mut peak: f64 = 0.0;
+            for _ in 0..200 {
+                env.step_into(&[0.0, 0.0], &mut obs).unwrap();
+                peak = peak.max(env.simulator().signals().acc_body.abs());
+            }
+            // a flat road leaves the car at rest (up to the 2 mm initial displacement's
+            // ringing); a class-E road at 20 m/s shakes it by m/s²
+            if peak < 0.3 {
+                quiet += 1;
+            }
         }
-        // a flat road leaves the car at rest (up to the 2 mm initial displacement's ringing);
-        // a class-E road at 20 m/s shakes it by m/s²
-        if peak < 0.3 {
-            quiet += 1;
-        }
-    }
-    // 20 draws at p = 0.5: between 4 and 16 quiet ones (outside with probability < 0.2 %)
+        quiet
+    };
+    // 20 training draws at p = 0.5: between 4 and 16 quiet ones (outside with probability
+    // < 0.2 %); the test and validation roads are never flat
+    let quiet = quiet_among(&mut (0..20u64).map(|s| s | TRAINING_SEED_BIT));
     assert!((4..=16).contains(&quiet), "{quiet} quiet episodes");
+    assert_eq!(quiet_among(&mut (1_000_000_000..1_000_000_020u64)), 0);
+    assert_eq!(quiet_among(&mut (2_000_000_000..2_000_000_010u64)), 0);
 }

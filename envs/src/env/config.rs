@@ -75,9 +75,13 @@ pub struct RoadSpec {
     pub manoeuvre_probability: f64,
     /// Range `[min, max]` of the random manoeuvres' peak lateral acceleration [g].
     pub manoeuvre_g: [f64; 2],
-    /// Chance that a random-road episode runs on a flat road instead (a manoeuvre may still
-    /// come) [–]: quiet driving, where a controller must not excite the car itself. Drawn from
-    /// the road seed, like the manoeuvre.
+    /// Chance that a random-road training episode (a road seed with [`TRAINING_SEED_BIT`] set)
+    /// runs on a flat road instead (a manoeuvre may still come) [–]: quiet driving, where a
+    /// controller must not excite the car itself. Drawn from the road seed, like the
+    /// manoeuvre. Held-out roads (validation, test) are never flat, so their figures compare
+    /// across recipes; `compare` runs a flat road as a scenario of its own.
+    ///
+    /// [`TRAINING_SEED_BIT`]: super::TRAINING_SEED_BIT
     pub flat_probability: f64,
 }
 

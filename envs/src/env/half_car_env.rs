@@ -298,10 +298,11 @@ impl HalfCarEnv {
     }
 
     /// Whether the random-road episode `spec` runs on a flat road (`road.flat_probability`,
-    /// drawn from its road seed).
+    /// drawn from its road seed; training roads only).
     fn flat_episode(&self, spec: &EpisodeSpec) -> bool {
         let p = self.cfg.road.flat_probability;
         p > 0.0
+            && spec.road_seed & TRAINING_SEED_BIT != 0
             && ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0xf1a7_0000_0000_0001).random::<f64>() < p
     }
 
