@@ -177,6 +177,20 @@ fn config_errors_name_the_field() {
     assert!(err("total_steps=5").contains("total_steps"));
     // the tagged algorithm takes its own section only
     assert!(err("algorithm='emulator'").contains("[emulator]"));
+    // a mirror-symmetric actor needs an env with a mirror image: valve openings have none
+    let e = err("env.id='HisPaper-SemiActive-v0'");
+    assert!(
+        e.contains("network.mirror") && e.contains("semi-active"),
+        "{e}"
+    );
+    // and PPO: the emulator trainer has no symmetric actor
+    let e = TrainConfig::load(
+        Some(std::path::Path::new("train/configs/emulator.toml")),
+        &["network.mirror=true".to_string()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("network.mirror"), "{e}");
 }
 
 #[test]
