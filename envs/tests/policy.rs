@@ -284,3 +284,31 @@ fn a_mirror_that_does_not_fit_the_file_is_an_error_naming_it() {
         "{e}"
     );
 }
+
+#[test]
+fn a_policy_with_a_rest_observation_applies_no_force_at_rest_and_acts_elsewhere() {
+    let (env, mut f) = mirrored_policy();
+    let rest = env.rest_observation().unwrap();
+    // the car at rest is its own mirror image
+    let mut image = vec![0.0; rest.len()];
+    f.mirror
+        .as_ref()
+        .unwrap()
+        .observation
+        .apply(&rest, &mut image);
+    assert_eq!(image, rest);
+    f.rest_observation = Some(rest.clone());
+    let mut p = QnnPolicy::from_file(f, "rest");
+    let plant = PlantView {
+        state: &[],
+        road: [0.0; 2],
+    };
+    let mut a = [1.0f32; 2];
+    p.act(&rest, &plant, &mut a);
+    // exact: the same passes on the same input, subtracted
+    assert_eq!(a, [0.0, 0.0]);
+    let mut moved = rest.clone();
+    moved[0] += 0.5;
+    p.act(&moved, &plant, &mut a);
+    assert!(a[0] != 0.0 && a[0] == a[1], "{a:?}");
+}

@@ -92,6 +92,7 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
     file.observation = trained.observation.clone();
     file.obs_norm = trained.obs_norm.clone();
     file.mirror = trained.mirror.clone();
+    file.rest_observation = trained.rest_observation.clone();
     Box::new(QnnPolicy::from_file(file, "untrained"))
 }
 

@@ -152,6 +152,11 @@ pub struct NetworkSection {
     /// mirrored action and a symmetric state (the car at rest) no roll moment.
     #[serde(default)]
     pub mirror: bool,
+    /// An actor that applies no force at rest (PPO): its mean at the env's rest observation
+    /// (static equilibrium, flat road) is subtracted from every action, so a car at rest
+    /// stays at its passive equilibrium.
+    #[serde(default)]
+    pub zero_at_rest: bool,
 }
 
 /// PPO hyperparameters.
@@ -415,15 +420,20 @@ impl TrainConfig {
             &self.env.id,
             &self.env.set,
         )?)?;
-        if self.network.mirror {
-            if self.ppo().is_none() {
+        for (on, entry) in [
+            (self.network.mirror, "network.mirror=true"),
+            (self.network.zero_at_rest, "network.zero_at_rest=true"),
+        ] {
+            if on && self.ppo().is_none() {
                 return Err(ConfigError::Override {
-                    entry: "network.mirror=true".into(),
-                    reason: "a mirror-symmetric actor is trained by PPO only (accepted with \
-                             algorithm = \"ppo\")"
+                    entry: entry.into(),
+                    reason: "this actor is trained by PPO only (accepted with algorithm = \
+                             \"ppo\")"
                         .into(),
                 });
             }
+        }
+        if self.network.mirror {
             env.mirror()?;
         }
         Ok(())

@@ -195,32 +195,44 @@ fn config_errors_name_the_field() {
 
 #[test]
 fn the_loss_sees_the_acting_policy_s_log_probabilities_ratio_one_before_any_update() {
-    ratio_one_before_any_update(None);
+    ratio_one_before_any_update(None, None);
 }
 
 #[test]
-fn a_mirror_symmetric_actor_has_the_same_mean_in_the_loss_as_in_the_step_loop() {
-    // a 12-entry observation mirrored as the sensors layout is: roll entries negated, the two
-    // corner groups of four swapped; the two forces swapped
+fn an_actor_with_no_force_at_rest_has_the_same_mean_in_the_loss_as_in_the_step_loop() {
+    // a symmetric rest observation (roll entries 0, the corners alike), normalised
+    let rest: Vec<f32> = (0..12).map(|k| [0.3, 0.0, -0.2, 0.0][k % 4]).collect();
+    ratio_one_before_any_update(Some(sensor_mirror()), Some(rest));
+}
+
+/// A 12-entry observation mirrored as the sensors layout is: roll entries negated, the two
+/// corner groups of four swapped; the two forces swapped.
+fn sensor_mirror() -> hisrl_envs::env::Mirror {
     let mut source: Vec<usize> = (0..4).collect();
     source.extend(8..12);
     source.extend(4..8);
     let mut sign = vec![1.0f32; 12];
     sign[1] = -1.0;
     sign[3] = -1.0;
-    ratio_one_before_any_update(Some(hisrl_envs::env::Mirror {
+    hisrl_envs::env::Mirror {
         observation: hisrl_envs::env::SignedPermutation { source, sign },
         action: hisrl_envs::env::SignedPermutation {
             source: vec![1, 0],
             sign: vec![1.0, 1.0],
         },
-    }));
+    }
 }
 
-/// log π(a|s) as the rollout computes it (frozen f32 actor, mirror-symmetric under `mirror`)
-/// against the burn graph's: at the acting parameters the ratio is 1, so approx_kl ≈ 0 and
-/// nothing is clipped; a shifted old log-probability moves approx_kl by the expected amount.
-fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>) {
+#[test]
+fn a_mirror_symmetric_actor_has_the_same_mean_in_the_loss_as_in_the_step_loop() {
+    ratio_one_before_any_update(Some(sensor_mirror()), None);
+}
+
+/// log π(a|s) as the rollout computes it (frozen f32 actor, mirror-symmetric under `mirror`,
+/// zero at the normalised observation `rest`) against the burn graph's: at the acting
+/// parameters the ratio is 1, so approx_kl ≈ 0 and nothing is clipped; a shifted old
+/// log-probability moves approx_kl by the expected amount.
+fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>, rest: Option<Vec<f32>>) {
     use burn::tensor::Device;
     use hisrl_envs::controllers::{Controller, PlantView};
     use hisrl_envs::policy::{PolicyFile, QnnPolicy};
@@ -234,6 +246,7 @@ fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>) {
     let mut file = PolicyFile::zeros("", "", 12, 2, &[]);
     file.layers = agent.actor_layers();
     file.mirror = mirror.clone();
+    file.rest_observation = rest.clone();
     let mut actor = QnnPolicy::from_file(file, "actor");
     let plant = PlantView {
         state: &[],
@@ -269,7 +282,7 @@ fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>) {
         ent: 0.0,
         clip_value: false,
     };
-    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), &device);
+    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), rest.as_deref(), &device);
     // burn vs frozen forward agree to 1e-5 (parity test), so log-ratios are ≲ 1e-4 and the
     // KL estimate ≈ ½ l² ≲ 1e-8
     assert!(stats.approx_kl.abs() < 1e-8, "{}", stats.approx_kl);
@@ -285,7 +298,7 @@ fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>) {
     assert!((stats.entropy - h).abs() < 1e-5);
     // old log-probabilities 0.1 higher: log ratio −0.1 everywhere, KL ≈ e^−0.1 − 1 + 0.1
     mb.old_log_probs.iter_mut().for_each(|l| *l += 0.1);
-    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), &device);
+    let (_, stats) = ppo_loss(&agent, &mb, c, mirror.as_ref(), rest.as_deref(), &device);
     let want = (-0.1f32).exp() - 1.0 + 0.1;
     assert!(
         (stats.approx_kl - want).abs() < 1e-5,

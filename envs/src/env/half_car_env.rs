@@ -219,6 +219,17 @@ impl HalfCarEnv {
         &self.obs_names
     }
 
+    /// The observation of the car at rest: static equilibrium on a flat road, no force, no
+    /// turn (what a controller that applies no force at rest sees there).
+    pub fn rest_observation(&self) -> Result<Vec<f32>, ConfigError> {
+        let mut cfg = self.cfg.clone();
+        cfg.road.kind = RoadKind::Cornering;
+        cfg.road.lateral_g = 0.0;
+        cfg.episode.initial_noise = 0.0;
+        let mut env = Self::with_suspension(cfg, self.suspension().clone())?;
+        Ok(env.reset(Some(0)).0)
+    }
+
     /// The left–right mirror image of its observations and actions (see
     /// [`super::mirror_of`]); an error when it has none.
     pub fn mirror(&self) -> Result<super::Mirror, ConfigError> {

@@ -108,6 +108,10 @@ pub struct PolicyFile {
     /// car gets the mirrored action.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mirror: Option<crate::env::Mirror>,
+    /// The observation of the car at rest (absent: none): the network's output there is
+    /// subtracted from every action, so the policy applies no force at rest.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rest_observation: Option<Vec<f32>>,
 }
 
 /// A policy file that cannot be used.
@@ -330,6 +334,14 @@ impl PolicyFile {
         if let Some(m) = &self.mirror {
             self.validate_mirror(m).map_err(shape)?;
         }
+        if let Some(rest) = &self.rest_observation {
+            if rest.len() != self.obs_dim || rest.iter().any(|v| !v.is_finite()) {
+                return Err(shape(format!(
+                    "rest_observation must hold {} finite entries",
+                    self.obs_dim
+                )));
+            }
+        }
         Ok(())
     }
 
@@ -451,6 +463,7 @@ impl PolicyFile {
             action_bias: vec![0.0; act_dim],
             metadata: PolicyMetadata::default(),
             mirror: None,
+            rest_observation: None,
         }
     }
 }

@@ -63,6 +63,9 @@ pub struct QnnPolicy {
     x: Vec<f32>,
     x_mirror: Vec<f32>,
     y: Vec<f32>,
+    /// The mean action at the rest observation, subtracted from every action (zero without
+    /// one).
+    y_rest: Vec<f32>,
 }
 
 impl QnnPolicy {
@@ -97,7 +100,7 @@ impl QnnPolicy {
                 .map(|(m, v)| (*m as f32, (1.0 / (v + 1e-8).sqrt()) as f32))
                 .collect()
         });
-        Self {
+        let mut p = Self {
             name: name.into(),
             layers,
             norm,
@@ -106,8 +109,14 @@ impl QnnPolicy {
             x: vec![0.0; file.obs_dim],
             x_mirror: vec![0.0; file.obs_dim],
             y: vec![0.0; file.act_dim],
+            y_rest: vec![0.0; file.act_dim],
             file,
+        };
+        if let Some(rest) = p.file.rest_observation.clone() {
+            p.mean_action(&rest);
+            p.y_rest.copy_from_slice(&p.y);
         }
+        p
     }
 
     /// Loads `path` (`name` = `policy:<file stem>`).
@@ -166,6 +175,19 @@ impl Controller for QnnPolicy {
     }
     fn reset(&mut self) {}
     fn act(&mut self, obs: &[f32], _plant: &PlantView, action: &mut [f32]) {
+        self.mean_action(obs);
+        let f = &self.file;
+        for i in 0..f.act_dim {
+            let y = self.y[i] - self.y_rest[i];
+            action[i] = (y * f.action_scale[i] + f.action_bias[i]).clamp(-1.0, 1.0);
+        }
+    }
+}
+
+impl QnnPolicy {
+    /// The network's mean output for `obs` into `self.y` (normalised; mirror-symmetric when
+    /// the file has a mirror), before the rest offset and the action scaling.
+    fn mean_action(&mut self, obs: &[f32]) {
         let n = self.file.obs_dim;
         for (i, x) in self.x.iter_mut().enumerate() {
             *x = obs[i];
@@ -186,10 +208,6 @@ impl Controller for QnnPolicy {
             for (i, y) in self.y.iter_mut().enumerate() {
                 *y = 0.5 * (*y + m.action.sign[i] * self.b[m.action.source[i]]);
             }
-        }
-        let f = &self.file;
-        for i in 0..act_dim {
-            action[i] = (self.y[i] * f.action_scale[i] + f.action_bias[i]).clamp(-1.0, 1.0);
         }
     }
 }

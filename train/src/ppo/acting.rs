@@ -24,13 +24,20 @@ pub struct GaussianActor {
 }
 
 impl GaussianActor {
-    /// Freezes `agent`'s actor (mirror-symmetric under `mirror`, if given) and noise.
-    pub fn freeze(agent: &Agent, obs_dim: usize, mirror: Option<Mirror>) -> Self {
+    /// Freezes `agent`'s actor (mirror-symmetric under `mirror`, offset to zero at the
+    /// normalised observation `rest`, if given) and noise.
+    pub fn freeze(
+        agent: &Agent,
+        obs_dim: usize,
+        mirror: Option<Mirror>,
+        rest: Option<Vec<f32>>,
+    ) -> Self {
         let log_std = agent.log_std_values();
         let act_dim = log_std.len();
         let mut file = PolicyFile::zeros("", "", obs_dim, act_dim, &[]);
         file.layers = agent.actor_layers();
         file.mirror = mirror;
+        file.rest_observation = rest;
         Self {
             actor: QnnPolicy::from_file(file, "actor"),
             std: log_std.iter().map(|l| l.exp()).collect(),

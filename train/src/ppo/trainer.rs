@@ -82,6 +82,10 @@ pub struct PpoTrainer {
     obs_norm: ObservationNormalizer,
     /// The env's mirror image, for a mirror-symmetric actor (`network.mirror`).
     mirror: Option<Mirror>,
+    /// The env's rest observation, for an actor with no force at rest
+    /// (`network.zero_at_rest`), and its normalisation at the last rollout's freeze.
+    rest: Option<Vec<f32>>,
+    rest_normalised: Option<Vec<f32>>,
     reward_scale: RewardScaler,
     rng: ChaCha8Rng,
     counters: Counters,
@@ -209,6 +213,11 @@ impl PpoTrainer {
             .collect::<Result<Vec<_>, _>>()?;
         let env = envs[0].pinned(&cfg.env.set);
         let mirror = cfg.network.mirror.then(|| envs[0].mirror()).transpose()?;
+        let rest = cfg
+            .network
+            .zero_at_rest
+            .then(|| envs[0].rest_observation())
+            .transpose()?;
         let envs = VecEnv::new(envs, cfg.env.threads)?;
         let n = cfg.env.num_envs;
         Ok(Self {
@@ -220,6 +229,8 @@ impl PpoTrainer {
                 mirror: mirror.as_ref().map(|m| m.observation.clone()),
             },
             mirror,
+            rest,
+            rest_normalised: None,
             counters: Counters {
                 global_step: state.global_step,
                 update: state.update,
@@ -272,6 +283,7 @@ impl PpoTrainer {
             },
         );
         file.mirror = self.mirror.clone();
+        file.rest_observation = self.rest.clone();
         file
     }
 
@@ -379,7 +391,16 @@ impl PpoTrainer {
             self.reward_scale.restart();
             self.fresh_process = false;
         }
-        let mut actor = GaussianActor::freeze(&self.agent, d, self.mirror.clone());
+        self.rest_normalised = self.rest.clone().map(|mut r| {
+            self.obs_norm.rms.normalize(&mut r);
+            r
+        });
+        let mut actor = GaussianActor::freeze(
+            &self.agent,
+            d,
+            self.mirror.clone(),
+            self.rest_normalised.clone(),
+        );
         let mut actions = vec![0.0f32; n * a];
         let r = &mut self.rollout;
         for t in 0..t_max {
@@ -453,8 +474,14 @@ impl PpoTrainer {
             let (mut epoch_kl, mut epoch_batches) = (0.0, 0);
             for chunk in idx.chunks(p.minibatch_size) {
                 let mb = Minibatch::gather(r, chunk, p.normalize_advantages);
-                let (loss, stats) =
-                    ppo_loss(&self.agent, &mb, coeffs, self.mirror.as_ref(), &device);
+                let (loss, stats) = ppo_loss(
+                    &self.agent,
+                    &mb,
+                    coeffs,
+                    self.mirror.as_ref(),
+                    self.rest_normalised.as_deref(),
+                    &device,
+                );
                 let grads = loss.backward();
                 let (agent, norm) = self
                     .adam
