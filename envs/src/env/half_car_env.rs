@@ -225,6 +225,8 @@ impl HalfCarEnv {
         let mut cfg = self.cfg.clone();
         cfg.road.kind = RoadKind::Cornering;
         cfg.road.lateral_g = 0.0;
+        // a turn of 0 g at t = 0: valid for any episode length
+        cfg.road.bump_time = 0.0;
         cfg.episode.initial_noise = 0.0;
         let mut env = Self::with_suspension(cfg, self.suspension().clone())?;
         Ok(env.reset(Some(0)).0)
