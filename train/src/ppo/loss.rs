@@ -123,20 +123,22 @@ fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
     Tensor::from_data(TensorData::new(v.to_vec(), [rows, cols]), device)
 }
 
-/// The action mean `[b × act_dim]` of `b` normalised observations: the actor's, with `mirror`
-/// its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)`, and with `rest` (a normalised observation)
-/// less that mean at `rest` (`QnnPolicy` acts the same); one forward pass over
-/// `[x; P_o x; rest]`.
+/// The action mean `[b × act_dim]` of `b` normalised observations `obs` (also as the tensor
+/// `obs_t`): the actor's, with `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)`, and with
+/// `rest` (a normalised observation) less that mean at `rest` (`QnnPolicy` acts the same); one
+/// forward pass over `[x; P_o x; rest]`.
 fn action_mean(
     agent: &Agent,
-    obs: &[f32],
-    b: usize,
+    (obs, obs_t): (&[f32], &Tensor<2>),
     act_dim: usize,
     mirror: Option<&Mirror>,
     rest: Option<&[f32]>,
     device: &Device,
 ) -> Tensor<2> {
-    let d = obs.len() / b.max(1);
+    let [b, d] = obs_t.dims();
+    if mirror.is_none() && rest.is_none() {
+        return agent.actor.forward(obs_t.clone()).slice([0..b, 0..act_dim]);
+    }
     let mut rows = obs.to_vec();
     if let Some(m) = mirror {
         rows.resize(2 * obs.len(), 0.0);
@@ -145,34 +147,34 @@ fn action_mean(
             m.observation.apply(x, y);
         }
     }
-    let n_obs = rows.len() / d.max(1);
+    let n_obs = rows.len() / d;
     if let Some(r) = rest {
         rows.extend_from_slice(r);
     }
-    let n = rows.len() / d.max(1);
+    let n = rows.len() / d;
     let mu = agent
         .actor
         .forward(tensor2(&rows, n, device))
         .slice([0..n, 0..act_dim]);
-    // the symmetric part of the rows `range` whose mirror images are the rows `mirrored`
-    let symmetric = |range: std::ops::Range<usize>, mirrored: std::ops::Range<usize>| {
-        let own = mu.clone().slice([range, 0..act_dim]);
-        let Some(m) = mirror else {
-            return own;
-        };
-        // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
-        let mut p_t = vec![0.0f32; act_dim * act_dim];
+    // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
+    let p_t = mirror.map(|m| {
+        let mut p = vec![0.0f32; act_dim * act_dim];
         for i in 0..act_dim {
-            p_t[m.action.source[i] * act_dim + i] = m.action.sign[i];
+            p[m.action.source[i] * act_dim + i] = m.action.sign[i];
         }
-        let image = mu
-            .clone()
-            .slice([mirrored, 0..act_dim])
-            .matmul(tensor2(&p_t, act_dim, device));
-        (own + image).mul_scalar(0.5)
+        tensor2(&p, act_dim, device)
+    });
+    // the symmetric part of the rows `own` whose mirror images are the rows `image`
+    let symmetric = |own: std::ops::Range<usize>, image: std::ops::Range<usize>| {
+        let own = mu.clone().slice([own, 0..act_dim]);
+        match &p_t {
+            Some(p) => {
+                (own + mu.clone().slice([image, 0..act_dim]).matmul(p.clone())).mul_scalar(0.5)
+            }
+            None => own,
+        }
     };
-    let mirrored_rows = if mirror.is_some() { b..2 * b } else { 0..b };
-    let mean = symmetric(0..b, mirrored_rows);
+    let mean = symmetric(0..b, b..2 * b);
     match rest {
         // the rest observation is its own mirror image (a car at rest is symmetric)
         Some(_) => mean - symmetric(n_obs..n, n_obs..n),
@@ -195,7 +197,7 @@ pub fn ppo_loss(
     let act_dim = batch.actions.len() / b;
     let obs = tensor2(&batch.obs, b, device);
     let actions = tensor2(&batch.actions, b, device);
-    let mu = action_mean(agent, &batch.obs, b, act_dim, mirror, rest, device);
+    let mu = action_mean(agent, (&batch.obs, &obs), act_dim, mirror, rest, device);
     let log_std = agent.log_std.val().reshape([1, act_dim]);
     let z = (actions - mu) / log_std.clone().exp();
     let log_prob = (z.powi_scalar(2).mul_scalar(-0.5) - log_std.clone())
