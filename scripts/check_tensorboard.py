@@ -20,7 +20,7 @@ REQUIRED = [
     "losses/clipfrac",
     "losses/explained_variance",
     "eval/rms_acc_w",
-    "eval/improvement_vs_passive",
+    "eval/change_vs_uncontrolled",
 ]
 
 

@@ -71,7 +71,7 @@ fn simulate_writes_trajectory_summary_and_plots() {
     }
     assert_eq!(file["suspension"], "his-paper");
     assert_eq!(file["scenario"], "bump-right");
-    assert_eq!(file["controller"], "passive");
+    assert_eq!(file["controller"], "uncontrolled");
 
     let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
@@ -384,27 +384,27 @@ fn compare_writes_json_markdown_and_plots_with_cis() {
         lqr["ci95"][1].as_f64().unwrap(),
     );
     assert!(lo <= m && m <= hi);
-    // the LQR oracle's change against passive, paired over the same roads, with its interval
-    let d = &v["change_vs_passive"]["lqr (oracle)"]["rms_acc_w"];
+    // the LQR oracle's change against the uncontrolled suspension, paired over the same roads, with its interval
+    let d = &v["change_vs_uncontrolled"]["lqr (oracle)"]["rms_acc_w"];
     let (m, lo, hi) = (
         d["mean"].as_f64().unwrap(),
         d["ci95"][0].as_f64().unwrap(),
         d["ci95"][1].as_f64().unwrap(),
     );
     assert!(lo <= m && m <= hi && hi < -0.2, "{d}");
-    assert!(v["change_vs_passive"].get("passive").is_none());
+    assert!(v["change_vs_uncontrolled"].get("uncontrolled").is_none());
     assert_eq!(v["roads"]["set"], "test");
     assert_eq!(v["early_terminations"]["skyhook"], serde_json::json!({}));
     assert!(v["scenarios"]["bump-right"]["skyhook"]["peak_body"].is_number());
     // on the flat road nothing moves the passive car: whatever moves there is a controller's
-    let flat = &v["scenarios"]["flat"]["passive"];
+    let flat = &v["scenarios"]["flat"]["uncontrolled"];
     assert!(flat["peak_roll"].as_f64().unwrap() < 1e-9, "{flat}");
     assert!(flat["rms_acc_w"].as_f64().unwrap() < 1e-6, "{flat}");
     // the manoeuvres: a held 0.4 g turn rolls the body, the fishhook ends back upright
-    let corner = &v["scenarios"]["cornering"]["passive"];
+    let corner = &v["scenarios"]["cornering"]["uncontrolled"];
     assert!(corner["steady_roll"].as_f64().unwrap() > 0.01, "{corner}");
     assert!(
-        v["scenarios"]["fishhook"]["passive"]["peak_ltr"]
+        v["scenarios"]["fishhook"]["uncontrolled"]["peak_ltr"]
             .as_f64()
             .unwrap()
             > 0.1
@@ -512,7 +512,7 @@ fn compare_takes_untrained_and_a_policy_file_and_refuses_a_mismatched_one() {
         "--env",
         "HisPaper-SemiActive-v0",
         "--baselines",
-        "passive",
+        "uncontrolled",
         "--policy",
         path.to_str().unwrap(),
         "--episodes",
@@ -567,11 +567,11 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["steps"], 256);
-    assert!(v["validation"]["improvement_vs_passive"].is_number());
+    assert!(v["validation"]["change_vs_uncontrolled"].is_number());
     assert_eq!(v["validation"]["first_seed"], 2_000_000_000u64);
     assert_eq!(v["compare"]["roads"]["set"], "test");
     let cmp = &v["compare"]["controllers"];
-    for name in ["passive", "lqr (oracle)", "untrained", "policy:tiny"] {
+    for name in ["uncontrolled", "lqr (oracle)", "untrained", "policy:tiny"] {
         assert!(cmp[name]["rms_acc_w"]["mean"].is_number(), "{name}: {cmp}");
     }
     let run = out.join("checkpoints/tiny");
@@ -594,7 +594,7 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
         "charts/SPS",
         "losses/approx_kl",
         "eval/rms_acc_w",
-        "eval/improvement_vs_passive",
+        "eval/change_vs_uncontrolled",
     ] {
         assert!(csv.contains(tag), "{tag}");
     }
@@ -624,7 +624,7 @@ fn train_writes_logs_checkpoints_policy_and_comparison_then_eval_and_resume_read
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["env"], "Passive-Active-v0");
     assert!(v["metrics"]["rms_acc_w"]["ci95"][1].is_number());
-    assert!(v["change_vs_passive"]["rms_acc_w"]["ci95"][0].is_number());
+    assert!(v["change_vs_uncontrolled"]["rms_acc_w"]["ci95"][0].is_number());
     assert_eq!(v["env_overrides"][0], "episode.seconds=0.25");
     assert!(eval_out.join("eval.json").exists());
 
@@ -925,7 +925,7 @@ fn inputs_that_imply_huge_memory_or_time_are_refused_before_they_are_spent() {
                 "--episodes",
                 "1000000000",
                 "--baselines",
-                "passive",
+                "uncontrolled",
             ],
             "`--episodes` must be in 1 to 10000",
         ),

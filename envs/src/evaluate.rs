@@ -14,6 +14,8 @@ pub struct EpisodeRecord {
     pub rows: Vec<TrajectoryRow>,
     /// Why it terminated early, if it did.
     pub reason: Option<&'static str>,
+    /// Fluid content per closed circuit at the start and the end [m³], when recording.
+    pub circuit_contents: (Vec<f64>, Vec<f64>),
 }
 
 /// Why an episode could not be run.
@@ -116,8 +118,14 @@ pub fn run_episode(
     env.reset_to(spec, &mut obs)?;
     controller.reset();
     let mut rows = Vec::new();
+    let contents = |env: &HalfCarEnv| {
+        let sim = env.simulator();
+        sim.model().circuit_contents(sim.state())
+    };
+    let mut circuit_contents = (Vec::new(), Vec::new());
     if record {
         rows.push(row(env));
+        circuit_contents.0 = contents(env);
     }
     loop {
         let (road, _) = env.road_now();
@@ -141,10 +149,14 @@ pub fn run_episode(
                 length: 0,
                 metrics: env.episode_metrics(),
             });
+            if record {
+                circuit_contents.1 = contents(env);
+            }
             return Ok(EpisodeRecord {
                 summary,
                 rows,
                 reason: t.info.reason,
+                circuit_contents,
             });
         }
     }

@@ -58,15 +58,20 @@ pub struct BumpRun {
     pub duration: f64,
 }
 
+/// The paper's bump run (section 4, Figs 11–15): a 10 cm half-sine at 15 m/s (54 km/h). The
+/// paper gives height and speed; the 1 m length, the 0.5 s of steady state before it and the
+/// 3 s run are judgements (lengths of 0.5–3 m are speed bumps and potholes' scale).
+pub const PAPER_BUMP: BumpRun = BumpRun {
+    height: 0.10,
+    length: 1.0,
+    speed: 15.0,
+    start_time: 0.5,
+    duration: 3.0,
+};
+
 impl Default for BumpRun {
     fn default() -> Self {
-        Self {
-            height: 0.10,
-            length: 1.0,
-            speed: 15.0,
-            start_time: 0.5,
-            duration: 3.0,
-        }
+        PAPER_BUMP
     }
 }
 

@@ -1,10 +1,12 @@
-//! `hisrl._native`: the Rust half-car environments, their vector env and the frozen QNN
-//! policy, for the Python package `hisrl` (which adds the Gymnasium, SB3 and RLlib layers).
+//! `hisrl._native`: the Rust half-car environments, their vector env, the frozen QNN policy
+//! and the held-out studies, for the Python package `hisrl` (which adds the Gymnasium, SB3
+//! and RLlib layers).
 mod bench;
 mod env;
 mod errors;
 mod info;
 mod policy;
+mod study;
 mod vector;
 
 use pyo3::prelude::*;
@@ -20,6 +22,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env_ids, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_vector_steps_per_second, m)?)?;
     m.add_function(wrap_pyfunction!(bench::rust_single_steps_per_second, m)?)?;
+    m.add_function(wrap_pyfunction!(study::bootstrap, m)?)?;
+    m.add_function(wrap_pyfunction!(study::paired_change, m)?)?;
+    m.add_function(wrap_pyfunction!(study::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(study::compare, m)?)?;
     m.add_class::<env::NativeEnv>()?;
     m.add_class::<vector::NativeVecEnv>()?;
     m.add_class::<policy::NativePolicy>()?;

@@ -186,11 +186,22 @@ fn policy_figures(seconds: f64) -> (f64, f64) {
     (frozen_ns, burn_ns)
 }
 
+/// The overrides that put the default training recipe on env `id`: an env without a
+/// left–right mirror of its actions (semi-active valves) trains without the mirror-symmetric
+/// actor.
+fn recipe_on(env: &HalfCarEnv) -> Vec<String> {
+    let mut set = vec![format!("env.id={}", env.config().id)];
+    if env.mirror().is_err() {
+        set.push("network.mirror=false".into());
+    }
+    set
+}
+
 /// Environment steps per second of the default training config's full PPO loop (rollouts,
-/// values, GAE, updates) on env `id`, over about `seconds` of updates; logs and checkpoints go
-/// to a temporary directory.
-fn ppo_figure(id: &str, seconds: f64) -> Result<f64, CliError> {
-    let cfg = TrainConfig::load(None, &[format!("env.id={id}")])?;
+/// values, GAE, updates) with overrides `set`, over about `seconds` of updates; logs and
+/// checkpoints go to a temporary directory.
+fn ppo_figure(set: &[String], seconds: f64) -> Result<f64, CliError> {
+    let cfg = TrainConfig::load(None, set)?;
     let dir = std::env::temp_dir().join(format!("hisrl-bench-ppo-{}", std::process::id()));
     let paths = RunPaths {
         log_dir: dir.join("runs"),
@@ -230,7 +241,8 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
-    let ppo = ppo_figure(&args.env, args.seconds)?;
+    let recipe = recipe_on(&env);
+    let ppo = ppo_figure(&recipe, args.seconds)?;
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear.steps_per_s,
@@ -246,6 +258,7 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         "burn_forward_ns_per_action": burn_ns,
         "ppo_env_steps_per_s": ppo,
         "ppo_env": args.env,
+        "ppo_overrides": recipe,
     });
     if args.json {
         println!("{}", to_json(&report, "bench")?);
@@ -266,7 +279,10 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
             "  burn batch-1 forward, same net {burn_ns:>12.0} ns/action ({:.0}× slower)",
             burn_ns / policy_ns
         );
-        println!("  PPO, default config, end to end {ppo:>11.0} env steps/s");
+        println!(
+            "  PPO, default config, end to end {ppo:>11.0} env steps/s ({})",
+            recipe.join(" ")
+        );
     }
     Ok(())
 }

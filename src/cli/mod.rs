@@ -7,18 +7,15 @@ use hisrl::plot::PlotError;
 
 mod bench;
 mod compare;
-mod controllers;
 mod envs;
 mod eval;
 mod frf;
 mod modes;
 mod output;
 mod paper;
-mod paper_sensitivity;
 mod road;
 mod simulate;
 mod soak;
-mod stats;
 mod train;
 
 /// hisrl: roll-plane half car with a hydraulically interconnected suspension (HIS).
@@ -45,7 +42,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Train a controller (PPO by default): TensorBoard logs, checkpoints, final comparison.
     Train(train::TrainArgs),
-    /// Evaluate a checkpoint or policy file against passive on held-out roads: eval.json.
+    /// Evaluate a checkpoint or policy file against the uncontrolled suspension on held-out
+    /// roads: eval.json.
     Eval(eval::EvalArgs),
     /// The paper's study: passive vs HIS vs HIS + QNN (the paper's objective) vs HIS + PPO on its bumps and a random road, beside its numbers.
     Paper(paper::PaperArgs),
@@ -64,10 +62,10 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Frf(a) => frf::run(a),
         Command::Road(a) => road::run(a),
         Command::Envs(a) => envs::run(a),
-        Command::Compare(a) => compare::run(a).map(|_| ()),
+        Command::Compare(a) => compare::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Paper(a) => paper::run_paper(a),
+        Command::Paper(a) => paper::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Soak(a) => soak::run(a),
     }
@@ -100,50 +98,21 @@ pub enum CliError {
         #[source]
         source: csv::Error,
     },
-    /// A fresh run whose name is taken (exit code 2).
-    #[error(
-        "run {name:?} already exists in {dir:?}: continue it with `--resume {checkpoints:?}`, \
-         replace it with `--force`, or name a new one with `--set name=<other>`"
-    )]
-    RunExists {
-        /// The run name.
-        name: String,
-        /// Its existing directory.
-        dir: PathBuf,
-        /// Its checkpoint directory (what `--resume` takes).
-        checkpoints: PathBuf,
-    },
-    /// An env asked for that is not the one a policy was trained on (exit code 2).
-    #[error(
-        "{policy:?} was trained on {trained}; the env asked for differs at {difference}. Drop \
-         --env/--set to evaluate on its own env, or pass --allow-env-mismatch"
-    )]
-    EnvMismatch {
-        /// The policy file.
-        policy: PathBuf,
-        /// Its pinned env id and overrides.
-        trained: String,
-        /// The first difference.
-        difference: String,
-    },
+    /// A study could not be run (exit code 2 when the input is at fault).
+    #[error(transparent)]
+    Study(hisrl::study::StudyError),
     /// A policy file that cannot be used (exit code 2).
     #[error(transparent)]
     Policy(hisrl::envs::policy::PolicyError),
     /// A controller could not be run.
     #[error(transparent)]
     Evaluate(hisrl::envs::evaluate::EvaluateError),
-    /// A checkpoint that cannot be read (exit code 2).
-    #[error(transparent)]
-    Checkpoint(hisrl::train::checkpoint::CheckpointError),
     /// Training failed.
     #[error(transparent)]
     Train(Box<hisrl::train::TrainError>),
     /// A plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
-    /// Another process trains this run, or its lock cannot be taken (exit code 2 when busy).
-    #[error(transparent)]
-    Lock(#[from] hisrl::train::run_lock::LockError),
     /// A soak saw panics or non-finite values (exit code 1).
     #[error("the soak saw {failures} panics or non-finite values")]
     SoakFailed {
@@ -171,6 +140,17 @@ impl From<hisrl::envs::evaluate::EvaluateError> for CliError {
     }
 }
 
+impl From<hisrl::study::StudyError> for CliError {
+    /// Bad config and policy files keep their own variants (and messages).
+    fn from(e: hisrl::study::StudyError) -> Self {
+        match e {
+            hisrl::study::StudyError::Config(c) => Self::Config(c),
+            hisrl::study::StudyError::Policy(p) => Self::Policy(p),
+            other => Self::Study(other),
+        }
+    }
+}
+
 impl From<hisrl::train::TrainError> for CliError {
     fn from(e: hisrl::train::TrainError) -> Self {
         Self::Train(Box::new(e))
@@ -181,23 +161,9 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 otherwise.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Config(_)
-            | Self::Policy(_)
-            | Self::Checkpoint(_)
-            | Self::RunExists { .. }
-            | Self::EnvMismatch { .. }
-            | Self::Lock(hisrl::train::run_lock::LockError::Busy { .. }) => 2,
-            Self::Train(e)
-                if matches!(
-                    **e,
-                    hisrl::train::TrainError::Config(_)
-                        | hisrl::train::TrainError::Checkpoint(
-                            hisrl::train::checkpoint::CheckpointError::Invalid { .. },
-                        )
-                ) =>
-            {
-                2
-            }
+            Self::Config(_) | Self::Policy(_) => 2,
+            Self::Train(e) if e.is_bad_input() => 2,
+            Self::Study(e) if e.is_bad_input() => 2,
             Self::Sim(SimError::NonFiniteInput { .. } | SimError::WrongLength { .. }) => 2,
             _ => 1,
         }

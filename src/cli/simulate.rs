@@ -3,21 +3,16 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use hisrl::envs::env::{
-    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
-    RewardConfig, RoadKind, RoadSpec,
-};
-use hisrl::envs::evaluate::run_episode;
-use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind, G};
-use hisrl::envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
+use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind};
+use hisrl::envs::physics::{HalfCarModel, PhysicsMode};
 use hisrl::envs::presets;
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
 use hisrl::envs::scenario::{
-    record, BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario, Trajectory,
+    BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario, Trajectory,
 };
 use hisrl::plot::{line_chart, Chart, Series};
+use hisrl::study::simulate::{simulate, SimulateSpec};
 
-use super::controllers;
 use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
 use super::CliError;
 
@@ -92,9 +87,10 @@ pub struct SimulateArgs {
     /// Physics model.
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
     physics: PhysicsArg,
-    /// Controller of the active strut forces (±2 kN): passive, skyhook, groundhook, lqr,
-    /// untrained, policy:FILE (a policy trained on an env with sensors observations).
-    #[arg(long, default_value = "passive")]
+    /// Controller of the active strut forces (±2 kN): uncontrolled (the suspension alone),
+    /// skyhook, groundhook, lqr, untrained, policy:FILE (a policy trained on an env with
+    /// sensors observations).
+    #[arg(long, default_value = "uncontrolled")]
     controller: String,
     /// Output directory (created); default `out/simulate/<suspension>-<scenario>`.
     #[arg(long)]
@@ -153,23 +149,18 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             })
         }
     };
-    scenario.validate()?;
     let cfg = presets::suspension(&args.suspension)?;
-    let model = HalfCarModel::new(&cfg)?;
-    let node_names: Vec<String> = model.node_names().iter().map(|s| s.to_string()).collect();
-    let traj = if args.controller == "passive" {
-        let mut sim = Simulator::new(model, mode, StepSettings::default())?;
-        let mut road = scenario.road()?;
-        record(
-            &mut sim,
-            &mut road,
-            scenario.manoeuvre(),
-            scenario.speed(),
-            scenario.duration(),
-        )?
-    } else {
-        controlled_run(&args.suspension, mode, &scenario, &args.controller)?
-    };
+    let node_names: Vec<String> = HalfCarModel::new(&cfg)?
+        .node_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let traj = simulate(&SimulateSpec {
+        suspension: args.suspension.clone(),
+        physics: mode,
+        scenario: scenario.clone(),
+        controller: args.controller.parse()?,
+    })?;
 
     let out = args
         .out
@@ -188,6 +179,13 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     if let Scenario::Road(run) = &scenario {
         summary.insert("class".into(), run.road.class.letter().to_string().into());
         summary.insert("seed".into(), run.road.seed.into());
+    }
+    let (start, end) = &traj.circuit_contents;
+    if !start.is_empty() {
+        summary.insert(
+            "circuit_contents_m3".into(),
+            serde_json::json!({ "start": start, "end": end }),
+        );
     }
     if let serde_json::Value::Object(m) =
         serde_json::to_value(&traj.metrics).map_err(|source| CliError::Json {
@@ -248,96 +246,6 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     }
     written.report();
     Ok(())
-}
-
-/// The run under an active controller: an environment of the same suspension, road and
-/// duration (no initial noise, no early termination) stepped by the controller.
-fn controlled_run(
-    suspension: &str,
-    physics: PhysicsMode,
-    scenario: &Scenario,
-    controller: &str,
-) -> Result<Trajectory, CliError> {
-    let (kind, spec, bump) = match scenario {
-        Scenario::Bump(kind, run) => (
-            match kind {
-                BumpScenario::BumpBoth => RoadKind::BumpBoth,
-                BumpScenario::BumpRight => RoadKind::BumpRight,
-                BumpScenario::BumpLeft => RoadKind::BumpLeft,
-            },
-            EpisodeSpec {
-                class: Iso8608Class::C,
-                speed: run.speed,
-                road_seed: 0,
-            },
-            run.clone(),
-        ),
-        Scenario::Road(run) => (
-            RoadKind::Road,
-            EpisodeSpec {
-                class: run.road.class,
-                speed: run.speed,
-                road_seed: run.road.seed,
-            },
-            BumpRun::default(),
-        ),
-        Scenario::Manoeuvre(run) => (
-            match run.manoeuvre.kind {
-                ManoeuvreKind::Cornering => RoadKind::Cornering,
-                ManoeuvreKind::Fishhook => RoadKind::Fishhook,
-            },
-            EpisodeSpec {
-                class: Iso8608Class::C,
-                speed: run.speed,
-                road_seed: 0,
-            },
-            BumpRun {
-                start_time: run.manoeuvre.start_time,
-                ..BumpRun::default()
-            },
-        ),
-    };
-    let lateral_g = scenario
-        .manoeuvre()
-        .map_or(RoadSpec::default().lateral_g, |m| m.peak / G);
-    let coherence = match scenario {
-        Scenario::Road(run) => run.road.coherence,
-        Scenario::Bump(..) | Scenario::Manoeuvre(_) => Coherence::Model,
-    };
-    let cfg = EnvConfig {
-        id: "simulate".into(),
-        description: String::new(),
-        suspension: suspension.into(),
-        physics,
-        road: RoadSpec {
-            kind,
-            classes: vec![spec.class],
-            speed: [spec.speed, spec.speed],
-            coherence,
-            bump_height: bump.height,
-            bump_length: bump.length,
-            bump_time: bump.start_time,
-            lateral_g,
-            ..RoadSpec::default()
-        },
-        observation: ObservationConfig::default(),
-        action: ActionConfig::default(),
-        reward: RewardConfig::default(),
-        episode: EpisodeConfig {
-            seconds: scenario.duration(),
-            travel_limit: 1.0,
-            initial_noise: 0.0,
-            ..EpisodeConfig::default()
-        },
-    };
-    let mut env = HalfCarEnv::new(cfg)?;
-    let mut c = controllers::build(controller, &env)?;
-    let rec = run_episode(&mut env, c.as_mut(), spec, true)?;
-    Ok(Trajectory {
-        rows: rec.rows,
-        metrics: rec.summary.metrics,
-        circuit_contents: (Vec::new(), Vec::new()),
-    })
 }
 
 /// Writes `trajectory.csv`: one row per control step, SI units, pressures in Pa absolute.

@@ -1,10 +1,12 @@
-//! Evaluation during training: the deterministic policy and the passive controller on the
+//! Evaluation during training: the deterministic policy and the uncontrolled suspension on the
 //! same validation roads (`eval.seed`…, inside `SeedSet::Validation`: never the test roads that
-//! `compare`/`eval` report), mean ISO-weighted comfort and travel, early terminations.
-use hisrl_envs::controllers::{Controller, Passive};
-use hisrl_envs::env::{EnvConfig, HalfCarEnv};
-use hisrl_envs::evaluate::{held_out_specs, run_episode, EvaluateError};
+//! `compare`/`eval` report), through the held-out runner every study uses; mean ISO-weighted
+//! comfort and travel, early terminations.
+use hisrl_envs::controllers::Uncontrolled;
+use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
+use hisrl_envs::evaluate::EvaluateError;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
+use hisrl_study::held_out::{run_roads, RoadRuns};
 
 use crate::logging::{LogError, ScalarLog};
 
@@ -13,12 +15,12 @@ use crate::logging::{LogError, ScalarLog};
 pub struct EvalResult {
     /// Mean ISO 2631 Wk-weighted body acceleration RMS [m/s²].
     pub rms_acc_w: f64,
-    /// `1 − rms_acc_w / rms_acc_w(passive)` on the same roads.
-    pub improvement_vs_passive: f64,
+    /// `rms_acc_w / rms_acc_w(uncontrolled) − 1` on the same roads (negative = lower).
+    pub change_vs_uncontrolled: f64,
     /// Mean strut travel RMS, left and right [m].
     pub rms_travel: [f64; 2],
-    /// The same for the passive controller [m].
-    pub passive_rms_travel: [f64; 2],
+    /// The same for the uncontrolled suspension [m].
+    pub uncontrolled_rms_travel: [f64; 2],
     /// Episodes of the policy that ended early (travel limit, numerical failure).
     pub early_terminations: usize,
 }
@@ -28,8 +30,8 @@ impl EvalResult {
     pub fn log(&self, log: &mut ScalarLog, step: u64) -> Result<(), LogError> {
         log.scalar("eval/rms_acc_w", self.rms_acc_w, step)?;
         log.scalar(
-            "eval/improvement_vs_passive",
-            self.improvement_vs_passive,
+            "eval/change_vs_uncontrolled",
+            self.change_vs_uncontrolled,
             step,
         )?;
         log.scalar("eval/rms_travel_l", self.rms_travel[0], step)?;
@@ -42,13 +44,11 @@ impl EvalResult {
     }
 }
 
-/// An evaluator with its own environment; the passive figures are computed once.
+/// An evaluator with its own environment; the uncontrolled figures are computed once.
 pub struct Evaluator {
     env: HalfCarEnv,
-    cfg: EnvConfig,
-    episodes: usize,
-    seed: u64,
-    passive: Option<(f64, [f64; 2])>,
+    specs: Vec<EpisodeSpec>,
+    uncontrolled: Option<RoadRuns>,
 }
 
 impl Evaluator {
@@ -56,10 +56,8 @@ impl Evaluator {
     pub fn new(cfg: &EnvConfig, episodes: usize, seed: u64) -> Result<Self, EvaluateError> {
         Ok(Self {
             env: HalfCarEnv::new(cfg.clone())?,
-            cfg: cfg.clone(),
-            episodes,
-            seed,
-            passive: None,
+            specs: hisrl_envs::evaluate::held_out_specs(cfg, episodes, seed),
+            uncontrolled: None,
         })
     }
 
@@ -68,41 +66,23 @@ impl Evaluator {
         self.env.observation_names()
     }
 
-    /// Mean `rms_acc_w`, mean travels and the number of early terminations.
-    fn run(&mut self, ctl: &mut dyn Controller) -> Result<(f64, [f64; 2], usize), EvaluateError> {
-        let specs = held_out_specs(&self.cfg, self.episodes, self.seed);
-        let (mut acc, mut travel, mut ended) = (0.0, [0.0; 2], 0);
-        for spec in &specs {
-            let rec = run_episode(&mut self.env, ctl, *spec, false)?;
-            ended += usize::from(rec.reason.is_some());
-            let m = rec.summary.metrics;
-            acc += m.rms_acc_w;
-            travel[0] += m.rms_travel_l;
-            travel[1] += m.rms_travel_r;
-        }
-        let k = specs.len() as f64;
-        Ok((acc / k, [travel[0] / k, travel[1] / k], ended))
-    }
-
-    /// Evaluates the frozen `policy` against passive.
+    /// Evaluates the frozen `policy` against the uncontrolled suspension.
     pub fn evaluate(&mut self, policy: PolicyFile) -> Result<EvalResult, EvaluateError> {
-        let passive = match self.passive {
-            Some(p) => p,
-            None => {
-                let mut ctl = Passive::new(&self.env);
-                let (acc, travel, _) = self.run(&mut ctl)?;
-                self.passive = Some((acc, travel));
-                (acc, travel)
-            }
-        };
+        if self.uncontrolled.is_none() {
+            let mut ctl = Uncontrolled::new(&self.env);
+            self.uncontrolled = Some(run_roads(&mut self.env, &mut ctl, &self.specs, false)?);
+        }
         let mut policy = QnnPolicy::from_file(policy, "policy");
-        let (acc, travel, ended) = self.run(&mut policy)?;
+        let runs = run_roads(&mut self.env, &mut policy, &self.specs, false)?;
+        let base = self.uncontrolled.as_ref().expect("computed above");
+        let travel = |r: &RoadRuns| [r.mean("rms_travel_l"), r.mean("rms_travel_r")];
+        let acc = runs.mean("rms_acc_w");
         Ok(EvalResult {
             rms_acc_w: acc,
-            improvement_vs_passive: 1.0 - acc / passive.0,
-            rms_travel: travel,
-            passive_rms_travel: passive.1,
-            early_terminations: ended,
+            change_vs_uncontrolled: acc / base.mean("rms_acc_w") - 1.0,
+            rms_travel: travel(&runs),
+            uncontrolled_rms_travel: travel(base),
+            early_terminations: runs.early_terminations(),
         })
     }
 }

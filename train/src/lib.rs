@@ -13,6 +13,7 @@ pub mod logging;
 pub mod ppo;
 pub mod progress;
 pub mod quaternion;
+pub mod run;
 pub mod run_lock;
 pub mod seeds;
 

@@ -2,7 +2,8 @@
 //! `max_force`. Semi-active mode: all valves closed (minimum opening) when the law asks for
 //! damping, open otherwise (on–off), since valves can only dissipate.
 //!
-//! - `passive`: the suspension alone: zero force (active), valves fully open (semi-active);
+//! - `uncontrolled`: the env's suspension alone: zero force (active), valves fully open
+//!   (semi-active) — on an HIS env the uncontrolled HIS, not the passive car;
 //! - `skyhook`: `u_i = −c_sky ż_i`, a damper to the sky on each body corner;
 //!   `c_sky` = 3 000 N·s/m, twice the passive damper of Table 1, a common starting point;
 //! - `groundhook`: `u_i = c_gnd ẋ_ui`, a damper between wheel and ground (reaction on the
@@ -10,13 +11,13 @@
 use super::{Controller, CornerVelocities, PlantView};
 use crate::env::{ActionMode, HalfCarEnv};
 
-/// The suspension alone.
+/// The env's suspension alone (`uncontrolled`).
 #[derive(Clone, Debug, Default)]
-pub struct Passive {
+pub struct Uncontrolled {
     value: f32,
 }
 
-impl Passive {
+impl Uncontrolled {
     /// Zero force for active environments, fully open valves for semi-active ones.
     pub fn new(env: &HalfCarEnv) -> Self {
         Self {
@@ -28,9 +29,9 @@ impl Passive {
     }
 }
 
-impl Controller for Passive {
+impl Controller for Uncontrolled {
     fn name(&self) -> String {
-        "passive".into()
+        "uncontrolled".into()
     }
     fn reset(&mut self) {}
     fn act(&mut self, _obs: &[f32], _plant: &PlantView, action: &mut [f32]) {

@@ -1,6 +1,6 @@
-//! Controllers: classical baselines (passive, skyhook, groundhook), the LQR oracle, and the
+//! Controllers: classical baselines (uncontrolled, skyhook, groundhook), the LQR oracle, and the
 //! trait every controller, learned or not, implements.
-pub use baselines::{Groundhook, Passive, Skyhook};
+pub use baselines::{Groundhook, Skyhook, Uncontrolled};
 pub use lqr::{Lqr, LqrError};
 
 mod baselines;
@@ -19,7 +19,7 @@ pub struct PlantView<'a> {
 
 /// A controller: observation (and, for oracles, the plant) in, action in `[-1, 1]^n` out.
 pub trait Controller: Send {
-    /// Name in reports (`passive`, `skyhook`, …).
+    /// Name in reports (`uncontrolled`, `skyhook`, …).
     fn name(&self) -> String;
     /// Clears internal state at the start of an episode.
     fn reset(&mut self);

@@ -10,7 +10,7 @@ use crate::limits::{
 };
 use crate::manoeuvre::ManoeuvreKind;
 use crate::roads::{Coherence, Iso8608Class};
-use crate::scenario::BumpScenario;
+use crate::scenario::{BumpScenario, PAPER_BUMP};
 
 /// One registered environment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,7 +51,7 @@ fn nonlinear() -> crate::physics::PhysicsMode {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RoadSpec {
-    /// `road` (random) or `bump-both` / `bump-right` / `bump-left`.
+    /// `road` (random), `bump-both` / `bump-right` / `bump-left`, `flat`, `cornering`, `fishhook`.
     pub kind: RoadKind,
     /// Classes to draw from, uniformly, per episode (random roads).
     pub classes: Vec<Iso8608Class>,
@@ -97,6 +97,8 @@ pub enum RoadKind {
     BumpRight,
     /// Under the left wheel.
     BumpLeft,
+    /// Flat road, nothing else: a car at rest stays at rest, so any motion is the controller's.
+    Flat,
     /// Flat road, a ramp to a steady turn of `lateral_g`.
     Cornering,
     /// Flat road, the NHTSA fishhook at `lateral_g`.
@@ -116,7 +118,7 @@ impl RoadKind {
     /// The bump scenario, if this is one.
     pub fn bump(self) -> Option<BumpScenario> {
         match self {
-            Self::Road | Self::Cornering | Self::Fishhook => None,
+            Self::Road | Self::Flat | Self::Cornering | Self::Fishhook => None,
             Self::BumpBoth => Some(BumpScenario::BumpBoth),
             Self::BumpRight => Some(BumpScenario::BumpRight),
             Self::BumpLeft => Some(BumpScenario::BumpLeft),
@@ -129,11 +131,11 @@ impl Default for RoadSpec {
         Self {
             kind: RoadKind::Road,
             classes: vec![Iso8608Class::C],
-            speed: [15.0, 15.0],
+            speed: [PAPER_BUMP.speed, PAPER_BUMP.speed],
             coherence: Coherence::Model,
-            bump_height: 0.10,
-            bump_length: 1.0,
-            bump_time: 0.5,
+            bump_height: PAPER_BUMP.height,
+            bump_length: PAPER_BUMP.length,
+            bump_time: PAPER_BUMP.start_time,
             lateral_g: 0.4,
             manoeuvre_probability: 0.0,
             flat_probability: 0.0,

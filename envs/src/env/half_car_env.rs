@@ -223,9 +223,8 @@ impl HalfCarEnv {
     /// turn (what a controller that applies no force at rest sees there).
     pub fn rest_observation(&self) -> Result<Vec<f32>, ConfigError> {
         let mut cfg = self.cfg.clone();
-        cfg.road.kind = RoadKind::Cornering;
-        cfg.road.lateral_g = 0.0;
-        // a turn of 0 g at t = 0: valid for any episode length
+        cfg.road.kind = RoadKind::Flat;
+        // valid for any episode length
         cfg.road.bump_time = 0.0;
         cfg.episode.initial_noise = 0.0;
         let mut env = Self::with_suspension(cfg, self.suspension().clone())?;
@@ -334,10 +333,15 @@ impl HalfCarEnv {
                 }
                 .road(kind),
             },
-            None if r.kind.manoeuvre().is_some() || self.flat_episode(&spec) => CombinedRoad {
-                random: None,
-                events: EventRoad::default(),
-            },
+            None if r.kind.manoeuvre().is_some()
+                || r.kind == RoadKind::Flat
+                || self.flat_episode(&spec) =>
+            {
+                CombinedRoad {
+                    random: None,
+                    events: EventRoad::default(),
+                }
+            }
             None => CombinedRoad {
                 random: Some(Iso8608Road::new(Iso8608Config {
                     class: spec.class,

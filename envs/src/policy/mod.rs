@@ -4,7 +4,9 @@ pub(crate) use file::fnv1a;
 pub use file::{
     InitScheme, LayerFile, NormalizerFile, PolicyError, PolicyFile, PolicyMetadata, FORMAT, VERSION,
 };
+pub use init::{initial_layers, parcollet};
 pub use qnn::QnnPolicy;
 
 mod file;
+mod init;
 mod qnn;

@@ -519,10 +519,10 @@ impl EmulatorTrainer {
             let e = self.evaluator.evaluate(self.policy_file())?;
             e.log(&mut log, step)?;
             progress.note(&format!(
-                "round {}: controller objective {j:.4}; validation rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
+                "round {}: controller objective {j:.4}; validation rms_acc_w {:.3} m/s² ({:+.1} % vs uncontrolled)",
                 round + 1,
                 e.rms_acc_w,
-                -100.0 * e.improvement_vs_passive
+                100.0 * e.change_vs_uncontrolled
             ));
             eval = Some(e);
             self.round = round + 1;

@@ -338,9 +338,9 @@ impl PpoTrainer {
                 e.log(&mut log, step)?;
                 self.last_eval = Some(e);
                 progress.note(&format!(
-                    "step {step}: validation rms_acc_w {:.3} m/s² ({:+.1} % vs passive)",
+                    "step {step}: validation rms_acc_w {:.3} m/s² ({:+.1} % vs uncontrolled)",
                     e.rms_acc_w,
-                    -100.0 * e.improvement_vs_passive
+                    100.0 * e.change_vs_uncontrolled
                 ));
             }
             if update % ckpt_every == 0 || last {

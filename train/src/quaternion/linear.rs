@@ -1,30 +1,12 @@
 //! `QuaternionLinear`: four parameter matrices `r, i, j, k` `[in/4, out/4]` (never one expanded
 //! matrix: that would lose the weight sharing) and a real bias `[out]`; `y = x W + b` with the
 //! Hamilton block weight. Features are component-blocked: `[r (n) | i (n) | j (n) | k (n)]`.
-use burn::config::Config;
 use burn::module::{Module, Param};
 use burn::tensor::module::linear;
 use burn::tensor::{Device, Tensor, TensorData};
-use hisrl_envs::policy::{InitScheme, LayerFile};
-use rand_chacha::ChaCha8Rng;
+use hisrl_envs::policy::LayerFile;
 
 use super::hamilton::{hamilton_weight, selection_matrix};
-use super::init::parcollet;
-
-/// Configuration of a [`QuaternionLinear`].
-#[derive(Config, Debug)]
-pub struct QuaternionLinearConfig {
-    /// Input width (a multiple of 4).
-    pub d_input: usize,
-    /// Output width (a multiple of 4).
-    pub d_output: usize,
-    /// Fan rule of the initialisation.
-    #[config(default = "InitScheme::Glorot")]
-    pub scheme: InitScheme,
-    /// Factor on the initial weights (small for an output layer that should start near 0).
-    #[config(default = 1.0)]
-    pub gain: f32,
-}
 
 /// A quaternion dense layer.
 #[derive(Module, Debug)]
@@ -44,27 +26,6 @@ pub struct QuaternionLinear {
 fn matrix(m: &[Vec<f32>], device: &Device) -> Tensor<2> {
     let (rows, cols) = (m.len(), m.first().map_or(0, Vec::len));
     Tensor::from_data(TensorData::new(m.concat(), [rows, cols]), device)
-}
-
-impl QuaternionLinearConfig {
-    /// The layer at its Parcollet initialisation (`init::parcollet`), drawn from `rng`; zero bias.
-    pub fn init(&self, rng: &mut ChaCha8Rng, device: &Device) -> QuaternionLinear {
-        let [r, i, j, k] = parcollet(
-            rng,
-            self.d_input / 4,
-            self.d_output / 4,
-            self.scheme,
-            self.gain,
-        );
-        let param = |m: Vec<Vec<f32>>| Param::from_tensor(matrix(&m, device));
-        QuaternionLinear {
-            r: param(r),
-            i: param(i),
-            j: param(j),
-            k: param(k),
-            bias: Param::from_tensor(Tensor::zeros([self.d_output], device)),
-        }
-    }
 }
 
 impl QuaternionLinear {

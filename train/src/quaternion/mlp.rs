@@ -4,11 +4,9 @@
 use burn::config::Config;
 use burn::module::Module;
 use burn::tensor::{Device, Int, Tensor, TensorData};
-use hisrl_envs::policy::{InitScheme, LayerFile, PolicyFile};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use hisrl_envs::policy::{initial_layers, InitScheme, LayerFile, PolicyFile};
 
-use super::linear::{QuaternionLinear, QuaternionLinearConfig};
+use super::linear::QuaternionLinear;
 
 /// Configuration of a [`QuaternionMlp`].
 #[derive(Config, Debug)]
@@ -43,23 +41,11 @@ impl QuaternionMlpConfig {
     /// bits, so an `untrained` baseline rebuilt from a policy file's metadata is exactly the
     /// network its trainer started from.
     pub fn init(&self, device: &Device) -> QuaternionMlp {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let mut widths = vec![self.d_input];
         widths.extend_from_slice(&self.d_hidden);
         widths.push(self.d_output.div_ceil(4) * 4);
-        let last = widths.len() - 2;
-        QuaternionMlp {
-            layers: widths
-                .windows(2)
-                .enumerate()
-                .map(|(l, w)| {
-                    QuaternionLinearConfig::new(w[0], w[1])
-                        .with_scheme(self.scheme)
-                        .with_gain(if l == last { self.output_gain } else { 1.0 })
-                        .init(&mut rng, device)
-                })
-                .collect(),
-        }
+        let layers = initial_layers(&widths, self.seed, self.scheme, self.output_gain);
+        QuaternionMlp::from_layers(&layers, device)
     }
 }
 

@@ -1,15 +1,23 @@
 //! Statistics of per-road results: the mean with a percentile bootstrap interval, and the
 //! paired bootstrap of a controller's relative change against a reference on the same roads
 //! (resampling roads, not controllers: the road-to-road spread cancels in the ratio).
+//!
+//! Every study seeds its bootstraps with the first road seed of its roads (see
+//! [`crate::held_out::HeldOutRoads::bootstrap_seed`]): the resampled roads are the same for every
+//! metric and controller, so the same values on the same roads get the same interval from
+//! `compare`, `eval`, the trainer and Python alike.
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 /// Bootstrap resamples.
-const RESAMPLES: usize = 2000;
+pub const RESAMPLES: usize = 2000;
+
+/// Resamples in each tail outside the 95 % interval.
+const TAIL: usize = RESAMPLES / 40;
 
 /// A mean (or relative change) and its 95 % percentile bootstrap interval.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Stat {
     /// Mean.
     pub mean: f64,
@@ -39,10 +47,8 @@ fn percentile_bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64
     values.sort_by(f64::total_cmp);
     Stat {
         mean,
-        ci95: [
-            values[RESAMPLES / 40 - 1],
-            values[RESAMPLES - RESAMPLES / 40 - 1],
-        ],
+        // the 50th smallest and the 50th largest of 2 000: 2.5 % in each tail
+        ci95: [values[TAIL - 1], values[RESAMPLES - TAIL]],
     }
 }
 

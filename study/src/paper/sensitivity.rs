@@ -1,22 +1,18 @@
-//! The sensitivity section of `hisrl paper`: the paper's HIS (and HIS + QNN, the shipped PPO
-//! policy unchanged) against the passive car as one unsourced value at a time varies around
+//! The sensitivity section of the paper's study: the paper's HIS (and the HIS + PPO comfort
+//! policy, unchanged) against the passive car as one unsourced value at a time varies around
 //! `his-paper` — viscosity, precharge, entrained air, pipe diameter, an accumulator — and the
-//! retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive,
-//! HIS + QNN below HIS, on every peak of Figs 11–15) hold.
-use std::path::Path;
-
-use hisrl::envs::controllers::Passive;
-use hisrl::envs::env::{HalfCarEnv, RoadKind};
-use hisrl::envs::physics::{AccumulatorConfig, SuspensionConfig};
-use hisrl::envs::policy::QnnPolicy;
-use hisrl::envs::presets;
-use hisrl::plot::bar_chart;
+//! retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive on
+//! every peak of Figs 11–15; a controller below the HIS on every peak) hold.
+use hisrl_envs::controllers::Uncontrolled;
+use hisrl_envs::env::{HalfCarEnv, RoadKind};
+use hisrl_envs::physics::{AccumulatorConfig, SuspensionConfig};
+use hisrl_envs::policy::QnnPolicy;
+use hisrl_envs::presets;
 use serde::Serialize;
 
-use super::compare::metric_map;
-use super::output::create_dir;
-use super::paper::{run_on, Results};
-use super::CliError;
+use super::{paper_run, Results};
+use crate::held_out::metric_map;
+use crate::StudyError;
 
 /// The paper's bump scenarios, as `hisrl paper` names them in its results.
 const BUMPS: [(RoadKind, &str); 2] = [
@@ -40,16 +36,16 @@ pub struct SensitivityRow {
     pub variant: String,
     /// HIS peaks of Figs 11–15 over the passive car's [–].
     pub his_over_passive: Vec<f64>,
-    /// HIS + QNN peaks over the HIS's [–].
-    pub qnn_over_his: Vec<f64>,
+    /// HIS + PPO (the comfort policy) peaks over the HIS's [–].
+    pub ppo_over_his: Vec<f64>,
     /// Class-C `rms_acc_w` of the HIS over the passive car's [–].
     pub road_his_over_passive: f64,
     /// Share of the road run with a node cavitated (HIS) [–].
     pub cavitation_frac: f64,
     /// Claim 1: HIS below passive on every peak.
     pub his_below_passive: bool,
-    /// Claim 2: HIS + QNN below HIS on every peak.
-    pub qnn_below_his: bool,
+    /// HIS + PPO below HIS on every peak (the paper's claim 2 is for its own QNN).
+    pub ppo_below_his: bool,
 }
 
 /// 1 atm → `p` [Pa] in every chamber, the upper chambers at `A1/A2` times the gauge pressure so
@@ -135,21 +131,19 @@ fn variants() -> Vec<Variant> {
     v
 }
 
-/// Runs the study; the variant presets are written to `out/variants/*.toml` (they are what was
-/// simulated, and a user can rerun any of them with `--suspension FILE`).
-pub fn run_sensitivity(
-    out: &Path,
+/// Runs the study with the comfort policy `ppo` on every variant; returns the rows and the
+/// variants' suspensions (what was simulated: a caller can write them as presets and rerun any
+/// with `--suspension FILE`).
+pub fn sensitivity(
     his_env: &HalfCarEnv,
-    qnn: &mut QnnPolicy,
+    ppo: &mut QnnPolicy,
     results: &Results,
-) -> Result<Vec<SensitivityRow>, CliError> {
+) -> Result<(Vec<SensitivityRow>, Vec<SuspensionConfig>), StudyError> {
     let passive_peaks: Vec<f64> = PEAKS
         .iter()
         .map(|&(b, key)| results[BUMPS[b].1]["passive"][key])
         .collect();
     let passive_road = results["road-C"]["passive"]["rms_acc_w"];
-    let dir = out.join("variants");
-    create_dir(&dir)?;
     let base = presets::suspension("his-paper")?;
     let mut cases: Vec<(String, SuspensionConfig)> = variants()
         .into_iter()
@@ -163,117 +157,36 @@ pub fn run_sensitivity(
         "his-classic (retuned)".into(),
         presets::suspension("his-classic")?,
     ));
+    let cfg = his_env.config();
     let mut rows = Vec::new();
-    for (i, (label, cfg)) in cases.iter().enumerate() {
-        let path = dir.join(format!("variant_{i:02}.toml"));
-        let text = toml::to_string(cfg).map_err(|e| CliError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e),
-        })?;
-        std::fs::write(&path, text).map_err(|source| CliError::Io {
-            path: path.clone(),
-            source,
-        })?;
-        let suspension = path.display().to_string();
+    for (label, suspension) in &cases {
+        let run = |kind, ctl: &mut dyn hisrl_envs::controllers::Controller| {
+            paper_run(cfg.clone(), Some(suspension), kind, ctl)
+        };
         let mut his = Vec::new();
-        let mut with_qnn = Vec::new();
+        let mut with_ppo = Vec::new();
         for (kind, _) in BUMPS {
             his.push(metric_map(
-                &run_on(&suspension, kind, &mut Passive::new(his_env))?
-                    .summary
-                    .metrics,
+                &run(kind, &mut Uncontrolled::new(his_env))?.summary.metrics,
             ));
-            with_qnn.push(metric_map(&run_on(&suspension, kind, qnn)?.summary.metrics));
+            with_ppo.push(metric_map(&run(kind, ppo)?.summary.metrics));
         }
         let his_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| his[b][key]).collect();
-        let qnn_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_qnn[b][key]).collect();
-        let road = run_on(&suspension, RoadKind::Road, &mut Passive::new(his_env))?;
-        let his_over_passive: Vec<f64> = his_peaks
-            .iter()
-            .zip(&passive_peaks)
-            .map(|(a, b)| a / b)
-            .collect();
-        let qnn_over_his: Vec<f64> = qnn_peaks
-            .iter()
-            .zip(&his_peaks)
-            .map(|(a, b)| a / b)
-            .collect();
+        let ppo_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_ppo[b][key]).collect();
+        let road = run(RoadKind::Road, &mut Uncontrolled::new(his_env))?;
+        let ratio =
+            |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a / b).collect() };
+        let his_over_passive = ratio(&his_peaks, &passive_peaks);
+        let ppo_over_his = ratio(&ppo_peaks, &his_peaks);
         rows.push(SensitivityRow {
             variant: label.clone(),
             his_below_passive: his_over_passive.iter().all(|&r| r < 1.0),
-            qnn_below_his: qnn_over_his.iter().all(|&r| r < 1.0),
+            ppo_below_his: ppo_over_his.iter().all(|&r| r < 1.0),
             his_over_passive,
-            qnn_over_his,
+            ppo_over_his,
             road_his_over_passive: road.summary.metrics.rms_acc_w / passive_road,
             cavitation_frac: road.summary.metrics.cavitation_frac,
         });
     }
-    let categories: Vec<String> = (0..rows.len()).map(|i| format!("{i}")).collect();
-    bar_chart(
-        &out.join("sensitivity.png"),
-        "HIS over passive: class-C rms_acc_w and mean Fig 11-15 peak (variants: sensitivity table)",
-        "ratio to the passive car [-]",
-        &categories,
-        &[
-            (
-                "road rms_acc_w".into(),
-                rows.iter().map(|r| r.road_his_over_passive).collect(),
-            ),
-            (
-                "mean peak Figs 11-15".into(),
-                rows.iter()
-                    .map(|r| {
-                        r.his_over_passive.iter().sum::<f64>() / r.his_over_passive.len() as f64
-                    })
-                    .collect(),
-            ),
-        ],
-    )?;
-    Ok(rows)
-}
-
-/// The markdown section.
-pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
-    let mut s = String::from(
-        "\n## Sensitivity: under which assumptions the paper's claims hold\n\n\
-         One value at a time around `his-paper` (the QNN columns run the HIS + PPO policy unchanged \
-         on every variant); ratios < 1 are the \
-         paper's direction. Peaks: Fig 11 body (bump-both), Fig 12 body (bump-right), Fig 13 \
-         wheel (bump-both), Fig 14 right wheel, Fig 15 left wheel (bump-right). Presets in \
-         `variants/variant_NN.toml`; plot `sensitivity.png` (x = the row number).\n\n\
-         | # | variant | HIS / passive, Figs 11-15 | HIS below passive on all | HIS+QNN / HIS | QNN below HIS on all | road rms_acc_w HIS / passive | cavitation |\n\
-         |---|---|---|---|---|---|---|---|\n",
-    );
-    let f = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.2}"))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    for (i, r) in rows.iter().enumerate() {
-        s.push_str(&format!(
-            "| {i} | {} | {} | {} | {} | {} | {:.2} | {:.1} % |\n",
-            r.variant,
-            f(&r.his_over_passive),
-            if r.his_below_passive { "yes" } else { "no" },
-            f(&r.qnn_over_his),
-            if r.qnn_below_his { "yes" } else { "no" },
-            r.road_his_over_passive,
-            100.0 * r.cavitation_frac
-        ));
-    }
-    let holds: Vec<&str> = rows
-        .iter()
-        .filter(|r| r.his_below_passive)
-        .map(|r| r.variant.as_str())
-        .collect();
-    s.push_str(&format!(
-        "\nHIS below passive on every peak holds for: {}.\n",
-        if holds.is_empty() {
-            "none of the variants".to_string()
-        } else {
-            holds.join("; ")
-        }
-    ));
-    s
+    Ok((rows, cases.into_iter().map(|(_, s)| s).collect()))
 }

@@ -1,11 +1,13 @@
 //! The quaternion weight initialisation of Parcollet et al. (2019): per quaternion weight a
 //! modulus `χ₄ σ` (the norm of four standard normals times σ), a random unit pure axis and a
 //! phase `U(−π, π)`; bias zero. Fans are in quaternion units: Glorot `σ = 1/√(2 (n_in + n_out))`,
-//! He `σ = 1/√(2 n_in)`.
-use hisrl_envs::policy::InitScheme;
-use rand::Rng;
+//! He `σ = 1/√(2 n_in)`. Plain Rust, so the `untrained` baseline needs no burn; the trainer's
+//! `QuaternionMlpConfig::init` starts from these layers.
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+
+use super::{InitScheme, LayerFile};
 
 /// The four component matrices `[r, i, j, k]`, each `[n_in][n_out]`, of a layer with `n_in`
 /// input and `n_out` output quaternions, times `gain`; drawn weight by weight (input-major)
@@ -40,4 +42,34 @@ pub fn parcollet(
             .map(|row| row.iter().map(|q| q[c]).collect())
             .collect()
     })
+}
+
+/// The layers of a quaternion MLP of widths `widths` (input, hidden…, output; multiples of 4)
+/// at its Parcollet initialisation: every layer drawn in turn from one ChaCha8 stream of
+/// `seed`, the last scaled by `output_gain`, biases zero.
+pub fn initial_layers(
+    widths: &[usize],
+    seed: u64,
+    scheme: InitScheme,
+    output_gain: f32,
+) -> Vec<LayerFile> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let last = widths.len().saturating_sub(2);
+    widths
+        .windows(2)
+        .enumerate()
+        .map(|(l, w)| {
+            let gain = if l == last { output_gain } else { 1.0 };
+            let [r, i, j, k] = parcollet(&mut rng, w[0] / 4, w[1] / 4, scheme, gain);
+            LayerFile {
+                d_input: w[0],
+                d_output: w[1],
+                r,
+                i,
+                j,
+                k,
+                bias: vec![0.0; w[1]],
+            }
+        })
+        .collect()
 }

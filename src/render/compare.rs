@@ -1,0 +1,222 @@
+//! `compare.md` and the PNGs of a [`CompareReport`]: bump-right responses, the body-acceleration
+//! PSD on the first road, and bars of the key metrics relative to the uncontrolled suspension.
+use std::path::{Path, PathBuf};
+
+use hisrl_envs::roads::spectrum::welch;
+use hisrl_envs::scenario::TrajectoryRow;
+use hisrl_study::compare::{CompareReport, KEY_METRICS};
+use hisrl_study::controllers::PASSIVE_CAR;
+use hisrl_study::scenarios::SCENARIOS;
+use hisrl_study::stats::Stat;
+
+use crate::plot::{bar_chart, line_chart, Chart, PlotError, Series};
+
+/// `value (change [CI])` of a change, in percent.
+fn percent(c: &Stat) -> String {
+    format!(
+        "{:+.1} % [{:+.1}, {:+.1}]",
+        100.0 * c.mean,
+        100.0 * c.ci95[0],
+        100.0 * c.ci95[1]
+    )
+}
+
+/// The seed set's name (`test`, `validation`, …).
+pub fn set_name(r: &CompareReport) -> String {
+    serde_json::to_value(r.roads.set)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
+/// `compare.md`.
+pub fn markdown(r: &CompareReport) -> String {
+    let labels = &r.order;
+    let mut s = format!(
+        "# compare on {}\n\n{} road episodes per controller on the **{} set** (seeds {}..{}; {}).\n\
+         `{}` (no active force on this env's suspension: on an HIS env the uncontrolled HIS) \
+         is the reference: mean [95 % bootstrap CI]; `{PASSIVE_CAR}` is the passive car of \
+         Table 1 on the same roads. Others: mean (change vs {} [paired 95 % CI]; negative = \
+         lower = better for every metric here).\n\n",
+        r.env,
+        r.episodes,
+        set_name(r),
+        r.roads.first_seed,
+        r.roads.last_seed,
+        r.roads.legend,
+        r.reference,
+        r.reference,
+    );
+    s += &format!(
+        "| metric | {} |\n|---|{}\n",
+        labels.join(" | "),
+        "---|".repeat(labels.len())
+    );
+    for key in KEY_METRICS {
+        s += &format!("| `{key}` |");
+        for l in labels {
+            let st = &r.controllers[l][key];
+            s += &match r.change_vs_uncontrolled.get(l).and_then(|c| c.get(key)) {
+                Some(c) => format!(" {:.4} ({}) |", st.mean, percent(c)),
+                None => format!(" {:.4} [{:.4}, {:.4}] |", st.mean, st.ci95[0], st.ci95[1]),
+            };
+        }
+        s += "\n";
+    }
+    s += "| early terminations |";
+    for l in labels {
+        let e = &r.early_terminations[l];
+        let n: usize = e.values().sum();
+        let why: Vec<String> = e.iter().map(|(why, k)| format!("{k} {why}")).collect();
+        s += &if n == 0 {
+            format!(" 0/{} |", r.episodes)
+        } else {
+            format!(" {n}/{} ({}) |", r.episodes, why.join(", "))
+        };
+    }
+    s += "\n";
+    let others: Vec<&String> = labels
+        .iter()
+        .filter(|l| r.change_vs_passive_car.contains_key(*l))
+        .collect();
+    if !others.is_empty() {
+        s += &format!(
+            "\nChange against `{PASSIVE_CAR}` on the same roads [paired 95 % CI]:\n\n| metric | {} |\n|---|{}\n",
+            others.iter().map(|l| l.as_str()).collect::<Vec<_>>().join(" | "),
+            "---|".repeat(others.len())
+        );
+        for key in &KEY_METRICS[..6] {
+            s += &format!("| `{key}` |");
+            for l in &others {
+                s += &match r.change_vs_passive_car[*l].get(*key) {
+                    Some(c) => format!(" {} |", percent(c)),
+                    None => " – |".into(),
+                };
+            }
+            s += "\n";
+        }
+    }
+    for sc in &SCENARIOS {
+        let Some(table) = r.scenarios.get(sc.name) else {
+            continue;
+        };
+        s += &format!(
+            "\n## {} ({})\n\n| metric | {} |\n|---|{}\n",
+            sc.name,
+            sc.heading,
+            labels.join(" | "),
+            "---|".repeat(labels.len())
+        );
+        for &key in sc.metrics {
+            s += &format!("| `{key}` |");
+            for l in labels {
+                s += &format!(" {:.4} |", table[l].get(key).copied().unwrap_or(f64::NAN));
+            }
+            s += "\n";
+        }
+    }
+    s
+}
+
+/// The PNGs into `out`; returns their paths. Needs a report run with `record`.
+pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let mut written = Vec::new();
+    let id = &r.env;
+    let labels = &r.order;
+    let time_chart = |what: &str, y: &str, f: &dyn Fn(&TrajectoryRow) -> f64| Chart {
+        title: format!("{id} — bump-right — {what}"),
+        x_label: "time [s]".into(),
+        y_label: y.into(),
+        series: labels
+            .iter()
+            .zip(&r.bump_right)
+            .map(|(l, rec)| {
+                Series::solid(
+                    l.clone(),
+                    rec.rows.iter().map(|row| (row.t, f(row))).collect(),
+                )
+            })
+            .collect(),
+        log_x: false,
+        log_y: false,
+    };
+    for (file, chart) in [
+        (
+            "bump_right_body.png",
+            time_chart("body heave", "body heave x_s [mm]", &|r| 1e3 * r.heave[0]),
+        ),
+        (
+            "bump_right_roll.png",
+            time_chart("roll", "roll θ [deg]", &|r| r.heave[1].to_degrees()),
+        ),
+        (
+            "bump_right_wheel.png",
+            time_chart("right wheel", "right wheel heave x_ur [mm]", &|r| {
+                1e3 * r.heave[3]
+            }),
+        ),
+    ] {
+        let path = out.join(file);
+        line_chart(&path, &chart)?;
+        written.push(path);
+    }
+    // PSD of body acceleration on the first held-out road
+    let mut series = Vec::new();
+    for (l, runs) in labels.iter().zip(&r.runs) {
+        let Some(rec) = &runs.first else { continue };
+        let acc: Vec<f64> = rec.rows.iter().map(|r| r.signals.acc_body).collect();
+        let dt = rec.rows.get(1).map_or(0.005, |r| r.t - rec.rows[0].t);
+        let seg = (acc.len() / 4).next_power_of_two().min(acc.len()).max(4);
+        let seg = if seg > acc.len() { seg / 2 } else { seg };
+        let s = welch(&acc, &acc, dt, seg);
+        series.push(Series::solid(
+            l.clone(),
+            s.freq
+                .iter()
+                .zip(&s.pxx)
+                .filter(|(f, _)| **f >= 0.3)
+                .map(|(f, p)| (*f, *p))
+                .collect(),
+        ));
+    }
+    let path = out.join("psd_body_acc.png");
+    line_chart(
+        &path,
+        &Chart {
+            title: format!(
+                "{id} — body heave acceleration PSD, held-out road {}",
+                r.roads.first_seed
+            ),
+            x_label: "frequency [Hz]".into(),
+            y_label: "PSD of ẍ_s [(m/s²)²/Hz]".into(),
+            series,
+            log_x: true,
+            log_y: true,
+        },
+    )?;
+    written.push(path);
+    // bars: mean relative to the reference per key metric
+    let cats: Vec<String> = KEY_METRICS[..6].iter().map(|s| s.to_string()).collect();
+    let reference = &r.controllers[&r.reference];
+    let bars: Vec<(String, Vec<f64>)> = labels
+        .iter()
+        .map(|l| {
+            (
+                l.clone(),
+                cats.iter()
+                    .map(|k| r.controllers[l][k].mean / reference[k].mean)
+                    .collect(),
+            )
+        })
+        .collect();
+    let path = out.join("bars.png");
+    bar_chart(
+        &path,
+        &format!("{id}: held-out road means relative to {}", r.reference),
+        &format!("mean / {} mean [–]", r.reference),
+        &cats,
+        &bars,
+    )?;
+    written.push(path);
+    Ok(written)
+}

@@ -1,0 +1,42 @@
+//! The table `hisrl eval` prints for an [`EvalReport`].
+use hisrl_study::compare::KEY_METRICS;
+use hisrl_study::evaluate::EvalReport;
+
+/// The markdown table: the policy, the uncontrolled suspension and the paired change.
+pub fn table(r: &EvalReport) -> String {
+    let set = serde_json::to_value(r.roads.set)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default();
+    let mut s = format!(
+        "{set} set roads, seeds {}..{}\n\n| metric | policy | uncontrolled | change [paired 95 % CI] |\n|---|---|---|---|\n",
+        r.roads.first_seed, r.roads.last_seed
+    );
+    for k in &KEY_METRICS[..6] {
+        if let (Some(m), Some(p), Some(c)) = (
+            r.metrics.get(*k),
+            r.uncontrolled.get(*k),
+            r.change_vs_uncontrolled.get(*k),
+        ) {
+            s += &format!(
+                "| `{k}` | {:.4} [{:.4}, {:.4}] | {:.4} | {:+.1} % [{:+.1}, {:+.1}] |\n",
+                m.mean,
+                m.ci95[0],
+                m.ci95[1],
+                p.mean,
+                100.0 * c.mean,
+                100.0 * c.ci95[0],
+                100.0 * c.ci95[1]
+            );
+        }
+    }
+    let n = |who: &str| r.early_terminations[who].values().sum::<usize>();
+    s += &format!(
+        "| early terminations | {}/{} | {}/{} | |\n",
+        n("policy"),
+        r.episodes,
+        n("uncontrolled"),
+        r.episodes
+    );
+    s
+}

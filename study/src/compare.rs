@@ -1,0 +1,310 @@
+//! `compare`: every controller on the same held-out roads and the fixed scenarios; mean and
+//! 95 % bootstrap CI per metric, each controller's change against the uncontrolled suspension
+//! and against the passive car with *paired* bootstrap CIs (same roads), early terminations.
+//! `eval` is the same study with one policy, the uncontrolled suspension and no scenarios.
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use hisrl_envs::controllers::Controller;
+use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv, RoadKind};
+use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl_envs::policy::PolicyFile;
+use hisrl_envs::presets;
+use serde::Serialize;
+
+use crate::controllers::{self, ControllerName, PASSIVE_CAR};
+use crate::held_out::{metric_map, run_roads, HeldOutRoads, RoadRuns, RoadsReport};
+use crate::scenarios::SCENARIOS;
+use crate::stats::Stat;
+use crate::StudyError;
+
+/// The env compared on when neither the spec nor a policy names one.
+pub const DEFAULT_ENV: &str = "HisPaper-Active-v0";
+
+/// The baselines of `hisrl compare` by default.
+pub const DEFAULT_BASELINES: &str = "uncontrolled,passive-car,skyhook,groundhook,lqr";
+
+/// The baselines of the comparison `hisrl train` ends with.
+pub const FINAL_BASELINES: &str = "uncontrolled,passive-car,skyhook,lqr,untrained";
+
+/// Metrics shown in report tables and bar charts, in this order.
+pub const KEY_METRICS: [&str; 11] = [
+    "rms_acc_w",
+    "rms_roll_acc_w",
+    "vdv_w",
+    "rms_travel_l",
+    "rms_travel_r",
+    "rms_tyre_dyn",
+    "contact_loss_frac",
+    "cavitation_frac",
+    "energy_j",
+    "rms_force_hf",
+    "rms_roll",
+];
+
+/// What to compare.
+#[derive(Clone, Debug)]
+pub struct CompareSpec {
+    /// Env id; `None`: the env pinned in the first policy, else [`DEFAULT_ENV`].
+    pub env: Option<String>,
+    /// Env overrides `key=value`.
+    pub set: Vec<String>,
+    /// Run on `env`/`set` even where they differ from a policy's training env.
+    pub allow_env_mismatch: bool,
+    /// The controllers, in report order (`uncontrolled` is put first when missing). With a
+    /// policy among them, `untrained` is the first policy's own network at its initialisation.
+    pub controllers: Vec<ControllerName>,
+    /// The held-out roads.
+    pub roads: HeldOutRoads,
+    /// Whether to run the fixed scenarios too.
+    pub scenarios: bool,
+    /// Whether to keep the first road's and the bump-right trajectories (for plots).
+    pub record: bool,
+}
+
+impl CompareSpec {
+    /// The comparison `hisrl train` ends with: `policy` (a file or checkpoint directory)
+    /// against [`FINAL_BASELINES`] on its own env, on `episodes` test roads.
+    pub fn for_policy(policy: PathBuf, episodes: usize) -> Result<Self, StudyError> {
+        let mut controllers = ControllerName::parse_list(FINAL_BASELINES)?;
+        controllers.push(ControllerName::Policy(policy));
+        Ok(Self {
+            env: None,
+            set: Vec::new(),
+            allow_env_mismatch: false,
+            controllers,
+            roads: HeldOutRoads::test(episodes)?,
+            scenarios: true,
+            record: true,
+        })
+    }
+
+    fn policies(&self) -> impl Iterator<Item = &PathBuf> {
+        self.controllers.iter().filter_map(|c| match c {
+            ControllerName::Policy(p) => Some(p),
+            _ => None,
+        })
+    }
+}
+
+/// A controller's figures on one fixed scenario: metric → value.
+pub type ScenarioTable = BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>;
+
+/// The result of [`compare`]; serialises as `compare.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CompareReport {
+    /// Env id compared on.
+    pub env: String,
+    /// Road episodes per controller.
+    pub episodes: usize,
+    /// Which roads.
+    pub roads: RoadsReport,
+    /// Road seeds, in order.
+    pub seeds: Vec<u64>,
+    /// Speeds of the roads [m/s].
+    pub speeds: Vec<f64>,
+    /// The controller changes are taken against (`uncontrolled`).
+    pub reference: String,
+    /// Controller labels in report order.
+    pub order: Vec<String>,
+    /// Per controller: metric → mean and 95 % bootstrap CI.
+    pub controllers: BTreeMap<String, BTreeMap<String, Stat>>,
+    /// Per controller but the reference: metric → relative change against it on the same roads
+    /// (`Σx/Σref − 1`, negative = lower) with its paired 95 % CI.
+    pub change_vs_uncontrolled: BTreeMap<String, BTreeMap<String, Stat>>,
+    /// The same against the passive car, when it ran.
+    pub change_vs_passive_car: BTreeMap<String, BTreeMap<String, Stat>>,
+    /// Per controller: why episodes ended early, counted.
+    pub early_terminations: BTreeMap<String, BTreeMap<String, usize>>,
+    /// Per fixed scenario, per controller: metric → value.
+    pub scenarios: ScenarioTable,
+    /// What the reader should know (controllers skipped, envs rebuilt, roads not test roads).
+    pub notes: Vec<String>,
+    /// Per controller in report order: its episodes on the roads.
+    #[serde(skip)]
+    pub runs: Vec<RoadRuns>,
+    /// Per controller in report order: its recorded bump-right run (when recorded).
+    #[serde(skip)]
+    pub bump_right: Vec<EpisodeRecord>,
+}
+
+/// The passive car of Table 1 under `cfg`'s roads, episodes and actuators (active: a car
+/// without valves has nothing to drive semi-actively).
+pub fn passive_car(cfg: &EnvConfig) -> Result<HalfCarEnv, StudyError> {
+    let mut car = cfg.clone();
+    car.suspension = "passive".into();
+    car.action.mode = ActionMode::Active;
+    Ok(HalfCarEnv::with_suspension(
+        car,
+        presets::suspension("passive")?,
+    )?)
+}
+
+/// The env of a study: the first policy's pinned env (checked against the others'), else the
+/// one asked for.
+fn study_env(
+    spec: &CompareSpec,
+    notes: &mut Vec<String>,
+) -> Result<(HalfCarEnv, Option<PolicyFile>), StudyError> {
+    let mut policies = spec.policies();
+    let Some(first) = policies.next() else {
+        let id = spec.env.as_deref().unwrap_or(DEFAULT_ENV);
+        return Ok((HalfCarEnv::new(env_config(id, &spec.set)?)?, None));
+    };
+    let file = controllers::load_policy_file(first)?;
+    let env = controllers::policy_env(
+        &file,
+        &controllers::policy_path(first)?,
+        spec.env.as_deref(),
+        &spec.set,
+        spec.allow_env_mismatch,
+        notes,
+    )?;
+    let here = env.pinned(&[]);
+    for p in policies {
+        let other = controllers::load_policy_file(p)?;
+        let difference = other.env.as_ref().and_then(|e| e.first_difference(&here));
+        if let Some(difference) = difference.filter(|_| !spec.allow_env_mismatch) {
+            return Err(StudyError::EnvMismatch {
+                policy: p.clone(),
+                trained: other.env_id.clone(),
+                difference: format!("{difference} (against the env of the first policy)"),
+            });
+        }
+    }
+    Ok((env, Some(file)))
+}
+
+/// The controllers to run, with `uncontrolled` first and those that cannot run here dropped
+/// (with a note).
+fn runnable(spec: &CompareSpec, cfg: &EnvConfig, notes: &mut Vec<String>) -> Vec<ControllerName> {
+    let mut names = vec![ControllerName::Uncontrolled];
+    for c in &spec.controllers {
+        if names.contains(c) {
+            continue;
+        }
+        if *c == ControllerName::Lqr && cfg.action.mode == ActionMode::SemiActive {
+            notes.push(format!(
+                "skipping lqr: state feedback needs active forces, {} drives valves",
+                cfg.id
+            ));
+        } else if *c == ControllerName::PassiveCar && cfg.suspension == "passive" {
+            notes.push(format!(
+                "skipping {PASSIVE_CAR}: {} is the passive car already",
+                cfg.id
+            ));
+        } else {
+            names.push(c.clone());
+        }
+    }
+    names
+}
+
+/// Runs the study `spec`.
+pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
+    let mut notes: Vec<String> = spec.roads.warning().into_iter().collect();
+    let (mut env, reference) = study_env(spec, &mut notes)?;
+    let cfg = env.config().clone();
+    let names = runnable(spec, &cfg, &mut notes);
+    let mut car_env = passive_car(&cfg)?;
+    let mut ctls = names
+        .iter()
+        .map(|n| controllers::build(n, &env, reference.as_ref()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let labels: Vec<String> = names
+        .iter()
+        .zip(&ctls)
+        .map(|(n, c)| {
+            if c.is_oracle() {
+                format!("{} (oracle)", n.label())
+            } else {
+                n.label()
+            }
+        })
+        .collect();
+    let on_car: Vec<bool> = names
+        .iter()
+        .map(|n| *n == ControllerName::PassiveCar)
+        .collect();
+
+    let specs = spec.roads.specs(&cfg);
+    let mut runs = Vec::new();
+    for (c, &car) in ctls.iter_mut().zip(&on_car) {
+        let plant = if car { &mut car_env } else { &mut env };
+        runs.push(run_roads(plant, c.as_mut(), &specs, spec.record)?);
+    }
+    let (scenarios, bump_right) = if spec.scenarios {
+        run_scenarios(spec, &env, &mut ctls, &labels, &on_car)?
+    } else {
+        Default::default()
+    };
+
+    let seed = spec.roads.bootstrap_seed();
+    let mut report = CompareReport {
+        env: cfg.id.clone(),
+        episodes: spec.roads.episodes(),
+        roads: spec.roads.report(),
+        seeds: specs.iter().map(|s| s.road_seed).collect(),
+        speeds: specs.iter().map(|s| s.speed).collect(),
+        reference: labels[0].clone(),
+        order: labels.clone(),
+        controllers: BTreeMap::new(),
+        change_vs_uncontrolled: BTreeMap::new(),
+        change_vs_passive_car: BTreeMap::new(),
+        early_terminations: BTreeMap::new(),
+        scenarios,
+        notes,
+        runs: Vec::new(),
+        bump_right,
+    };
+    let car = on_car.iter().position(|&c| c);
+    for (i, (label, r)) in labels.iter().zip(&runs).enumerate() {
+        report.controllers.insert(label.clone(), r.stats(seed));
+        report
+            .early_terminations
+            .insert(label.clone(), r.terminations());
+        if i > 0 {
+            report
+                .change_vs_uncontrolled
+                .insert(label.clone(), r.change_against(&runs[0], seed));
+        }
+        if let Some(car) = car.filter(|&c| c != i) {
+            report
+                .change_vs_passive_car
+                .insert(label.clone(), r.change_against(&runs[car], seed));
+        }
+    }
+    report.runs = runs;
+    Ok(report)
+}
+
+/// Every controller on every fixed scenario, on the same suspension and actuators.
+fn run_scenarios(
+    spec: &CompareSpec,
+    env: &HalfCarEnv,
+    ctls: &mut [Box<dyn Controller>],
+    labels: &[String],
+    on_car: &[bool],
+) -> Result<(ScenarioTable, Vec<EpisodeRecord>), StudyError> {
+    let mut table = ScenarioTable::new();
+    let mut bump_right = Vec::new();
+    for sc in &SCENARIOS {
+        let scfg = sc.config(env.config());
+        let mut car_senv = passive_car(&scfg)?;
+        let mut senv = HalfCarEnv::with_suspension(scfg, env.suspension().clone())?;
+        let episode = sc.spec(env.config(), spec.roads.first_seed());
+        for ((c, label), &car) in ctls.iter_mut().zip(labels).zip(on_car) {
+            let plant = if car { &mut car_senv } else { &mut senv };
+            let record = spec.record && sc.kind == RoadKind::BumpRight;
+            let rec = run_episode(plant, c.as_mut(), episode, record)?;
+            table
+                .entry(sc.name.into())
+                .or_default()
+                .insert(label.clone(), metric_map(&rec.summary.metrics));
+            if record {
+                bump_right.push(rec);
+            }
+        }
+    }
+    Ok((table, bump_right))
+}

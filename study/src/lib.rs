@@ -1,0 +1,17 @@
+//! hisrl-study: the studies behind `hisrl compare` and `eval`, the trainer's validation and the
+//! Python package's `hisrl.evaluate` / `hisrl.compare` — one held-out episode runner, one
+//! bootstrap, one scenario catalogue and one controller factory. No burn: the Python binding
+//! links it, and the command line only parses, calls one of these and renders the result.
+pub mod compare;
+pub mod controllers;
+pub mod error;
+pub mod evaluate;
+pub mod held_out;
+pub mod paper;
+pub mod scenarios;
+pub mod shipped;
+pub mod simulate;
+pub mod soak;
+pub mod stats;
+
+pub use error::StudyError;

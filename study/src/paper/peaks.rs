@@ -1,0 +1,180 @@
+//! The paper's numbers (Figs 11–15) and our peak table beside them.
+//!
+//! Absolute heights: the paper reports peaks as absolute heights but gives no static heights.
+//! We anchor them on the passive car: the static body and wheel heights are chosen so that our
+//! passive `bump-both` peaks equal the paper's (0.73 m, 0.30 m); every other number in the
+//! "absolute" columns is then a prediction, and the displacement columns need no anchor.
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+/// The configurations of the study, in order: the paper's three, then the PPO comfort QNN.
+pub const CONFIGS: [&str; 4] = ["passive", "HIS", "HIS + QNN", "HIS + PPO"];
+
+/// One row of the paper's peak table.
+#[derive(Clone, Copy, Debug)]
+pub struct PaperPeak {
+    /// What it is, as the paper names it.
+    pub label: &'static str,
+    /// Scenario.
+    pub scenario: &'static str,
+    /// Our metric.
+    pub metric: &'static str,
+    /// Whether the anchor is the body (else a wheel).
+    pub body: bool,
+    /// The paper's values, passive / HIS / HIS + QNN [m].
+    pub paper: [f64; 3],
+}
+
+/// The paper's peak overshoots (absolute heights, Figs 11–15).
+pub const PAPER_PEAKS: [PaperPeak; 5] = [
+    PaperPeak {
+        label: "body, both wheels (Fig 11)",
+        scenario: "bump-both",
+        metric: "peak_body",
+        body: true,
+        paper: [0.73, 0.70, 0.67],
+    },
+    PaperPeak {
+        label: "body, right wheel (Fig 12)",
+        scenario: "bump-right",
+        metric: "peak_body",
+        body: true,
+        paper: [0.70, 0.67, 0.66],
+    },
+    PaperPeak {
+        label: "wheel, both wheels (Fig 13)",
+        scenario: "bump-both",
+        metric: "peak_wheel_r",
+        body: false,
+        paper: [0.30, 0.27, 0.23],
+    },
+    PaperPeak {
+        label: "right wheel, right only (Fig 14)",
+        scenario: "bump-right",
+        metric: "peak_wheel_r",
+        body: false,
+        paper: [0.29, 0.25, 0.22],
+    },
+    PaperPeak {
+        label: "left wheel, right only (Fig 15)",
+        scenario: "bump-right",
+        metric: "peak_wheel_l",
+        body: false,
+        paper: [0.24, 0.23, 0.21],
+    },
+];
+
+/// Metrics per scenario and configuration.
+pub type Results = BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>;
+
+/// One row of our peak table.
+#[derive(Clone, Debug, Serialize)]
+pub struct PeakRow {
+    /// What it is.
+    pub label: String,
+    /// The paper's values [m].
+    pub paper: [f64; 3],
+    /// Our peaks, anchored to the paper's absolute heights, per [`CONFIGS`] [m].
+    pub ours_absolute: [f64; 4],
+    /// Our peak displacements from static equilibrium, per [`CONFIGS`] [m].
+    pub ours_displacement: [f64; 4],
+    /// The paper's changes vs passive (HIS, HIS + QNN) [–].
+    pub paper_change: [f64; 2],
+    /// Ours (HIS, HIS + QNN, HIS + PPO) [–].
+    pub ours_change: [f64; 3],
+    /// HIS + QNN vs HIS: the paper's, ours, and ours for HIS + PPO (absolute heights) [–].
+    pub qnn_vs_his: [f64; 3],
+}
+
+/// `metric` of `config` on `scenario` (NaN when absent).
+pub fn value(results: &Results, scenario: &str, config: &str, metric: &str) -> f64 {
+    results
+        .get(scenario)
+        .and_then(|s| s.get(config))
+        .and_then(|m| m.get(metric))
+        .copied()
+        .unwrap_or(f64::NAN)
+}
+
+/// The peak table: static heights anchored on the passive `bump-both` peaks (body and wheel),
+/// then every row in absolute heights beside the paper's, and changes vs passive.
+pub fn peak_table(results: &Results) -> Vec<PeakRow> {
+    let anchor_body = PAPER_PEAKS[0].paper[0] - value(results, "bump-both", "passive", "peak_body");
+    let anchor_wheel =
+        PAPER_PEAKS[2].paper[0] - value(results, "bump-both", "passive", "peak_wheel_r");
+    PAPER_PEAKS
+        .iter()
+        .map(|p| {
+            let d: [f64; 4] =
+                std::array::from_fn(|i| value(results, p.scenario, CONFIGS[i], p.metric));
+            let h = if p.body { anchor_body } else { anchor_wheel };
+            let abs: [f64; 4] = std::array::from_fn(|i| h + d[i]);
+            PeakRow {
+                label: p.label.into(),
+                paper: p.paper,
+                ours_absolute: abs,
+                ours_displacement: d,
+                paper_change: [p.paper[1] / p.paper[0] - 1.0, p.paper[2] / p.paper[0] - 1.0],
+                ours_change: std::array::from_fn(|i| abs[i + 1] / abs[0] - 1.0),
+                qnn_vs_his: [
+                    p.paper[2] / p.paper[1] - 1.0,
+                    abs[2] / abs[1] - 1.0,
+                    abs[3] / abs[1] - 1.0,
+                ],
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// Results with `peaks[config] = [peak_body, peak_wheel_l, peak_wheel_r]` in both bump
+    /// scenarios, and `rms_acc_w` 1 everywhere.
+    pub fn results(peaks: [[f64; 3]; 4]) -> Results {
+        let mut r: Results = BTreeMap::new();
+        for s in ["bump-both", "bump-right", "road-C"] {
+            for (c, p) in CONFIGS.iter().zip(peaks) {
+                let m = r
+                    .entry(s.into())
+                    .or_default()
+                    .entry((*c).into())
+                    .or_default();
+                m.insert("peak_body".into(), p[0]);
+                m.insert("peak_wheel_l".into(), p[1]);
+                m.insert("peak_wheel_r".into(), p[2]);
+                m.insert("rms_acc_w".into(), 1.0);
+            }
+        }
+        r
+    }
+
+    #[test]
+    fn absolute_heights_are_anchored_on_the_passive_bump_both_peaks() {
+        let t = peak_table(&results([
+            [0.05, 0.10, 0.12],
+            [0.04, 0.09, 0.11],
+            [0.03, 0.08, 0.10],
+            [0.045, 0.095, 0.115],
+        ]));
+        assert_eq!(t.len(), 5);
+        // body anchor 0.73 − 0.05, wheel anchor 0.30 − 0.12
+        assert!((t[0].ours_absolute[0] - 0.73).abs() < 1e-12);
+        assert!((t[0].ours_absolute[1] - 0.72).abs() < 1e-12);
+        assert!((t[2].ours_absolute[0] - 0.30).abs() < 1e-12);
+        assert!(
+            (t[4].ours_absolute[2] - (0.18 + 0.08)).abs() < 1e-12,
+            "left wheel row"
+        );
+        // changes vs passive: HIS first, then HIS + QNN, then HIS + PPO
+        assert!((t[0].ours_change[0] - (0.72 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].ours_change[1] - (0.71 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].ours_change[2] - (0.725 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].paper_change[0] - (0.70 / 0.73 - 1.0)).abs() < 1e-12);
+        // HIS + PPO against the HIS
+        assert!((t[0].qnn_vs_his[2] - (0.725 / 0.72 - 1.0)).abs() < 1e-12);
+        assert_eq!(t[1].ours_displacement, [0.05, 0.04, 0.03, 0.045]);
+    }
+}

@@ -1,0 +1,125 @@
+//! `simulate`: one recorded run of a suspension over a [`Scenario`] under a controller, through
+//! the environment and the episode runner every study uses (the uncontrolled suspension is the
+//! `uncontrolled` controller). A policy runs on its pinned env's observation, actions and
+//! control period, on the scenario's road and the asked-for suspension.
+use hisrl_envs::env::{
+    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
+    RewardConfig, RoadKind, RoadSpec,
+};
+use hisrl_envs::evaluate::run_episode;
+use hisrl_envs::manoeuvre::{ManoeuvreKind, G};
+use hisrl_envs::physics::PhysicsMode;
+use hisrl_envs::roads::{Coherence, Iso8608Class};
+use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
+
+use crate::controllers::{self, ControllerName};
+use crate::StudyError;
+
+/// What to simulate.
+#[derive(Clone, Debug)]
+pub struct SimulateSpec {
+    /// Suspension preset name or `.toml` path.
+    pub suspension: String,
+    /// Physics model.
+    pub physics: PhysicsMode,
+    /// Road, speed, duration.
+    pub scenario: Scenario,
+    /// Who drives the active strut forces.
+    pub controller: ControllerName,
+}
+
+/// The env of one run of `scenario` (no initial noise, no early termination): road kind and
+/// geometry from the scenario, observation and actions from `base`.
+fn scenario_config(spec: &SimulateSpec, base: Option<&EnvConfig>) -> (EnvConfig, EpisodeSpec) {
+    let scenario = &spec.scenario;
+    let flat = |speed| EpisodeSpec {
+        class: Iso8608Class::C,
+        speed,
+        road_seed: 0,
+    };
+    let (kind, episode, bump) = match scenario {
+        Scenario::Bump(kind, run) => (
+            match kind {
+                BumpScenario::BumpBoth => RoadKind::BumpBoth,
+                BumpScenario::BumpRight => RoadKind::BumpRight,
+                BumpScenario::BumpLeft => RoadKind::BumpLeft,
+            },
+            flat(run.speed),
+            run.clone(),
+        ),
+        Scenario::Road(run) => (
+            RoadKind::Road,
+            EpisodeSpec {
+                class: run.road.class,
+                speed: run.speed,
+                road_seed: run.road.seed,
+            },
+            PAPER_BUMP,
+        ),
+        Scenario::Manoeuvre(run) => (
+            match run.manoeuvre.kind {
+                ManoeuvreKind::Cornering => RoadKind::Cornering,
+                ManoeuvreKind::Fishhook => RoadKind::Fishhook,
+            },
+            flat(run.speed),
+            hisrl_envs::scenario::BumpRun {
+                start_time: run.manoeuvre.start_time,
+                ..PAPER_BUMP
+            },
+        ),
+    };
+    let coherence = match scenario {
+        Scenario::Road(run) => run.road.coherence,
+        Scenario::Bump(..) | Scenario::Manoeuvre(_) => Coherence::Model,
+    };
+    let cfg = EnvConfig {
+        id: "simulate".into(),
+        description: String::new(),
+        suspension: spec.suspension.clone(),
+        physics: spec.physics,
+        road: RoadSpec {
+            kind,
+            classes: vec![episode.class],
+            speed: [episode.speed, episode.speed],
+            coherence,
+            bump_height: bump.height,
+            bump_length: bump.length,
+            bump_time: bump.start_time,
+            lateral_g: scenario
+                .manoeuvre()
+                .map_or(RoadSpec::default().lateral_g, |m| m.peak / G),
+            ..RoadSpec::default()
+        },
+        observation: base.map_or_else(ObservationConfig::default, |b| b.observation.clone()),
+        action: base.map_or_else(ActionConfig::default, |b| b.action.clone()),
+        reward: RewardConfig::default(),
+        episode: EpisodeConfig {
+            seconds: scenario.duration(),
+            travel_limit: 1.0,
+            initial_noise: 0.0,
+            control_dt: base.map_or(EpisodeConfig::default().control_dt, |b| {
+                b.episode.control_dt
+            }),
+            ..EpisodeConfig::default()
+        },
+    };
+    (cfg, episode)
+}
+
+/// Runs `spec`: the recorded trajectory, its metrics and the circuits' fluid contents.
+pub fn simulate(spec: &SimulateSpec) -> Result<Trajectory, StudyError> {
+    spec.scenario.validate()?;
+    let pinned = match &spec.controller {
+        ControllerName::Policy(p) => controllers::load_policy_file(p)?.env.map(|e| e.config),
+        _ => None,
+    };
+    let (cfg, episode) = scenario_config(spec, pinned.as_ref());
+    let mut env = HalfCarEnv::new(cfg)?;
+    let mut c = controllers::build(&spec.controller, &env, None)?;
+    let rec = run_episode(&mut env, c.as_mut(), episode, true)?;
+    Ok(Trajectory {
+        rows: rec.rows,
+        metrics: rec.summary.metrics,
+        circuit_contents: rec.circuit_contents,
+    })
+}

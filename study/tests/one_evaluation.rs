@@ -1,0 +1,49 @@
+//! One held-out evaluation: `compare`, `eval` and the comparison `hisrl train` ends with report
+//! the same means and the same intervals for the same policy on the same roads, wherever the
+//! policy stands among the controllers.
+use std::path::{Path, PathBuf};
+
+use hisrl_study::compare::{compare, CompareSpec};
+use hisrl_study::controllers::ControllerName;
+use hisrl_study::evaluate::{evaluate, EvalSpec};
+use hisrl_study::held_out::HeldOutRoads;
+
+fn shipped() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../checkpoints/ppo-default")
+}
+
+#[test]
+fn compare_eval_and_the_final_compare_agree_to_the_bit() {
+    let roads = HeldOutRoads::test(3).unwrap();
+    let eval = evaluate(&EvalSpec {
+        checkpoint: shipped(),
+        env: None,
+        set: Vec::new(),
+        allow_env_mismatch: false,
+        roads,
+    })
+    .unwrap();
+    let mut last = CompareSpec::for_policy(shipped(), 3).unwrap();
+    (last.scenarios, last.record) = (false, false);
+    let final_compare = compare(&last).unwrap();
+    // the policy third here, second in `eval`, last in the final comparison
+    let other = compare(&CompareSpec {
+        env: None,
+        set: Vec::new(),
+        allow_env_mismatch: false,
+        controllers: vec![ControllerName::Skyhook, ControllerName::Policy(shipped())],
+        roads,
+        scenarios: false,
+        record: false,
+    })
+    .unwrap();
+    let label = "policy:ppo-default";
+    for r in [&final_compare, &other] {
+        assert_eq!(r.controllers[label], eval.metrics, "{:?}", r.order);
+        assert_eq!(r.controllers["uncontrolled"], eval.uncontrolled);
+        assert_eq!(r.change_vs_uncontrolled[label], eval.change_vs_uncontrolled);
+    }
+    // and the intervals are real intervals around the mean
+    let acc = &eval.change_vs_uncontrolled["rms_acc_w"];
+    assert!(acc.ci95[0] < acc.mean && acc.mean < acc.ci95[1], "{acc:?}");
+}
