@@ -1,10 +1,11 @@
 """Stable-Baselines3 PPO on hisrl's native vector env, then a comparison on test roads.
 
 Runs SB3's own env checker on ``hisrl.HalfCarEnv``, trains PPO (MLP policy) on
-``hisrl.sb3.VecEnv`` with ``VecNormalize``, and evaluates the deterministic policy against
-the uncontrolled car (zero force) on the test roads (``hisrl.TEST_SEEDS``, never used for
-training or tuning), with paired bootstrap 95 % intervals. Opt-in: needs torch and
-stable-baselines3 (``scripts/python-sb3`` sets up a venv and runs this).
+``hisrl.sb3.VecEnv`` with ``VecMonitor`` and ``VecNormalize``, and evaluates the
+deterministic policy against the uncontrolled car (zero force) on the test roads
+(``hisrl.TEST_SEEDS``, never used for training or tuning), with paired bootstrap 95 %
+intervals. Opt-in: needs torch and stable-baselines3 (``scripts/python-sb3`` sets up a venv
+and runs this).
 
     python python/examples/sb3_ppo.py --steps 500000
 """
@@ -16,7 +17,7 @@ import time
 import numpy as np
 from stable_baselines3 import PPO
 from stable_baselines3.common.env_checker import check_env
-from stable_baselines3.common.vec_env import VecNormalize
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 import hisrl
 from hisrl.sb3 import VecEnv
@@ -45,7 +46,8 @@ def main() -> None:
     print("SB3 check_env: passed")
 
     raw = VecEnv(args.env, num_envs=args.num_envs, overrides=OVERRIDES)
-    venv = VecNormalize(raw, norm_obs=True, norm_reward=True, gamma=0.99)
+    # VecMonitor fills info["episode"] for SB3's logger; ours stays in info["episode_metrics"]
+    venv = VecNormalize(VecMonitor(raw), norm_obs=True, norm_reward=True, gamma=0.99)
     venv.seed(args.seed)
     model = PPO(
         "MlpPolicy",

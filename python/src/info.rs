@@ -2,11 +2,16 @@
 //! pairs and corners as small NumPy arrays), or the batched dict of a vector env in
 //! Gymnasium's layout — every key an array over environments with its `_key` mask, nested
 //! dicts batched the same way — so that it equals what `gymnasium.vector.SyncVectorEnv`
-//! builds from the single-env dicts.
+//! builds from the single-env dicts. The end-of-episode summary goes under `episode_metrics`,
+//! leaving `episode` to Gymnasium's `RecordEpisodeStatistics` (and SB3's `Monitor`).
 use hisrl_envs::env::{EpisodeSummary, Info};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// The info key of the end-of-episode summary `{r, l, metrics}` (`_episode_metrics` its mask
+/// in a batched info).
+const EPISODE_KEY: &str = "episode_metrics";
 
 /// The episode metrics as `(name, value)`, leaving out those a layout does not have.
 fn metric_values(summary: &EpisodeSummary) -> Vec<(String, f64)> {
@@ -48,7 +53,7 @@ pub fn single<'py>(py: Python<'py>, info: &Info) -> PyResult<Bound<'py, PyDict>>
             m.set_item(k, v)?;
         }
         e.set_item("metrics", m)?;
-        d.set_item("episode", e)?;
+        d.set_item(EPISODE_KEY, e)?;
     }
     Ok(d)
 }
@@ -194,8 +199,8 @@ pub fn batched<'py>(
         }
         e.set_item("metrics", m)?;
         e.set_item("_metrics", PyArray1::from_slice(py, &ended))?;
-        d.set_item("episode", e)?;
-        d.set_item("_episode", PyArray1::from_slice(py, &ended))?;
+        d.set_item(EPISODE_KEY, e)?;
+        d.set_item(format!("_{EPISODE_KEY}"), PyArray1::from_slice(py, &ended))?;
     }
     Ok(d)
 }

@@ -60,8 +60,8 @@ def test_the_episode_ends_truncated_with_its_summary(short: list[str]) -> None:
     for k in range(100):
         _, _, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
     assert truncated and not terminated
-    assert info["episode"]["l"] == 100
-    assert "rms_acc_w" in info["episode"]["metrics"]
+    assert info["episode_metrics"]["l"] == 100
+    assert "rms_acc_w" in info["episode_metrics"]["metrics"]
 
 
 def test_overrides_as_strings_mapping_and_keywords_agree() -> None:

@@ -65,7 +65,7 @@ def test_next_step_autoreset_ignores_the_action_and_pays_zero(short) -> None:
     for _ in range(100):
         _, _, terminated, truncated, infos = venv.step(zero)
     assert truncated.all() and not terminated.any()
-    assert infos["_episode"].all()
+    assert infos["_episode_metrics"].all()
     obs_a, rew, terminated, truncated, _ = venv.step(np.ones((2, 2), dtype=np.float32))
     assert np.array_equal(rew, np.zeros(2)) and not (terminated | truncated).any()
     # the same reset with another (ignored) action gives the same first observation

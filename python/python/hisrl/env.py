@@ -36,7 +36,8 @@ class HalfCarEnv(gymnasium.Env):
     Observations are float32 in finite bounds, actions float32 in ``[-1, 1]`` (scaled to
     forces or valve openings inside). ``info`` carries the step's physical signals (weighted
     accelerations, travel, tyre loads, contact, cavitation, chamber pressures, forces) and, at
-    an episode's end, ``episode = {"r", "l", "metrics"}``.
+    an episode's end, ``episode_metrics = {"r", "l", "metrics"}`` (``episode`` is left to
+    Gymnasium's ``RecordEpisodeStatistics``).
 
     Overrides are ``key=value`` strings (``["road.classes=['D']"]``), a mapping, or keyword
     options with ``__`` for the dots (``reward__w_acc=2.0``).

@@ -38,7 +38,7 @@ def evaluate(
             action = np.asarray(act(obs[None, :]), dtype=np.float32).reshape(env.action_space.shape)
             obs, _, terminated, truncated, info = env.step(np.clip(action, -1.0, 1.0))
             if terminated or truncated:
-                out.append(info["episode"])
+                out.append(info["episode_metrics"])
                 break
     return out
 

@@ -3,7 +3,9 @@
 SB3 resets on the same step: when an episode ends, the step returns the next episode's first
 observation, with the final one in ``info["terminal_observation"]`` and
 ``info["TimeLimit.truncated"]`` set when the time limit (not a physical end) ended it, so
-that SB3's PPO bootstraps truncated episodes from their final value. Needs
+that SB3's PPO bootstraps truncated episodes from their final value. The end-of-episode
+summary is ``info["episode_metrics"]``; ``info["episode"]`` is SB3's own, filled by its
+``VecMonitor`` (wrap the env in it for SB3's ``ep_rew_mean`` and ``evaluate_policy``). Needs
 ``stable-baselines3`` (``pip install "./python[sb3]"``).
 """
 
@@ -84,7 +86,7 @@ class VecEnv(Sb3VecEnv):
         raise AttributeError(f"cannot call {method_name!r}: hisrl's environments live in Rust")
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
-        """Never wrapped (episode statistics come in ``info["episode"]`` natively)."""
+        """Never wrapped: no SB3 ``Monitor`` inside (``VecMonitor`` goes outside)."""
         return [False for _ in self._get_indices(indices)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
