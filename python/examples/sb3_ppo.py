@@ -75,14 +75,11 @@ def main() -> None:
     def learned(obs: np.ndarray) -> np.ndarray:
         return model.predict(venv.normalize_obs(obs), deterministic=True)[0]
 
-    def passive(obs: np.ndarray) -> np.ndarray:
-        return np.zeros((1, raw.action_space.shape[0]), dtype=np.float32)
-
     first, roads = (
         (hisrl.VALIDATION_SEEDS[0], "validation") if args.validation else (hisrl.TEST_SEEDS[0], "test")
     )
     ours = hisrl.evaluate(args.env, learned, args.episodes, first, OVERRIDES)
-    base = hisrl.evaluate(args.env, passive, args.episodes, first, OVERRIDES)
+    base = hisrl.evaluate(args.env, None, args.episodes, first, OVERRIDES)
     report = {
         "env": args.env,
         "steps": args.steps,
@@ -96,8 +93,8 @@ def main() -> None:
     for name in METRICS:
         a = [e["metrics"][name] for e in ours]
         b = [e["metrics"][name] for e in base]
-        change = hisrl.paired_change(a, b)
-        report[name] = {"sb3": float(np.mean(a)), "passive": float(np.mean(b)), **change}
+        change = hisrl.paired_change(a, b, seed=first)
+        report[name] = {"sb3": float(np.mean(a)), "uncontrolled": float(np.mean(b)), **change}
         print(
             f"  {name:16} {np.mean(a):10.4f} vs {np.mean(b):10.4f}: "
             f"{100 * change['change']:+6.1f} % [{100 * change['low']:+.1f}, {100 * change['high']:+.1f}]"

@@ -31,15 +31,15 @@ fn triple(s: stats::Stat) -> (f64, f64, f64) {
 }
 
 /// Mean of `values` with its 95 % percentile bootstrap interval (2 000 ChaCha8 resamples of
-/// `seed`): `(mean, low, high)`.
+/// `seed`): `(mean, low, high)`; `None` when there are none or one is not finite.
 #[pyfunction]
-pub fn bootstrap(values: Vec<f64>, seed: u64) -> (f64, f64, f64) {
-    triple(stats::bootstrap(&values, seed))
+pub fn bootstrap(values: Vec<f64>, seed: u64) -> Option<(f64, f64, f64)> {
+    stats::bootstrap(&values, seed).map(triple)
 }
 
 /// Relative change `Σ values / Σ baseline − 1` over the same roads with its paired bootstrap
 /// 95 % interval (resampling roads with `seed`): `(change, low, high)`; `None` when the lengths
-/// differ or the baseline sums to 0.
+/// differ or the baseline sums to 0 on all roads or on a resample.
 #[pyfunction]
 pub fn paired_change(values: Vec<f64>, baseline: Vec<f64>, seed: u64) -> Option<(f64, f64, f64)> {
     stats::paired_change(&values, &baseline, seed).map(triple)

@@ -1,4 +1,5 @@
-"""Held-out evaluation from Python runs the roads of `hisrl compare`."""
+"""Held-out evaluation from Python runs the roads, the runner and the bootstrap of
+`hisrl compare`: the same policy on the same roads gets the same means and intervals."""
 
 import json
 from pathlib import Path
@@ -17,10 +18,39 @@ def test_the_shipped_policy_scores_on_test_roads_what_compare_json_says() -> Non
     policy = hisrl.Policy.load(SHIPPED)
     episodes = hisrl.evaluate(policy.env_id, policy.act, 10, overrides=policy.env_overrides)
     for name in ["rms_acc_w", "rms_roll_acc_w", "max_travel"]:
-        ours = np.mean([e["metrics"][name] for e in episodes])
-        theirs = report["controllers"]["policy:ppo-default"][name]["mean"]
-        # the same roads, policy and env: equal but for the order of the float sums
-        assert ours == pytest.approx(theirs, rel=1e-12), name
+        values = [e["metrics"][name] for e in episodes]
+        theirs = report["controllers"]["policy:ppo-default"][name]
+        # the same roads, policy, runner and bootstrap: the same bits
+        ours = hisrl.bootstrap(values)
+        assert (ours["mean"], [ours["low"], ours["high"]]) == (theirs["mean"], theirs["ci95"]), name
+
+
+def test_evaluate_and_paired_change_give_compare_s_means_and_intervals() -> None:
+    policy = hisrl.Policy.load(SHIPPED)
+    report = hisrl.compare(policies=[str(SHIPPED)], baselines="uncontrolled", episodes=3, scenarios=False)
+    ours = hisrl.evaluate(policy.env_id, policy.act, 3, overrides=policy.env_overrides)
+    base = hisrl.evaluate(policy.env_id, None, 3, overrides=policy.env_overrides)
+    for name in ["rms_acc_w", "rms_travel_l", "rms_tyre_dyn"]:
+        a = [e["metrics"][name] for e in ours]
+        b = [e["metrics"][name] for e in base]
+        change = report["change_vs_uncontrolled"]["policy:ppo-default"][name]
+        got = hisrl.paired_change(a, b)
+        assert [got["change"], [got["low"], got["high"]]] == [change["mean"], change["ci95"]], name
+        mean = report["controllers"]["uncontrolled"][name]
+        got = hisrl.bootstrap(b)
+        assert [got["mean"], [got["low"], got["high"]]] == [mean["mean"], mean["ci95"]], name
+
+
+def test_a_python_policy_that_raises_raises_from_evaluate() -> None:
+    def broken(obs: np.ndarray) -> np.ndarray:
+        raise RuntimeError("no policy here")
+
+    with pytest.raises(RuntimeError, match="no policy here"):
+        hisrl.evaluate("Passive-Active-v0", broken, 1, overrides=["episode.seconds=0.1"])
+    with pytest.raises(ValueError, match="takes 2"):
+        hisrl.evaluate("Passive-Active-v0", lambda obs: np.zeros(3), 1, overrides=["episode.seconds=0.1"])
+    with pytest.raises(ValueError, match="first_seed"):
+        hisrl.evaluate("Passive-Active-v0", None, 1, first_seed=2**63)
 
 
 def test_a_held_out_reset_leaves_the_random_streams_alone() -> None:
@@ -42,3 +72,5 @@ def test_paired_change_removes_the_road_to_road_spread() -> None:
     change = hisrl.paired_change(0.7 * roads, roads)
     assert change["change"] == pytest.approx(-0.3)
     assert change["low"] == pytest.approx(-0.3) and change["high"] == pytest.approx(-0.3)
+    with pytest.raises(ValueError, match="sums to 0"):
+        hisrl.paired_change([1.0, 2.0], [0.0, 0.0])

@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 use clap::{Args, ValueEnum};
 use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode};
-use hisrl::envs::presets;
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
 use hisrl::envs::scenario::{
     BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario, Trajectory,
@@ -51,9 +50,10 @@ enum PhysicsArg {
 /// Arguments of `hisrl simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Suspension preset (passive, his-paper, his-paper-precharged, his-classic) or a .toml file.
-    #[arg(long, default_value = "his-paper")]
-    suspension: String,
+    /// Suspension preset (passive, his-paper, his-paper-precharged, his-paper-valves,
+    /// his-classic) or a .toml file; default: a policy's own (pinned), else his-paper.
+    #[arg(long)]
+    suspension: Option<String>,
     /// Road scenario.
     #[arg(long, value_enum)]
     scenario: ScenarioArg,
@@ -149,18 +149,17 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             })
         }
     };
-    let cfg = presets::suspension(&args.suspension)?;
-    let node_names: Vec<String> = HalfCarModel::new(&cfg)?
-        .node_names()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let traj = simulate(&SimulateSpec {
+    let (traj, cfg) = simulate(&SimulateSpec {
         suspension: args.suspension.clone(),
         physics: mode,
         scenario: scenario.clone(),
         controller: args.controller.parse()?,
     })?;
+    let node_names: Vec<String> = HalfCarModel::new(&cfg)?
+        .node_names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
 
     let out = args
         .out

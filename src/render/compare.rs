@@ -55,7 +55,10 @@ pub fn markdown(r: &CompareReport) -> String {
     for key in KEY_METRICS {
         s += &format!("| `{key}` |");
         for l in labels {
-            let st = &r.controllers[l][key];
+            let Some(st) = r.controllers[l].get(key) else {
+                s += " – |";
+                continue;
+            };
             s += &match r.change_vs_uncontrolled.get(l).and_then(|c| c.get(key)) {
                 Some(c) => format!(" {:.4} ({}) |", st.mean, percent(c)),
                 None => format!(" {:.4} [{:.4}, {:.4}] |", st.mean, st.ci95[0], st.ci95[1]),
@@ -204,7 +207,10 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
             (
                 l.clone(),
                 cats.iter()
-                    .map(|k| r.controllers[l][k].mean / reference[k].mean)
+                    .map(|k| match (r.controllers[l].get(k), reference.get(k)) {
+                        (Some(a), Some(b)) => a.mean / b.mean,
+                        _ => f64::NAN,
+                    })
                     .collect(),
             )
         })

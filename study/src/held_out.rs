@@ -205,20 +205,18 @@ impl RoadRuns {
         m
     }
 
-    /// Mean and bootstrap interval of every metric, resampling roads with `seed`.
+    /// Mean and bootstrap interval of every metric, resampling roads with `seed` (a metric
+    /// with a non-finite value on some road is left out).
     pub fn stats(&self, seed: u64) -> BTreeMap<String, Stat> {
         self.keys()
             .into_iter()
-            .map(|k| {
-                let s = bootstrap(&self.column(&k), seed);
-                (k, s)
-            })
+            .filter_map(|k| bootstrap(&self.column(&k), seed).map(|s| (k, s)))
             .collect()
     }
 
     /// The change of every metric against `reference` on the same roads with its paired
-    /// bootstrap interval (resampling roads with `seed`); metrics the reference sums to 0 in are
-    /// left out.
+    /// bootstrap interval (resampling roads with `seed`); metrics whose change is undefined (the
+    /// reference 0 on the resampled roads, or missing) are left out.
     pub fn change_against(&self, reference: &RoadRuns, seed: u64) -> BTreeMap<String, Stat> {
         self.keys()
             .into_iter()

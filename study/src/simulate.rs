@@ -8,7 +8,8 @@ use hisrl_envs::env::{
 };
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::manoeuvre::{ManoeuvreKind, G};
-use hisrl_envs::physics::PhysicsMode;
+use hisrl_envs::physics::{PhysicsMode, SuspensionConfig};
+use hisrl_envs::presets;
 use hisrl_envs::roads::{Coherence, Iso8608Class};
 use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
 
@@ -18,8 +19,9 @@ use crate::StudyError;
 /// What to simulate.
 #[derive(Clone, Debug)]
 pub struct SimulateSpec {
-    /// Suspension preset name or `.toml` path.
-    pub suspension: String,
+    /// Suspension preset name or `.toml` path; `None`: a policy's pinned suspension, else
+    /// [`DEFAULT_SUSPENSION`].
+    pub suspension: Option<String>,
     /// Physics model.
     pub physics: PhysicsMode,
     /// Road, speed, duration.
@@ -28,9 +30,16 @@ pub struct SimulateSpec {
     pub controller: ControllerName,
 }
 
+/// The suspension simulated when none is asked for and no policy pins one.
+pub const DEFAULT_SUSPENSION: &str = "his-paper";
+
 /// The env of one run of `scenario` (no initial noise, no early termination): road kind and
 /// geometry from the scenario, observation and actions from `base`.
-fn scenario_config(spec: &SimulateSpec, base: Option<&EnvConfig>) -> (EnvConfig, EpisodeSpec) {
+fn scenario_config(
+    spec: &SimulateSpec,
+    suspension: &str,
+    base: Option<&EnvConfig>,
+) -> (EnvConfig, EpisodeSpec) {
     let scenario = &spec.scenario;
     let flat = |speed| EpisodeSpec {
         class: Iso8608Class::C,
@@ -75,7 +84,7 @@ fn scenario_config(spec: &SimulateSpec, base: Option<&EnvConfig>) -> (EnvConfig,
     let cfg = EnvConfig {
         id: "simulate".into(),
         description: String::new(),
-        suspension: spec.suspension.clone(),
+        suspension: suspension.into(),
         physics: spec.physics,
         road: RoadSpec {
             kind,
@@ -106,20 +115,31 @@ fn scenario_config(spec: &SimulateSpec, base: Option<&EnvConfig>) -> (EnvConfig,
     (cfg, episode)
 }
 
-/// Runs `spec`: the recorded trajectory, its metrics and the circuits' fluid contents.
-pub fn simulate(spec: &SimulateSpec) -> Result<Trajectory, StudyError> {
+/// Runs `spec`: the recorded trajectory, its metrics and the circuits' fluid contents, and the
+/// suspension it ran.
+pub fn simulate(spec: &SimulateSpec) -> Result<(Trajectory, SuspensionConfig), StudyError> {
     spec.scenario.validate()?;
     let pinned = match &spec.controller {
-        ControllerName::Policy(p) => controllers::load_policy_file(p)?.env.map(|e| e.config),
+        ControllerName::Policy(p) => controllers::load_policy_file(p)?.env,
         _ => None,
     };
-    let (cfg, episode) = scenario_config(spec, pinned.as_ref());
-    let mut env = HalfCarEnv::new(cfg)?;
+    let suspension = match (&spec.suspension, &pinned) {
+        (Some(name), _) => presets::suspension(name)?,
+        (None, Some(p)) => p.suspension.clone(),
+        (None, None) => presets::suspension(DEFAULT_SUSPENSION)?,
+    };
+    let name = spec
+        .suspension
+        .clone()
+        .unwrap_or_else(|| suspension.name.clone());
+    let (cfg, episode) = scenario_config(spec, &name, pinned.as_ref().map(|p| &p.config));
+    let mut env = HalfCarEnv::with_suspension(cfg, suspension.clone())?;
     let mut c = controllers::build(&spec.controller, &env, None)?;
     let rec = run_episode(&mut env, c.as_mut(), episode, true)?;
-    Ok(Trajectory {
+    let trajectory = Trajectory {
         rows: rec.rows,
         metrics: rec.summary.metrics,
         circuit_contents: rec.circuit_contents,
-    })
+    };
+    Ok((trajectory, suspension))
 }

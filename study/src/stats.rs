@@ -26,15 +26,19 @@ pub struct Stat {
 }
 
 /// The 2.5 and 97.5 percentiles of `n`-road resamples of `statistic` (seeded), around the
-/// statistic of all roads.
-fn percentile_bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64) -> Stat {
+/// statistic of all roads; `None` when the statistic is not finite on all roads or on any
+/// resample (a relative change of a metric that is 0 on the resampled roads).
+fn percentile_bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64) -> Option<Stat> {
     let all: Vec<usize> = (0..n).collect();
     let mean = statistic(&all);
+    if !mean.is_finite() {
+        return None;
+    }
     if n < 2 {
-        return Stat {
+        return Some(Stat {
             mean,
             ci95: [mean, mean],
-        };
+        });
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut idx = vec![0; n];
@@ -44,16 +48,20 @@ fn percentile_bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64
             statistic(&idx)
         })
         .collect();
+    if !values.iter().all(|v| v.is_finite()) {
+        return None;
+    }
     values.sort_by(f64::total_cmp);
-    Stat {
+    Some(Stat {
         mean,
         // the 50th smallest and the 50th largest of 2 000: 2.5 % in each tail
         ci95: [values[TAIL - 1], values[RESAMPLES - TAIL]],
-    }
+    })
 }
 
-/// Mean of `values` with its bootstrap interval.
-pub fn bootstrap(values: &[f64], seed: u64) -> Stat {
+/// Mean of `values` with its bootstrap interval; `None` when a value is not finite or there
+/// are none.
+pub fn bootstrap(values: &[f64], seed: u64) -> Option<Stat> {
     percentile_bootstrap(values.len(), seed, |idx| {
         idx.iter().map(|&i| values[i]).sum::<f64>() / idx.len() as f64
     })
@@ -61,16 +69,16 @@ pub fn bootstrap(values: &[f64], seed: u64) -> Stat {
 
 /// Relative change of the mean of `x` against the mean of `reference` over the same roads,
 /// `Σ x / Σ ref − 1` (negative: lower than the reference), with the paired bootstrap interval;
-/// `None` when the lengths differ or the reference sums to 0.
+/// `None` when the lengths differ, there are no roads, or the reference sums to 0 on all roads
+/// or on any resample (the change is then undefined: a metric that is 0 on most roads).
 pub fn paired_change(x: &[f64], reference: &[f64], seed: u64) -> Option<Stat> {
-    if x.len() != reference.len() || reference.iter().sum::<f64>() == 0.0 {
+    if x.len() != reference.len() {
         return None;
     }
-    let s = percentile_bootstrap(x.len(), seed, |idx| {
+    percentile_bootstrap(x.len(), seed, |idx| {
         let den: f64 = idx.iter().map(|&i| reference[i]).sum();
         idx.iter().map(|&i| x[i]).sum::<f64>() / den - 1.0
-    });
-    s.mean.is_finite().then_some(s)
+    })
 }
 
 #[cfg(test)]
@@ -93,7 +101,7 @@ mod tests {
             "{paired:?}"
         );
         // unpaired, the two means' intervals overlap: the difference would look uncertain
-        let (a, b) = (bootstrap(&x, 1), bootstrap(&reference, 2));
+        let (a, b) = (bootstrap(&x, 1).unwrap(), bootstrap(&reference, 2).unwrap());
         assert!(a.ci95[1] > b.ci95[0], "{a:?} {b:?}");
     }
 
@@ -103,5 +111,11 @@ mod tests {
         assert!(paired_change(&[1.0, 2.0], &[1.0], 1).is_none());
         let one = paired_change(&[2.0], &[1.0], 1).unwrap();
         assert_eq!((one.mean, one.ci95), (1.0, [1.0, 1.0]));
+        // zero on nine roads of ten: most resamples divide by 0, so no interval, never a NaN
+        let mut rare = vec![0.0; 10];
+        rare[3] = 0.2;
+        assert!(paired_change(&rare, &rare, 1).is_none());
+        assert!(bootstrap(&[], 1).is_none());
+        assert!(bootstrap(&[1.0, f64::NAN], 1).is_none());
     }
 }

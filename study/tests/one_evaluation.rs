@@ -14,7 +14,9 @@ fn shipped() -> PathBuf {
 
 #[test]
 fn compare_eval_and_the_final_compare_agree_to_the_bit() {
-    let roads = HeldOutRoads::test(3).unwrap();
+    // 8 roads: enough that two bootstrap seeds give two intervals (on 3 roads the 2 000
+    // resamples' order statistics coincide whatever the seed, and the test could not fail)
+    let roads = HeldOutRoads::test(8).unwrap();
     let eval = evaluate(&EvalSpec {
         checkpoint: shipped(),
         env: None,
@@ -23,7 +25,7 @@ fn compare_eval_and_the_final_compare_agree_to_the_bit() {
         roads,
     })
     .unwrap();
-    let mut last = CompareSpec::for_policy(shipped(), 3).unwrap();
+    let mut last = CompareSpec::for_policy(shipped(), 8).unwrap();
     (last.scenarios, last.record) = (false, false);
     let final_compare = compare(&last).unwrap();
     // the policy third here, second in `eval`, last in the final comparison

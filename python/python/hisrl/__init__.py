@@ -8,7 +8,7 @@ vectorization_mode="vector_entry_point")`` the native :class:`HalfCarVectorEnv`.
 
 from hisrl._native import TEST_SEEDS, VALIDATION_SEEDS, __version__, env_ids
 from hisrl.env import HalfCarEnv
-from hisrl.evaluate import evaluate, paired_change
+from hisrl.evaluate import bootstrap, compare, evaluate, paired_change
 from hisrl.policy import Policy
 from hisrl.registration import register_envs
 from hisrl.vector import HalfCarVectorEnv
@@ -20,6 +20,8 @@ __all__ = [
     "TEST_SEEDS",
     "VALIDATION_SEEDS",
     "__version__",
+    "bootstrap",
+    "compare",
     "env_ids",
     "evaluate",
     "paired_change",

@@ -2,6 +2,7 @@
 
 import numpy as np
 import numpy.typing as npt
+from collections.abc import Callable
 from typing import Any
 
 __version__: str
@@ -11,6 +12,26 @@ VALIDATION_SEEDS: tuple[int, int]
 def env_ids() -> list[str]: ...
 def rust_vector_steps_per_second(env_id: str, num_envs: int, threads: int, seconds: float) -> float: ...
 def rust_single_steps_per_second(env_id: str, seconds: float) -> float: ...
+def bootstrap(values: list[float], seed: int) -> tuple[float, float, float] | None: ...
+def paired_change(
+    values: list[float], baseline: list[float], seed: int
+) -> tuple[float, float, float] | None: ...
+def evaluate(
+    env_id: str,
+    act: Callable[[npt.NDArray[np.float32]], npt.NDArray[np.float32]] | None,
+    episodes: int,
+    first_seed: int,
+    overrides: list[str] = ...,
+) -> list[tuple[float, int, dict[str, float], str | None]]: ...
+def compare(
+    env_id: str | None,
+    overrides: list[str],
+    baselines: str,
+    policies: list[str],
+    episodes: int,
+    first_seed: int,
+    scenarios: bool,
+) -> str: ...
 
 class NativeEnv:
     def __init__(self, env_id: str, overrides: list[str] = ...) -> None: ...

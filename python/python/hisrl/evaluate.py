@@ -1,19 +1,24 @@
-"""Evaluation on held-out roads from Python, as ``hisrl compare`` runs it.
+"""Evaluation on held-out roads from Python, through the same Rust runner and bootstrap as
+``hisrl compare`` and ``hisrl eval``: the same policy on the same roads gets the same means and
+the same intervals here as there.
 
 ``evaluate`` runs any Python policy (``act(obs[1, d]) -> action``; an SB3 model's
 ``predict``, a :class:`hisrl.Policy`) over the held-out roads ``first_seed, first_seed + 1,
-…`` (classes cycled, speeds spread over the env's range), by default the test roads.
-``paired_change`` gives the change of a metric against a baseline on the same roads with a
-paired bootstrap 95 % interval.
+…`` (classes cycled, speeds spread over the env's range), by default the test roads; with
+``act=None`` it runs the env's suspension uncontrolled. ``paired_change`` gives the change of a
+metric against a baseline on the same roads with a paired bootstrap 95 % interval;
+``bootstrap`` the mean with its interval; ``compare`` the whole report of ``hisrl compare``.
 """
 
+import json
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 import numpy as np
 
+from hisrl import _native
 from hisrl._native import TEST_SEEDS
-from hisrl.env import HalfCarEnv
+from hisrl.overrides import to_overrides
 
 TEST_FIRST_SEED = TEST_SEEDS[0]
 """The first test road seed (10⁹): roads never used for training or tuning."""
@@ -21,40 +26,77 @@ TEST_FIRST_SEED = TEST_SEEDS[0]
 
 def evaluate(
     env_id: str,
-    act: Callable[[np.ndarray], Any],
+    act: Callable[[np.ndarray], Any] | None,
     episodes: int = 10,
     first_seed: int = TEST_FIRST_SEED,
     overrides: Iterable[str] | Mapping[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
-    """One summary per held-out episode: ``{"r", "l", "metrics"}`` (``metrics`` as in
-    ``hisrl compare``), with ``act`` called on each observation (shape ``[1, obs_dim]``)."""
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    env = HalfCarEnv(env_id, overrides)
-    out = []
-    for k in range(episodes):
-        obs, _ = env.reset(options={"held_out": {"first_seed": first_seed, "episodes": episodes, "index": k}})
-        while True:
-            action = np.asarray(act(obs[None, :]), dtype=np.float32).reshape(env.action_space.shape)
-            obs, _, terminated, truncated, info = env.step(np.clip(action, -1.0, 1.0))
-            if terminated or truncated:
-                out.append(info["episode_metrics"])
-                break
-    return out
+    """One summary per held-out episode: ``{"r", "l", "metrics", "terminated_by"}``
+    (``metrics`` as in ``hisrl compare``; ``terminated_by`` the reason of an early end, or
+    ``None``), with ``act`` called on each observation (shape ``[1, obs_dim]``; its action is
+    clipped to [−1, 1]), or the uncontrolled suspension when ``act`` is ``None``."""
+
+    def flat(obs: np.ndarray) -> np.ndarray:
+        assert act is not None
+        return np.ascontiguousarray(np.asarray(act(obs), dtype=np.float32).reshape(-1))
+
+    rows = _native.evaluate(
+        env_id,
+        None if act is None else flat,
+        episodes,
+        first_seed,
+        to_overrides(overrides, {}),
+    )
+    return [{"r": r, "l": n, "metrics": m, "terminated_by": why} for r, n, m, why in rows]
 
 
 def paired_change(
-    values: Iterable[float], baseline: Iterable[float], resamples: int = 10_000, seed: int = 0
+    values: Iterable[float], baseline: Iterable[float], seed: int = TEST_FIRST_SEED
 ) -> dict[str, float]:
-    """Relative change of the mean of ``values`` against ``baseline`` (paired by road), with a
-    paired bootstrap 95 % interval: ``{"change", "low", "high"}`` (fractions, −0.3 = −30 %)."""
-    a, b = np.asarray(list(values), dtype=float), np.asarray(list(baseline), dtype=float)
-    if a.shape != b.shape or a.size == 0:
+    """Relative change ``Σ values / Σ baseline − 1`` over the same roads (paired by road), with
+    its paired bootstrap 95 % interval: ``{"change", "low", "high"}`` (fractions, −0.3 = −30 %).
+    ``seed`` is the first road seed of the roads (as every hisrl study seeds its bootstrap)."""
+    a, b = [float(v) for v in values], [float(v) for v in baseline]
+    if len(a) != len(b) or not a:
         raise ValueError("values and baseline must be non-empty and of the same length")
-    if not np.all(b > 0):
-        raise ValueError("the baseline must be positive on every road for a relative change")
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, a.size, size=(resamples, a.size))
-    ratios = a[idx].mean(axis=1) / b[idx].mean(axis=1) - 1.0
-    low, high = np.quantile(ratios, [0.025, 0.975])
-    return {"change": float(a.mean() / b.mean() - 1.0), "low": float(low), "high": float(high)}
+    out = _native.paired_change(a, b, seed)
+    if out is None:
+        raise ValueError(
+            "the baseline sums to 0 on the roads or on a resample of them: a relative change is "
+            "undefined"
+        )
+    change, low, high = out
+    return {"change": change, "low": low, "high": high}
+
+
+def bootstrap(values: Iterable[float], seed: int = TEST_FIRST_SEED) -> dict[str, float]:
+    """Mean of ``values`` with its 95 % bootstrap interval: ``{"mean", "low", "high"}``."""
+    out = _native.bootstrap([float(x) for x in values], seed)
+    if out is None:
+        raise ValueError("values must be non-empty and finite")
+    mean, low, high = out
+    return {"mean": mean, "low": low, "high": high}
+
+
+def compare(
+    env_id: str | None = None,
+    policies: Iterable[str] = (),
+    baselines: str = "uncontrolled,passive-car,skyhook,groundhook,lqr",
+    episodes: int = 10,
+    first_seed: int = TEST_FIRST_SEED,
+    overrides: Iterable[str] | Mapping[str, Any] | None = None,
+    scenarios: bool = True,
+) -> dict[str, Any]:
+    """The report of ``hisrl compare`` (the object of its ``compare.json``): ``policies`` are
+    policy files or checkpoint directories; with one, the env is the one pinned in it."""
+    text = _native.compare(
+        env_id,
+        to_overrides(overrides, {}),
+        baselines,
+        [str(p) for p in policies],
+        episodes,
+        first_seed,
+        scenarios,
+    )
+    report: dict[str, Any] = json.loads(text)
+    return report
