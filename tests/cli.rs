@@ -418,26 +418,37 @@ fn compare_writes_json_markdown_and_plots_with_cis() {
 #[test]
 fn simulate_with_a_controller_records_its_forces() {
     let dir = tempfile::tempdir().unwrap();
-    let o = hisrl(&[
-        "simulate",
-        "--suspension",
-        "passive",
-        "--scenario",
-        "bump-right",
-        "--controller",
-        "skyhook",
-        "--duration",
-        "1",
-        "--out",
-        dir.path().to_str().unwrap(),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(v["controller"], "skyhook");
+    let run = |controller: &str| -> serde_json::Value {
+        let out = dir.path().join(controller);
+        let o = hisrl(&[
+            "simulate",
+            "--suspension",
+            "passive",
+            "--scenario",
+            "bump-right",
+            "--controller",
+            controller,
+            "--duration",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (none, sky) = (run("uncontrolled"), run("skyhook"));
+    assert_eq!(sky["controller"], "skyhook");
+    // the uncontrolled car does no actuator work; skyhook does, and damps the roll the
+    // one-sided bump excites (measured −28 %: a controller that were dropped would fail this)
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    assert_eq!(f(&none, "energy_j"), 0.0);
+    assert!(f(&sky, "energy_j") > 10.0, "{sky}");
     assert!(
-        v["energy_j"].as_f64().unwrap() > 0.0,
-        "the actuator did work"
+        f(&sky, "peak_roll") < 0.8 * f(&none, "peak_roll"),
+        "{} vs {}",
+        f(&sky, "peak_roll"),
+        f(&none, "peak_roll")
     );
 }
 
@@ -474,7 +485,23 @@ fn bench_all_has_a_row_per_registered_env_with_its_integrator_work() {
         ] {
             assert!(r[key].as_f64().unwrap() > 0.0, "{key} of {}", r["env"]);
         }
-        assert!(r["env_nonlinear_rejected_per_step"].as_f64().unwrap() >= 0.0);
+        // error control rejects a few trial steps, never most of them
+        let (sub, rejected) = (
+            r["env_nonlinear_substeps_per_step"].as_f64().unwrap(),
+            r["env_nonlinear_rejected_per_step"].as_f64().unwrap(),
+        );
+        assert!(sub >= 1.0 && rejected < 0.5 * sub, "{r}");
+        // the precharged HIS runs on the exponential step, the 1-atm networks on RK4, whose
+        // stability cap (0.46 ms on his-paper) forces at least 5 ms / 0.46 ms sub-steps
+        let (id, method) = (
+            r["env"].as_str().unwrap(),
+            r["env_nonlinear_integrator"].as_str().unwrap(),
+        );
+        if id.starts_with("HisClassic") {
+            assert_eq!(method, "exponential", "{r}");
+        } else if id.starts_with("HisPaper") {
+            assert!(method == "rk4" && sub >= 10.0, "{r}");
+        }
     }
 }
 

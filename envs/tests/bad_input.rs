@@ -48,22 +48,30 @@ fn invalid_ids_and_overrides_name_the_field() {
         e.contains("env id") && e.contains("HisPaper-Active-v0"),
         "{e}"
     );
+    // the cause, not the top line (which echoes the overrides given): it names the bad key,
+    // where it is, and what is accepted there
+    let cause = |e: &hisrl_envs::ConfigError| {
+        std::error::Error::source(e).map_or(String::new(), |s| s.to_string())
+    };
     let e = make("HisPaper-Active-v0", &["reward.w_ac=2".into()]).unwrap_err();
-    let chain = format!(
-        "{e}: {}",
-        std::error::Error::source(&e).map_or(String::new(), |s| s.to_string())
+    let why = cause(&e);
+    assert!(
+        why.contains("unknown field `w_ac`") && why.contains("`w_acc`") && why.contains("reward"),
+        "{why}"
     );
-    assert!(chain.contains("w_ac"), "{chain}");
     let e = make("HisPaper-Active-v0", &["reward.w_acc=-1".into()])
         .unwrap_err()
         .to_string();
     assert!(e.contains("reward.w_acc"), "{e}");
     let e = make("HisPaper-Active-v0", &["road.classes=['Q']".into()]).unwrap_err();
-    let chain = format!(
-        "{e}: {}",
-        std::error::Error::source(&e).map_or(String::new(), |s| s.to_string())
+    let why = cause(&e);
+    assert!(
+        why.contains("unknown variant `Q`")
+            && why.contains("`A`")
+            && why.contains("`H`")
+            && why.contains("road.classes"),
+        "{why}"
     );
-    assert!(chain.contains("Q"), "{chain}");
     let e = make("HisPaper-Active-v0", &["noequals".into()])
         .unwrap_err()
         .to_string();

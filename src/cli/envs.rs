@@ -57,8 +57,21 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
     };
     let w = &cfg.reward;
     let reward = format!(
-        "r = -{} * ({} a_w^2 + {} ({} roll_acc_w)^2 + {} sum s_i^2 + {} sum (F_dyn/F_t0)^2 + {} sum (u/F_max)^2)",
-        w.scale, w.w_acc, w.w_roll, w.k_rx, w.w_travel, w.w_tyre, w.w_force
+        "r = -{} * ({} a_w^2 + {} ({} roll_acc_w)^2 + {} sum s_i^2 + {} sum (F_dyn/F_t0)^2 + {} sum (u/F_max)^2 + {} theta^2 + {} sum ((u_t - u_t-1)/F_max)^2){}",
+        w.scale,
+        w.w_acc,
+        w.w_roll,
+        w.k_rx,
+        w.w_travel,
+        w.w_tyre,
+        w.w_force,
+        w.w_roll_angle,
+        w.w_rate,
+        if w.charge_remaining {
+            "; an early end charges its step's cost for every step left"
+        } else {
+            ""
+        }
     );
     if args.json {
         let report = serde_json::json!({

@@ -14,7 +14,8 @@ use super::CliError;
 /// Arguments of `hisrl frf`.
 #[derive(Debug, Args)]
 pub struct FrfArgs {
-    /// Suspension preset (passive, his-paper, his-paper-precharged, his-classic) or a .toml file.
+    /// Suspension preset (passive, his-paper, his-paper-precharged, his-paper-valves,
+    /// his-classic) or a .toml file.
     #[arg(long, default_value = "his-paper")]
     suspension: String,
     /// Output directory (created).

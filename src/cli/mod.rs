@@ -100,7 +100,7 @@ pub enum CliError {
     },
     /// A study could not be run (exit code 2 when the input is at fault).
     #[error(transparent)]
-    Study(hisrl::study::StudyError),
+    Study(Box<hisrl::study::StudyError>),
     /// A policy file that cannot be used (exit code 2).
     #[error(transparent)]
     Policy(hisrl::envs::policy::PolicyError),
@@ -146,7 +146,7 @@ impl From<hisrl::study::StudyError> for CliError {
         match e {
             hisrl::study::StudyError::Config(c) => Self::Config(c),
             hisrl::study::StudyError::Policy(p) => Self::Policy(p),
-            other => Self::Study(other),
+            other => Self::Study(Box::new(other)),
         }
     }
 }

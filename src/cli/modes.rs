@@ -9,7 +9,8 @@ use super::CliError;
 /// Arguments of `hisrl modes`.
 #[derive(Debug, Args)]
 pub struct ModesArgs {
-    /// Suspension preset (passive, his-paper, his-paper-precharged, his-classic) or a .toml file.
+    /// Suspension preset (passive, his-paper, his-paper-precharged, his-paper-valves,
+    /// his-classic) or a .toml file.
     #[arg(long, default_value = "his-paper")]
     suspension: String,
     /// Print one JSON object on stdout instead of a table.

@@ -22,7 +22,7 @@ pub struct RoadArgs {
     /// Profile length [m] (at least 2 000 m so the fit has segments of ≥ 200 m to average).
     #[arg(long, default_value_t = 5000.0, allow_negative_numbers = true)]
     length: f64,
-    /// Sample spacing [m] (the generator grid).
+    /// Sample spacing [m] (the generator grid), 0.001 to 0.1.
     #[arg(long, default_value_t = Iso8608Config::default().dx, allow_negative_numbers = true)]
     dx: f64,
     /// Seed of the profile.
@@ -53,7 +53,13 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
     };
     // 2 000 m for the fit's segments; at most 10⁷ samples per track (160 MB for both)
     within("--length", args.length, 2000.0, 1e6, "[2000, 1 000 000] m")?;
-    within("--dx", args.dx, 1e-3, 1.0, "[0.001, 1] m")?;
+    within(
+        "--dx",
+        args.dx,
+        1e-3,
+        0.1,
+        "[0.001, 0.1] m (the profile must resolve 2 cycles/m)",
+    )?;
     if args.length / args.dx > MAX_ROAD_SAMPLES {
         return Err(ConfigError::OutOfRange {
             field: "--length/--dx".into(),

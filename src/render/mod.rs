@@ -3,3 +3,4 @@
 pub mod compare;
 pub mod eval;
 pub mod paper;
+pub mod simulate;

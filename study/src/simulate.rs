@@ -109,7 +109,6 @@ fn scenario_config(
             control_dt: base.map_or(EpisodeConfig::default().control_dt, |b| {
                 b.episode.control_dt
             }),
-            ..EpisodeConfig::default()
         },
     };
     (cfg, episode)
