@@ -68,7 +68,7 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
         w.w_roll_angle,
         w.w_rate,
         if w.charge_remaining {
-            "; an early end charges its step's cost for every step left"
+            "; an early end charges, for every step left, its step's cost or w_travel * travel_limit^2, whichever is larger"
         } else {
             ""
         }

@@ -226,8 +226,8 @@ pub fn load_policy_file(path: &Path) -> Result<PolicyFile, StudyError> {
 /// `env`/`set` asked for: the env pinned in the file, rebuilt exactly (a note when today's
 /// preset of that name differs), or — for a file written before pinning — its id from today's
 /// registry. Otherwise the env asked for (`set` alone: the policy's own overrides, then `set`;
-/// with `env`: that id with `set`), which must be the pinned one (same hash) unless
-/// `allow_mismatch`.
+/// with `env`: that id with `set`), which must be the pinned one (equal field by field) unless
+/// `allow_mismatch`; `notes` gets what the reader should know.
 pub fn policy_env(
     file: &PolicyFile,
     path: &Path,

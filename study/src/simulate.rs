@@ -12,6 +12,7 @@ use hisrl_envs::physics::{PhysicsMode, SuspensionConfig};
 use hisrl_envs::presets;
 use hisrl_envs::roads::{Coherence, Iso8608Class};
 use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
+use hisrl_envs::ConfigError;
 
 use crate::controllers::{self, ControllerName};
 use crate::StudyError;
@@ -118,6 +119,14 @@ fn scenario_config(
 /// suspension it ran.
 pub fn simulate(spec: &SimulateSpec) -> Result<(Trajectory, SuspensionConfig), StudyError> {
     spec.scenario.validate()?;
+    if spec.controller == ControllerName::PassiveCar {
+        return Err(ConfigError::Override {
+            entry: "controller=passive-car".into(),
+            reason: "the passive car is a compare baseline; simulate it with --suspension passive"
+                .into(),
+        }
+        .into());
+    }
     let pinned = match &spec.controller {
         ControllerName::Policy(p) => controllers::load_policy_file(p)?.env,
         _ => None,
