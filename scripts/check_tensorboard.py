@@ -3,7 +3,7 @@
 
 Usage: pip install tensorboard && python3 scripts/check_tensorboard.py out/train/runs/ppo-default
 
-Exits non-zero when a tag that learning.md requires is missing or the files do not parse.
+Exits non-zero when a tag that docs/learning.md requires is missing or the files do not parse.
 """
 import sys
 

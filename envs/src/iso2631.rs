@@ -222,13 +222,13 @@ mod tests {
     const WE: [(f64, f64); 3] = [(1.0, 0.8798), (4.0, 0.2531), (10.0, 0.1002)];
 
     #[test]
-    fn the_test_vectors_of_road_md_hold_at_200_hz_and_1_khz() {
+    fn the_iso_2631_test_vectors_hold_at_200_hz_and_1_khz() {
         for fs in [200.0, 1000.0] {
             for (w, table) in [(Weighting::Wk, &WK[..]), (Weighting::We, &WE[..])] {
                 let filter = WeightingFilter::new(w, fs);
                 for &(f, expected) in table {
                     let g = filter.gain(f);
-                    // ±2 % at the sample rate used (road.md)
+                    // ±2 % at the sample rate used (docs/evaluation.md#metrics)
                     assert!(
                         (g / expected - 1.0).abs() < 0.02,
                         "{w:?} at {f} Hz, fs {fs}: {g}"

@@ -1,4 +1,4 @@
-//! The metrics of `road.md`, accumulated step by step from [`Signals`]: ISO 2631-1 weighted
+//! The metrics of `docs/evaluation.md#metrics`, accumulated step by step from [`Signals`]: ISO 2631-1 weighted
 //! comfort figures (Wk, We, VDV), peaks and RMS values, dynamic tyre load, contact loss and
 //! cavitation shares, pressure extremes and actuator energy; under lateral load the steady and
 //! peak roll, the peak roll rate and the load transfer ratio.
@@ -48,7 +48,7 @@ pub struct MetricsAccumulator {
 /// where a suspension force only shakes the body and wears the actuator.
 pub const CHATTER_HZ: f64 = 20.0;
 
-/// The summary metrics of one run (JSON keys of `road.md`).
+/// The summary metrics of one run (JSON keys of `docs/evaluation.md#metrics`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Metrics {
     /// RMS of the Wk-weighted body heave acceleration [m/s²].

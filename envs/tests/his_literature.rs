@@ -1,4 +1,4 @@
-//! The retuned `his-classic` does what the HIS literature reports (his-literature.md): heave
+//! The retuned `his-classic` does what the HIS literature reports (`docs/his-literature.md`): heave
 //! ride about equal to the conventional car, a roll mode carried by the accumulators with a
 //! damping ratio of 0.3–0.5. Ride is checked on held-out roads (seeds 10⁹…; the preset was
 //! tuned on seeds 1–6).

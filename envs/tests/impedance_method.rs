@@ -1,4 +1,4 @@
-//! The impedance method (`physics.md`, an independent check of the hydraulics): the frequency
+//! The impedance method (`docs/physics.md`, an independent check of the hydraulics): the frequency
 //! responses of the state-space linearisation match those of the frequency-domain impedance
 //! assembly within 2 % below 20 Hz for every HIS preset, and a wrong area sign is caught.
 use hisrl_envs::physics::{impedance_response, HalfCarModel, SuspensionConfig};

@@ -1,4 +1,4 @@
-//! Integrator convergence (`physics.md` › Numerics): at the default step settings the bump
+//! Integrator convergence (`docs/physics.md` › Numerics): at the default step settings the bump
 //! scenario peak metrics, and the rms figures of random roads for every preset that does not
 //! cavitate, stay within 1 % of a conventional fixed-step RK4 reference at 1e-5 s (roads: 2e-5 s),
 //! at least 10× finer than any default sub-step (those are capped at 2.5/ρ₀ ≈ 0.46 ms for

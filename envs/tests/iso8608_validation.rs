@@ -1,4 +1,4 @@
-//! The validation list of `road.md` for ISO 8608 profiles, for every class A–H.
+//! The validation list of `docs/road.md` for ISO 8608 profiles, for every class A–H.
 //!
 //! How the classic generator mistakes fail here:
 //! - angular-form constants (`G_d(Ω₀)` used as `G_d(n₀)`, a factor ≈ 1/16 = −12 dB): every band

@@ -1,4 +1,4 @@
-//! Lateral load (`physics.md`, cornering and fishhook): the steady roll of the passive car
+//! Lateral load (`docs/physics.md`, cornering and fishhook): the steady roll of the passive car
 //! matches the statics written out by hand, the retuned HIS rolls at most 0.67× the passive
 //! car in a 0.4 g turn, and a fishhook converges like the bumps while fluid content and the
 //! pressure floor hold.

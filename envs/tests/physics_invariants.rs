@@ -1,4 +1,4 @@
-//! The invariants of `physics.md` › Invariants, each a test, for every preset.
+//! The invariants of `docs/physics.md` › Invariants, each a test, for every preset.
 use hisrl_envs::physics::{
     HalfCarModel, Inputs, Integrator, PhysicsMode, Simulator, StepSettings, SuspensionConfig,
 };

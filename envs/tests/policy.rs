@@ -16,7 +16,7 @@ fn single(w: [f32; 4]) -> QnnPolicy {
     QnnPolicy::from_file(f, "test")
 }
 
-/// `(a,b,c,d) ⊗ (e,f,g,h)` as written in `learning.md`.
+/// `(a,b,c,d) ⊗ (e,f,g,h)` as written in `docs/learning.md`.
 fn hamilton(w: [f32; 4], x: [f32; 4]) -> [f32; 4] {
     let ([a, b, c, d], [e, f, g, h]) = (w, x);
     [

@@ -1,4 +1,4 @@
-//! The quaternion layer tests of `learning.md`, and parity of the burn network with the frozen
+//! The quaternion layer tests of `docs/learning.md`, and parity of the burn network with the frozen
 //! plain-Rust policy.
 use burn::module::Module;
 use burn::tensor::{Device, Tensor, TensorData};

@@ -1,7 +1,7 @@
 //! The half-car suspension-control environment (the passive car and every HIS layout).
 //!
 //! # Description
-//! A roll-plane half car (passive or HIS suspension, `physics.md`) drives over an ISO 8608
+//! A roll-plane half car (passive or HIS suspension, `docs/physics.md`) drives over an ISO 8608
 //! road or the paper's bump at 200 Hz control; the agent adds strut forces (active) or sets
 //! valve openings (semi-active) to improve ride comfort without using up the suspension travel.
 //!

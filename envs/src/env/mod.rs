@@ -125,7 +125,7 @@ pub struct EpisodeSummary {
     pub episode_return: f64,
     /// Steps taken.
     pub length: usize,
-    /// The metrics of `road.md`.
+    /// The metrics of `docs/evaluation.md#metrics`.
     pub metrics: Metrics,
 }
 

@@ -1,4 +1,4 @@
-//! The Hamilton block weight of a quaternion layer (`learning.md`): rows are input
+//! The Hamilton block weight of a quaternion layer (`docs/learning.md`): rows are input
 //! components, columns output components, blocks `[n_in, n_out]`:
 //!
 //! ```text
