@@ -941,7 +941,10 @@ fn inputs_that_imply_huge_memory_or_time_are_refused_before_they_are_spent() {
             &["road", "--length", "1e12"],
             "`--length` must be in [2000, 1 000 000] m",
         ),
-        (&["road", "--dx", "1e-9"], "`--dx` must be in [0.001, 0.1] m"),
+        (
+            &["road", "--dx", "1e-9"],
+            "`--dx` must be in [0.001, 0.1] m",
+        ),
         (
             &["frf", "--points", "1000000000"],
             "`--points` must be in 2 to 100 000",

@@ -23,6 +23,23 @@ fn hisrl_in(cwd: &Path, args: &[&str]) -> Output {
     o
 }
 
+/// `simulate` of the right-wheel bump for half a second under `controller`, into `out`.
+fn simulate_in(cwd: &Path, controller: &str, out: &str) -> Output {
+    let s = [
+        "simulate",
+        "--scenario",
+        "bump-right",
+        "--duration",
+        "0.5",
+        "--controller",
+        controller,
+        "--out",
+        out,
+        "--json",
+    ];
+    hisrl_in(cwd, &s)
+}
+
 /// An untrained policy pinned to env `id` (64 → 64 hidden), written to `path`.
 fn policy_for(id: &str, path: &Path) {
     let env = make(id, &[]).unwrap();
@@ -66,20 +83,7 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             "--json",
         ];
         hisrl_in(dir, &e);
-        let controller = format!("policy:{p}");
-        let s = [
-            "simulate",
-            "--scenario",
-            "bump-right",
-            "--duration",
-            "0.5",
-            "--controller",
-            &controller,
-            "--out",
-            &out("simulate"),
-            "--json",
-        ];
-        hisrl_in(dir, &s);
+        simulate_in(dir, &format!("policy:{p}"), &out("simulate"));
         hisrl_in(dir, &["bench", "--env", id, "--seconds", "0.01", "--json"]);
         hisrl_in(dir, &["soak", "--env", id, "--steps", "50", "--json"]);
     }
@@ -111,20 +115,8 @@ fn shipped_checkpoints_and_configs_are_found_from_outside_the_checkout() {
             ],
         );
         // `simulate` runs a policy on its pinned env's observation, whatever the suspension
-        let controller = format!("policy:{shipped}/policy.json");
         let out = dir.join("simulate").join(run).display().to_string();
-        let s = [
-            "simulate",
-            "--scenario",
-            "bump-right",
-            "--duration",
-            "0.5",
-            "--controller",
-            &controller,
-            "--out",
-            &out,
-        ];
-        hisrl_in(dir, &s);
+        simulate_in(dir, &format!("policy:{shipped}/policy.json"), &out);
     }
     let out = dir.join("paper").display().to_string();
     hisrl_in(dir, &["paper", "--out", &out, "--json"]);

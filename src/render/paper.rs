@@ -311,6 +311,8 @@ mod tests {
 
     use super::*;
 
+    /// Results with `peaks[config] = [peak_body, peak_wheel_l, peak_wheel_r]` in both bump
+    /// scenarios, and `rms_acc_w` 1 everywhere.
     fn results(peaks: [[f64; 3]; 4]) -> Results {
         let mut r: Results = BTreeMap::new();
         for s in ["bump-both", "bump-right", "road-C"] {
@@ -327,6 +329,33 @@ mod tests {
             }
         }
         r
+    }
+
+    #[test]
+    fn absolute_heights_are_anchored_on_the_passive_bump_both_peaks() {
+        let t = peak_table(&results([
+            [0.05, 0.10, 0.12],
+            [0.04, 0.09, 0.11],
+            [0.03, 0.08, 0.10],
+            [0.045, 0.095, 0.115],
+        ]));
+        assert_eq!(t.len(), 5);
+        // body anchor 0.73 − 0.05, wheel anchor 0.30 − 0.12
+        assert!((t[0].ours_absolute[0] - 0.73).abs() < 1e-12);
+        assert!((t[0].ours_absolute[1] - 0.72).abs() < 1e-12);
+        assert!((t[2].ours_absolute[0] - 0.30).abs() < 1e-12);
+        assert!(
+            (t[4].ours_absolute[2] - (0.18 + 0.08)).abs() < 1e-12,
+            "left wheel row"
+        );
+        // changes vs passive: HIS first, then HIS + QNN, then HIS + PPO
+        assert!((t[0].ours_change[0] - (0.72 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].ours_change[1] - (0.71 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].ours_change[2] - (0.725 / 0.73 - 1.0)).abs() < 1e-12);
+        assert!((t[0].paper_change[0] - (0.70 / 0.73 - 1.0)).abs() < 1e-12);
+        // HIS + PPO against the HIS
+        assert!((t[0].qnn_vs_his[2] - (0.725 / 0.72 - 1.0)).abs() < 1e-12);
+        assert_eq!(t[1].ours_displacement, [0.05, 0.04, 0.03, 0.045]);
     }
 
     #[test]

@@ -18,7 +18,8 @@ fn uncontrolled_through_the_env_is_the_plain_simulator_run() {
         })
         .unwrap();
         let model = HalfCarModel::new(&presets::suspension(suspension).unwrap()).unwrap();
-        let mut sim = Simulator::new(model, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
+        let mut sim =
+            Simulator::new(model, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
         let plain = record(
             &mut sim,
             &mut scenario.road().unwrap(),
@@ -30,6 +31,9 @@ fn uncontrolled_through_the_env_is_the_plain_simulator_run() {
         assert_eq!(traj.rows.len(), plain.rows.len(), "{suspension}");
         assert_eq!(traj.rows, plain.rows, "{suspension}");
         assert_eq!(traj.metrics, plain.metrics, "{suspension}");
-        assert_eq!(traj.circuit_contents, plain.circuit_contents, "{suspension}");
+        assert_eq!(
+            traj.circuit_contents, plain.circuit_contents,
+            "{suspension}"
+        );
     }
 }
