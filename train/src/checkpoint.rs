@@ -13,6 +13,8 @@ use burn::module::Module;
 use burn::tensor::Device;
 use hisrl_envs::env::RunningMeanVar;
 use hisrl_envs::policy::PolicyFile;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
@@ -66,6 +68,32 @@ pub struct RngState {
     pub stream: u64,
     /// Word position (decimal string: a u128).
     pub word_pos: String,
+}
+
+impl RngState {
+    /// The position of `rng`.
+    pub fn of(rng: &ChaCha8Rng) -> Self {
+        Self {
+            seed: rng.get_seed().iter().map(|b| format!("{b:02x}")).collect(),
+            stream: rng.get_stream(),
+            word_pos: rng.get_word_pos().to_string(),
+        }
+    }
+
+    /// The stream at this position (`None`: not a ChaCha8 position).
+    pub fn restore(&self) -> Option<ChaCha8Rng> {
+        if self.seed.len() != 64 {
+            return None;
+        }
+        let mut seed = [0u8; 32];
+        for (i, b) in seed.iter_mut().enumerate() {
+            *b = u8::from_str_radix(self.seed.get(2 * i..2 * i + 2)?, 16).ok()?;
+        }
+        let mut rng = ChaCha8Rng::from_seed(seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(self.word_pos.parse().ok()?);
+        Some(rng)
+    }
 }
 
 /// Counters and statistics of a run between two updates.

@@ -99,28 +99,6 @@ pub struct PpoTrainer {
     last_eval: Option<EvalResult>,
 }
 
-fn rng_state(rng: &ChaCha8Rng) -> RngState {
-    RngState {
-        seed: rng.get_seed().iter().map(|b| format!("{b:02x}")).collect(),
-        stream: rng.get_stream(),
-        word_pos: rng.get_word_pos().to_string(),
-    }
-}
-
-fn rng_from_state(s: &RngState) -> Option<ChaCha8Rng> {
-    if s.seed.len() != 64 {
-        return None;
-    }
-    let mut seed = [0u8; 32];
-    for (i, b) in seed.iter_mut().enumerate() {
-        *b = u8::from_str_radix(s.seed.get(2 * i..2 * i + 2)?, 16).ok()?;
-    }
-    let mut rng = ChaCha8Rng::from_seed(seed);
-    rng.set_stream(s.stream);
-    rng.set_word_pos(s.word_pos.parse().ok()?);
-    Some(rng)
-}
-
 /// The training device (burn's Flex CPU backend with autodiff).
 fn device() -> Device {
     Device::flex().autodiff()
@@ -154,7 +132,7 @@ impl PpoTrainer {
             update: 0,
             obs_rms: RunningMeanVar::new(d),
             ret_rms: RunningMeanVar::new(1),
-            rng: rng_state(&rng),
+            rng: RngState::of(&rng),
             wall_seconds: 0.0,
         };
         Self::assemble(cfg, paths, git_commit, agent, Adam::new(), state)
@@ -201,7 +179,7 @@ impl PpoTrainer {
         state: TrainerState,
     ) -> Result<Self, TrainError> {
         let ppo = ppo_section(&cfg)?;
-        let rng = rng_from_state(&state.rng).ok_or_else(|| {
+        let rng = state.rng.restore().ok_or_else(|| {
             TrainError::Checkpoint(invalid(
                 &paths.checkpoint_dir.join("state.json"),
                 "rng state is not a ChaCha8 position",
@@ -300,7 +278,7 @@ impl PpoTrainer {
                 update: self.counters.update,
                 obs_rms: self.obs_norm.rms.clone(),
                 ret_rms: self.reward_scale.rms.clone(),
-                rng: rng_state(&self.rng),
+                rng: RngState::of(&self.rng),
                 wall_seconds: self.counters.wall_seconds,
             },
             policy: self.policy_file(),
