@@ -3,7 +3,7 @@
 //! name the field and what is accepted.
 use std::path::Path;
 
-use hisrl_envs::env::apply_override;
+use hisrl_envs::env::parse_with_overrides;
 use hisrl_envs::evaluate::SeedSet;
 use hisrl_envs::policy::InitScheme;
 use hisrl_envs::ConfigError;
@@ -282,22 +282,7 @@ impl TrainConfig {
     /// The configuration in `text` (TOML) with `overrides` applied; `what` names the source
     /// in errors.
     pub fn parse(text: &str, what: &str, overrides: &[String]) -> Result<Self, ConfigError> {
-        let mut table: toml::Table = toml::from_str(text).map_err(|source| ConfigError::Parse {
-            what: what.into(),
-            source,
-        })?;
-        for entry in overrides {
-            apply_override(&mut table, entry)?;
-        }
-        let cfg: Self =
-            toml::Value::Table(table)
-                .try_into()
-                .map_err(|source| ConfigError::Parse {
-                    what: format!("{what} with overrides {overrides:?}"),
-                    source,
-                })?;
-        cfg.validate()?;
-        Ok(cfg)
+        parse_with_overrides(text, what, overrides, Self::validate)
     }
 
     /// The configuration in the file `path` (or the embedded default when `None`; the

@@ -8,7 +8,7 @@ pub use config::{
 pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
 pub use pinned::PinnedEnv;
-pub use registry::{apply_override, env_config, env_ids, make};
+pub use registry::{env_config, env_ids, make, parse_with_overrides};
 pub use spaces::BoxSpace;
 pub use vector::VecEnv;
 pub use wrappers::{

@@ -1,5 +1,6 @@
 //! The registry: environment ids, each a TOML preset under `envs/presets/envs/` embedded in
-//! the binary, and `make(id, overrides)` with `key=value` overrides on the preset's fields.
+//! the binary, and `make(id, overrides)` with `key=value` overrides on the preset's fields;
+//! the parse-override-validate pipeline they go through, shared with training configs.
 use super::config::EnvConfig;
 use super::half_car_env::HalfCarEnv;
 use crate::error::ConfigError;
@@ -47,27 +48,44 @@ pub fn env_config(id: &str, overrides: &[String]) -> Result<EnvConfig, ConfigErr
             accepted: env_ids().join(", "),
         });
     };
+    parse_with_overrides(
+        text,
+        &format!("env preset {id:?}"),
+        overrides,
+        EnvConfig::validate,
+    )
+}
+
+/// The configuration `T` in `text` (TOML) with `overrides` applied (`key=value`: a dotted key,
+/// a TOML value, a bare word taken as a string), then checked by `validate`; `what` names the
+/// source in errors. The one parse-override-validate pipeline of environment presets and
+/// training configs.
+pub fn parse_with_overrides<T: serde::de::DeserializeOwned>(
+    text: &str,
+    what: &str,
+    overrides: &[String],
+    validate: impl FnOnce(&T) -> Result<(), ConfigError>,
+) -> Result<T, ConfigError> {
     let mut table: toml::Table = toml::from_str(text).map_err(|source| ConfigError::Parse {
-        what: format!("env preset {id:?}"),
+        what: what.into(),
         source,
     })?;
     for entry in overrides {
         apply_override(&mut table, entry)?;
     }
-    let cfg: EnvConfig =
-        toml::Value::Table(table)
-            .try_into()
-            .map_err(|source| ConfigError::Parse {
-                what: format!("env {id:?} with overrides {overrides:?}"),
-                source,
-            })?;
-    cfg.validate()?;
+    let cfg: T = toml::Value::Table(table)
+        .try_into()
+        .map_err(|source| ConfigError::Parse {
+            what: format!("{what} with overrides {overrides:?}"),
+            source,
+        })?;
+    validate(&cfg)?;
     Ok(cfg)
 }
 
 /// Applies one `key=value` override (dotted key, TOML value; a bare word is a string) to a
-/// parsed TOML table; shared by environment presets and training configs.
-pub fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), ConfigError> {
+/// parsed TOML table.
+fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), ConfigError> {
     let err = |reason: &str| ConfigError::Override {
         entry: entry.to_string(),
         reason: reason.to_string(),
