@@ -1,7 +1,5 @@
 //! Every registered environment passes `check_env`, bare and wrapped.
-use hisrl_envs::env::{
-    check_env, env_ids, make, ClipAction, NormalizeObservation, RecordEpisodeStatistics, TimeLimit,
-};
+use hisrl_envs::env::{check_env, env_ids, make, ClipAction, TimeLimit};
 
 #[test]
 fn every_registered_env_passes_check_env() {
@@ -14,11 +12,7 @@ fn every_registered_env_passes_check_env() {
 #[test]
 fn wrapped_envs_pass_check_env_too() {
     let env = make("HisPaper-Active-v0", &[]).unwrap();
-    let mut wrapped = RecordEpisodeStatistics::new(NormalizeObservation::new(ClipAction::new(
-        TimeLimit::new(env, 500),
-    )));
-    // frozen: a normaliser that learns from every reset cannot repeat an observation
-    wrapped.env.frozen = true;
+    let mut wrapped = ClipAction::new(TimeLimit::new(env, 500));
     check_env(&mut wrapped).unwrap();
 }
 

@@ -1,6 +1,6 @@
 //! Environment options: per-episode randomisation of road class and speed, driver manoeuvres
-//! and their observations, actuator lag, serialisable and freezable observation normalisation.
-use hisrl_envs::env::{check_env, make, Env, NormalizeObservation, RunningMeanVar};
+//! and their observations, actuator lag, serialisable observation statistics.
+use hisrl_envs::env::{check_env, make, Env, RunningMeanVar};
 use hisrl_envs::manoeuvre::G;
 
 #[test]
@@ -56,23 +56,17 @@ fn a_first_order_actuator_lag_delays_the_force() {
 }
 
 #[test]
-fn normalisation_statistics_serialise_and_freeze() {
-    let env = make("Passive-Active-v0", &[]).unwrap();
-    let mut norm = NormalizeObservation::new(env);
-    norm.reset(Some(3));
+fn normalisation_statistics_serialise_exactly() {
+    let mut env = make("Passive-Active-v0", &[]).unwrap();
+    let (obs, _) = env.reset(Some(3));
+    let mut stats = RunningMeanVar::new(obs.len());
     for _ in 0..100 {
-        norm.step(&[0.2, -0.2]).unwrap();
+        stats.update(&env.step(&[0.2, -0.2]).unwrap().obs);
     }
-    let json = serde_json::to_string(&norm.stats).unwrap();
+    assert!(stats.var.iter().any(|v| *v != 1.0), "the statistics moved");
+    let json = serde_json::to_string(&stats).unwrap();
     let back: RunningMeanVar = serde_json::from_str(&json).unwrap();
-    assert_eq!(back, norm.stats);
-    norm.frozen = true;
-    let before = norm.stats.clone();
-    norm.step(&[0.2, -0.2]).unwrap();
-    assert_eq!(norm.stats, before, "frozen statistics do not move");
-    norm.frozen = false;
-    norm.step(&[0.2, -0.2]).unwrap();
-    assert_ne!(norm.stats, before);
+    assert_eq!(back, stats);
 }
 
 #[test]

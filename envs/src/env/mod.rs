@@ -11,9 +11,7 @@ pub use pinned::PinnedEnv;
 pub use registry::{env_config, env_ids, make, parse_with_overrides};
 pub use spaces::BoxSpace;
 pub use vector::VecEnv;
-pub use wrappers::{
-    ClipAction, NormalizeObservation, RecordEpisodeStatistics, RunningMeanVar, TimeLimit,
-};
+pub use wrappers::{ClipAction, RunningMeanVar, TimeLimit};
 
 mod check;
 mod config;

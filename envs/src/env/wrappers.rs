@@ -1,5 +1,10 @@
-//! Wrappers: `TimeLimit`, `ClipAction`, `NormalizeObservation` (running mean/variance,
-//! freezable for evaluation and serialisable with checkpoints), `RecordEpisodeStatistics`.
+//! Wrappers `TimeLimit` and `ClipAction`, and `RunningMeanVar`: the running mean and variance
+//! (serialisable with checkpoints) that observation normalisation is built on.
+//!
+//! Episode statistics need no wrapper (every env reports its finished episode in
+//! `Info::episode`), and observations are normalised over the vector of environments by the
+//! trainer (one set of statistics for all of them, updated on real steps only, kept symmetric
+//! for a mirror-symmetric actor) and by the frozen policy's own normaliser.
 use serde::{Deserialize, Serialize};
 
 use super::spaces::BoxSpace;
@@ -130,103 +135,5 @@ impl RunningMeanVar {
             let z = (f64::from(*v) - self.mean[i]) / (self.var[i] + 1e-8).sqrt();
             *v = z.clamp(-10.0, 10.0) as f32;
         }
-    }
-}
-
-/// Normalises observations by running statistics; `frozen` stops updating (evaluation).
-#[derive(Clone, Debug)]
-pub struct NormalizeObservation<E> {
-    /// The wrapped environment.
-    pub env: E,
-    /// The statistics (save them with checkpoints).
-    pub stats: RunningMeanVar,
-    /// When true, statistics are used but not updated.
-    pub frozen: bool,
-    space: BoxSpace,
-}
-
-impl<E: Env> NormalizeObservation<E> {
-    /// Wraps `env` with fresh statistics.
-    pub fn new(env: E) -> Self {
-        let n = env.observation_space().dim();
-        Self {
-            env,
-            stats: RunningMeanVar::new(n),
-            frozen: false,
-            space: BoxSpace::uniform(n, -10.0, 10.0),
-        }
-    }
-
-    fn process(&mut self, obs: &mut [f32]) {
-        if !self.frozen {
-            self.stats.update(obs);
-        }
-        self.stats.normalize(obs);
-    }
-}
-
-impl<E: Env> Env for NormalizeObservation<E> {
-    fn observation_space(&self) -> &BoxSpace {
-        &self.space
-    }
-    fn action_space(&self) -> &BoxSpace {
-        self.env.action_space()
-    }
-    fn reset_into(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Info {
-        let info = self.env.reset_into(seed, obs);
-        self.process(obs);
-        info
-    }
-    fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError> {
-        let t = self.env.step_into(action, obs)?;
-        self.process(obs);
-        Ok(t)
-    }
-}
-
-/// Records return and length of every finished episode.
-#[derive(Clone, Debug)]
-pub struct RecordEpisodeStatistics<E> {
-    /// The wrapped environment.
-    pub env: E,
-    episode_return: f64,
-    episode_length: usize,
-    /// `(return, length)` of the finished episodes, oldest first.
-    pub history: Vec<(f64, usize)>,
-}
-
-impl<E: Env> RecordEpisodeStatistics<E> {
-    /// Wraps `env`.
-    pub fn new(env: E) -> Self {
-        Self {
-            env,
-            episode_return: 0.0,
-            episode_length: 0,
-            history: Vec::new(),
-        }
-    }
-}
-
-impl<E: Env> Env for RecordEpisodeStatistics<E> {
-    fn observation_space(&self) -> &BoxSpace {
-        self.env.observation_space()
-    }
-    fn action_space(&self) -> &BoxSpace {
-        self.env.action_space()
-    }
-    fn reset_into(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Info {
-        self.episode_return = 0.0;
-        self.episode_length = 0;
-        self.env.reset_into(seed, obs)
-    }
-    fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError> {
-        let t = self.env.step_into(action, obs)?;
-        self.episode_return += t.reward;
-        self.episode_length += 1;
-        if t.terminated || t.truncated {
-            self.history
-                .push((self.episode_return, self.episode_length));
-        }
-        Ok(t)
     }
 }

@@ -1,5 +1,5 @@
-//! Episode statistics of the training environments (CleanRL's `RecordEpisodeStatistics` over
-//! the vector env): the returns and lengths of the most recent finished episodes.
+//! Episode statistics of the training environments for the log: the returns and lengths of
+//! the most recent finished episodes, as each env reports them (`Info::episode`).
 use std::collections::VecDeque;
 
 use hisrl_envs::env::EpisodeSummary;

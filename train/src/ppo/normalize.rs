@@ -1,7 +1,8 @@
 //! Vector-level normalisation, as CleanRL's `NormalizeObservation` / `NormalizeReward`
-//! wrappers over its vector env: running observation statistics (updated on real steps only),
-//! and rewards divided by the running standard deviation of each environment's discounted
-//! return, clipped to ±10.
+//! wrappers over its vector env: one set of running observation statistics for all
+//! environments (updated on real steps only, not on the vector env's reset steps), and rewards
+//! divided by the running standard deviation of each environment's discounted return, clipped
+//! to ±10.
 use hisrl_envs::env::{RunningMeanVar, SignedPermutation};
 
 /// Bound of a scaled reward.
