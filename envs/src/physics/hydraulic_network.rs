@@ -303,7 +303,30 @@ impl HydraulicConfig {
             "hydraulics.cylinders.name",
             self.cylinders.iter().map(|c| &c.name),
         )?;
+        let pistons = self.built_pistons()?;
+        // node geometric volumes: dead volume + chambers at mid-stroke + half of each pipe
+        let mut v0 = self.dead_volumes()?;
+        let (cylinders, chambers) =
+            self.built_cylinders(travel_limit, &node_idx, &piston_idx, &pistons, &mut v0)?;
+        let (pipes, n_valves) = self.built_pipes(&node_idx, &mut v0)?;
+        let (circuit_of, n_circuits) = self.circuits(&pipes)?;
+        let nodes = self.built_nodes(&v0, &circuit_of)?;
+        let network = HydraulicNetwork {
+            fluid: fluid.clone(),
+            nodes,
+            pipes,
+            cylinders,
+            pistons,
+            chambers,
+            n_valves,
+            n_circuits,
+        };
+        network.check_free_pistons_balanced()?;
+        Ok(network)
+    }
 
+    /// The free pistons, each checked.
+    fn built_pistons(&self) -> Result<Vec<FreePiston>, ConfigError> {
         let mut pistons = Vec::new();
         for (i, p) in self.free_pistons.iter().enumerate() {
             let f = |s: &str| format!("hydraulics.free_pistons[{i}].{s}");
@@ -331,8 +354,12 @@ impl HydraulicConfig {
                 stop_stiffness: p.stop_stiffness,
             });
         }
+        Ok(pistons)
+    }
 
-        // node geometric volumes: dead volume + chambers at mid-stroke + half of each pipe
+    /// Checks every node; their dead volumes [m³], to which chambers and pipes add.
+    fn dead_volumes(&self) -> Result<Vec<f64>, ConfigError> {
+        let fluid = &self.fluid;
         let mut v0: Vec<f64> = Vec::with_capacity(self.nodes.len());
         for (i, n) in self.nodes.iter().enumerate() {
             within(
@@ -378,7 +405,20 @@ impl HydraulicConfig {
             }
             v0.push(n.dead_volume);
         }
+        Ok(v0)
+    }
 
+    /// The cylinders on their mounts and their chamber entries `(node, cylinder, dV/dd)`, each
+    /// checked (and every free piston driving exactly one); adds each chamber at mid-stroke to
+    /// its node's volume `v0`.
+    fn built_cylinders(
+        &self,
+        travel_limit: f64,
+        node_idx: &HashMap<String, usize>,
+        piston_idx: &HashMap<String, usize>,
+        pistons: &[FreePiston],
+        v0: &mut [f64],
+    ) -> Result<CylindersAndChambers, ConfigError> {
         let mut cylinders = Vec::new();
         let mut chambers = Vec::new();
         for (i, c) in self.cylinders.iter().enumerate() {
@@ -444,8 +484,8 @@ impl HydraulicConfig {
             }
             let a1 = 0.25 * PI * c.bore * c.bore;
             let a2 = 0.25 * PI * (c.bore * c.bore - c.rod * c.rod);
-            let lower = index_of(&node_idx, f("lower"), &c.lower)?;
-            let upper = index_of(&node_idx, f("upper"), &c.upper)?;
+            let lower = index_of(node_idx, f("lower"), &c.lower)?;
+            let upper = index_of(node_idx, f("upper"), &c.upper)?;
             if lower == upper {
                 return Err(ConfigError::Network(format!(
                     "cylinder {:?} has both chambers on node {:?}",
@@ -476,7 +516,17 @@ impl HydraulicConfig {
                 )));
             }
         }
+        Ok((cylinders, chambers))
+    }
 
+    /// The pipes (with their valves) and the number of valves, each checked; adds half of each
+    /// pipe's volume to each end node's `v0`.
+    fn built_pipes(
+        &self,
+        node_idx: &HashMap<String, usize>,
+        v0: &mut [f64],
+    ) -> Result<(Vec<Pipe>, usize), ConfigError> {
+        let fluid = &self.fluid;
         let mu = fluid.dynamic_viscosity();
         let mut pipes = Vec::new();
         let mut n_valves = 0;
@@ -484,8 +534,8 @@ impl HydraulicConfig {
             let f = |s: &str| format!("hydraulics.pipes[{i}].{s}");
             positive_at_most(f("length"), p.length, 20.0, "(0, 20] m")?;
             positive_at_most(f("diameter"), p.diameter, 0.1, "(0, 0.1] m")?;
-            let from = index_of(&node_idx, f("from"), &p.from)?;
-            let to = index_of(&node_idx, f("to"), &p.to)?;
+            let from = index_of(node_idx, f("from"), &p.from)?;
+            let to = index_of(node_idx, f("to"), &p.to)?;
             if from == to {
                 return Err(ConfigError::Network(format!(
                     "pipe {i} connects node {:?} to itself",
@@ -496,49 +546,7 @@ impl HydraulicConfig {
             let resistance = 128.0 * mu * p.length / (PI * p.diameter.powi(4));
             let valve = match &p.valve {
                 Some(v) => {
-                    within(f("valve.linear"), v.linear, 0.0, 1e13, "[0, 1e13] Pa s/m^3")?;
-                    within(
-                        f("valve.quadratic"),
-                        v.quadratic,
-                        0.0,
-                        1e16,
-                        "[0, 1e16] Pa s^2/m^6",
-                    )?;
-                    if !(v.min_opening > 0.0 && v.min_opening <= 1.0) {
-                        return Err(ConfigError::OutOfRange {
-                            field: f("valve.min_opening"),
-                            value: v.min_opening,
-                            accepted: "(0, 1]",
-                        });
-                    }
-                    within(
-                        f("valve.blowoff_linear"),
-                        v.blowoff_linear,
-                        0.0,
-                        1e13,
-                        "[0, 1e13] Pa s/m^3",
-                    )?;
-                    within(
-                        f("valve.blowoff_quadratic"),
-                        v.blowoff_quadratic,
-                        0.0,
-                        1e16,
-                        "[0, 1e16] Pa s^2/m^6",
-                    )?;
-                    if let Some(p_bo) = v.blowoff_pressure {
-                        positive_at_most(f("valve.blowoff_pressure"), p_bo, 5e7, "(0, 50] MPa")?;
-                        if v.linear + v.quadratic <= 0.0 {
-                            return Err(ConfigError::Network(format!(
-                                "pipe {i}: a blow-off valve needs a bleed (valve.linear or \
-                                 valve.quadratic > 0) to reach its cracking pressure"
-                            )));
-                        }
-                        if !p.inertance {
-                            return Err(ConfigError::Network(format!(
-                                "pipe {i}: a blow-off valve needs inertance = true"
-                            )));
-                        }
-                    }
+                    check_valve(i, v, p.inertance)?;
                     n_valves += 1;
                     Some((n_valves - 1, v.clone()))
                 }
@@ -571,8 +579,12 @@ impl HydraulicConfig {
                 valve,
             });
         }
+        Ok((pipes, n_valves))
+    }
 
-        // circuits: connected components over pipes; pipes join equal initial pressures
+    /// The closed circuit of each node (connected components over the pipes, numbered in node
+    /// order) and their number; pipes must join equal initial pressures.
+    fn circuits(&self, pipes: &[Pipe]) -> Result<(Vec<usize>, usize), ConfigError> {
         let mut circuit: Vec<usize> = (0..self.nodes.len()).collect();
         fn root(c: &mut [usize], mut i: usize) -> usize {
             while c[i] != i {
@@ -603,7 +615,12 @@ impl HydraulicConfig {
             let next = ids.len();
             circuit_of.push(*ids.entry(r).or_insert(next));
         }
+        Ok((circuit_of, ids.len()))
+    }
 
+    /// The built nodes at their volumes `v0` and circuits.
+    fn built_nodes(&self, v0: &[f64], circuit_of: &[usize]) -> Result<Vec<Node>, ConfigError> {
+        let fluid = &self.fluid;
         let mut nodes = Vec::new();
         for (i, n) in self.nodes.iter().enumerate() {
             if v0[i] <= 0.0 {
@@ -627,21 +644,61 @@ impl HydraulicConfig {
                 circuit: circuit_of[i],
             });
         }
-
-        let network = HydraulicNetwork {
-            fluid: fluid.clone(),
-            nodes,
-            pipes,
-            cylinders,
-            pistons,
-            chambers,
-            n_valves,
-            n_circuits: ids.len(),
-        };
-        network.check_free_pistons_balanced()?;
-        Ok(network)
+        Ok(nodes)
     }
 }
+
+/// Checks the valve of pipe `i` (`inertance`: the pipe's flow has inertance).
+fn check_valve(i: usize, v: &ValveConfig, inertance: bool) -> Result<(), ConfigError> {
+    let f = |s: &str| format!("hydraulics.pipes[{i}].{s}");
+    within(f("valve.linear"), v.linear, 0.0, 1e13, "[0, 1e13] Pa s/m^3")?;
+    within(
+        f("valve.quadratic"),
+        v.quadratic,
+        0.0,
+        1e16,
+        "[0, 1e16] Pa s^2/m^6",
+    )?;
+    if !(v.min_opening > 0.0 && v.min_opening <= 1.0) {
+        return Err(ConfigError::OutOfRange {
+            field: f("valve.min_opening"),
+            value: v.min_opening,
+            accepted: "(0, 1]",
+        });
+    }
+    within(
+        f("valve.blowoff_linear"),
+        v.blowoff_linear,
+        0.0,
+        1e13,
+        "[0, 1e13] Pa s/m^3",
+    )?;
+    within(
+        f("valve.blowoff_quadratic"),
+        v.blowoff_quadratic,
+        0.0,
+        1e16,
+        "[0, 1e16] Pa s^2/m^6",
+    )?;
+    if let Some(p_bo) = v.blowoff_pressure {
+        positive_at_most(f("valve.blowoff_pressure"), p_bo, 5e7, "(0, 50] MPa")?;
+        if v.linear + v.quadratic <= 0.0 {
+            return Err(ConfigError::Network(format!(
+                "pipe {i}: a blow-off valve needs a bleed (valve.linear or \
+                     valve.quadratic > 0) to reach its cracking pressure"
+            )));
+        }
+        if !inertance {
+            return Err(ConfigError::Network(format!(
+                "pipe {i}: a blow-off valve needs inertance = true"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The built cylinders and their chamber entries `(node, cylinder, dV/dd)`.
+type CylindersAndChambers = (Vec<Cylinder>, Vec<(usize, usize, f64)>);
 
 impl HydraulicNetwork {
     /// Static net force on each cylinder's piston [N] at the initial pressures:
