@@ -1,25 +1,18 @@
 //! Acting in the rollout: the actor frozen for the step loop (the plain-Rust `QnnPolicy`,
-//! exported from the module once per rollout) plus Gaussian noise of the current log-std.
-//!
-//! ```text
-//! a = μ(s) + σ ⊙ ε,  ε ~ N(0, I),   log π(a|s) = −Σ_i (ε_i²/2 + ln σ_i) − (n/2) ln 2π
-//! ```
+//! exported from the module once per rollout, so its mirror and rest options act as the
+//! frozen policy's) plus the Gaussian noise of the current log-std (`gaussian.rs`).
 use hisrl_envs::controllers::{Controller, PlantView};
 use hisrl_envs::env::Mirror;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 
+use super::gaussian::GaussianNoise;
 use crate::agent::Agent;
-
-/// ½ ln 2π.
-const HALF_LN_2PI: f32 = 0.918_938_5;
 
 /// The frozen stochastic policy of one rollout.
 pub struct GaussianActor {
     actor: QnnPolicy,
-    std: Vec<f32>,
-    log_norm: f32,
+    noise: GaussianNoise,
     mu: Vec<f32>,
 }
 
@@ -40,8 +33,7 @@ impl GaussianActor {
         file.rest_observation = rest;
         Self {
             actor: QnnPolicy::from_file(file, "actor"),
-            std: log_std.iter().map(|l| l.exp()).collect(),
-            log_norm: log_std.iter().sum::<f32>() + HALF_LN_2PI * act_dim as f32,
+            noise: GaussianNoise::new(&log_std),
             mu: vec![0.0; act_dim],
         }
     }
@@ -54,12 +46,6 @@ impl GaussianActor {
             road: [0.0; 2],
         };
         self.actor.act(obs, &plant, &mut self.mu);
-        let mut log_prob = -self.log_norm;
-        for ((a, mu), std) in action.iter_mut().zip(&self.mu).zip(&self.std) {
-            let eps: f32 = StandardNormal.sample(rng);
-            *a = mu + std * eps;
-            log_prob -= 0.5 * eps * eps;
-        }
-        log_prob
+        self.noise.sample(&self.mu, rng, action)
     }
 }

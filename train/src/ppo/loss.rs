@@ -1,15 +1,16 @@
 //! The clipped PPO objective on one minibatch, as one burn graph (Schulman et al. 2017):
 //!
 //! ```text
-//! log π(a|s) = Σ_i −½ ((a_i − μ_i(s))/σ_i)² − ln σ_i − ½ ln 2π,     ρ = exp(log π − log π_old)
+//! log π(a|s) as in `gaussian.rs`,     ρ = exp(log π − log π_old)
 //! L_π = mean max(−A ρ, −A clip(ρ, 1 − ε, 1 + ε))
 //! L_V = ½ mean (V(s) − R)²   (or the max with the value clipped around V_old)
-//! H   = Σ_i ln σ_i + ½ ln(2πe)
+//! H   = Σ_i ln σ_i + (n/2) ln(2πe)   (`gaussian.rs`)
 //! L   = L_π + c_V L_V − c_H H
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::env::Mirror;
 
+use super::gaussian;
 use super::rollout::Rollout;
 use crate::adam::values;
 use crate::agent::Agent;
@@ -112,8 +113,6 @@ impl LossStats {
     }
 }
 
-const HALF_LN_2PI: f32 = 0.918_938_5;
-
 fn tensor1(v: &[f32], device: &Device) -> Tensor<1> {
     Tensor::from_data(TensorData::new(v.to_vec(), [v.len()]), device)
 }
@@ -199,11 +198,7 @@ pub fn ppo_loss(
     let actions = tensor2(&batch.actions, b, device);
     let mu = action_mean(agent, (&batch.obs, &obs), act_dim, mirror, rest, device);
     let log_std = agent.log_std.val().reshape([1, act_dim]);
-    let z = (actions - mu) / log_std.clone().exp();
-    let log_prob = (z.powi_scalar(2).mul_scalar(-0.5) - log_std.clone())
-        .sum_dim(1)
-        .reshape([b])
-        .sub_scalar(HALF_LN_2PI * act_dim as f32);
+    let log_prob = gaussian::log_prob(actions, mu, log_std.clone());
     let log_ratio = log_prob - tensor1(&batch.old_log_probs, device);
     let ratio = log_ratio.clone().exp();
     let adv = tensor1(&batch.advantages, device);
@@ -226,9 +221,7 @@ pub fn ppo_loss(
     } else {
         (value - returns).powi_scalar(2).mean().mul_scalar(0.5)
     };
-    let entropy = log_std
-        .sum()
-        .add_scalar((HALF_LN_2PI + 0.5) * act_dim as f32);
+    let entropy = gaussian::entropy(log_std);
     let loss = policy_loss.clone() + value_loss.clone().mul_scalar(c.vf)
         - entropy.clone().mul_scalar(c.ent);
 

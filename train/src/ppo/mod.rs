@@ -8,6 +8,7 @@ pub use trainer::{PpoTrainer, RunOutcome, RunPaths};
 mod acting;
 mod episodes;
 mod gae;
+mod gaussian;
 mod loss;
 mod normalize;
 mod rollout;
