@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use super::file::{PolicyError, PolicyFile};
+use super::symmetry::symmetrize;
 use crate::controllers::{Controller, PlantView};
 use crate::env::{Env, HalfCarEnv};
 
@@ -205,9 +206,7 @@ impl QnnPolicy {
             m.observation.apply(&self.x, &mut self.x_mirror);
             block(&self.x_mirror, &mut self.a[..n]);
             run(&self.layers, &mut self.a, &mut self.b);
-            for (i, y) in self.y.iter_mut().enumerate() {
-                *y = 0.5 * (*y + m.action.sign[i] * self.b[m.action.source[i]]);
-            }
+            symmetrize(&m.action, &mut self.y, &self.b);
         }
     }
 }

@@ -9,6 +9,7 @@
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::env::Mirror;
+use hisrl_envs::policy::{image_matrix, network_rows};
 
 use super::gaussian;
 use super::rollout::Rollout;
@@ -124,8 +125,8 @@ fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
 
 /// The action mean `[b × act_dim]` of `b` normalised observations `obs` (also as the tensor
 /// `obs_t`): the actor's, with `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)`, and with
-/// `rest` (a normalised observation) less that mean at `rest` (`QnnPolicy` acts the same); one
-/// forward pass over `[x; P_o x; rest]`.
+/// `rest` (a normalised observation) less that mean at `rest`, as `hisrl_envs::policy` defines
+/// it for `QnnPolicy` (its dense form); one forward pass over `[x; P_o x; rest]`.
 fn action_mean(
     agent: &Agent,
     (obs, obs_t): (&[f32], &Tensor<2>),
@@ -138,31 +139,13 @@ fn action_mean(
     if mirror.is_none() && rest.is_none() {
         return agent.actor.forward(obs_t.clone()).slice([0..b, 0..act_dim]);
     }
-    let mut rows = obs.to_vec();
-    if let Some(m) = mirror {
-        rows.resize(2 * obs.len(), 0.0);
-        let (x, mirrored) = rows.split_at_mut(obs.len());
-        for (x, y) in x.chunks(d).zip(mirrored.chunks_mut(d)) {
-            m.observation.apply(x, y);
-        }
-    }
-    let n_obs = rows.len() / d;
-    if let Some(r) = rest {
-        rows.extend_from_slice(r);
-    }
+    let (rows, n_obs) = network_rows(obs, d, mirror, rest);
     let n = rows.len() / d;
     let mu = agent
         .actor
         .forward(tensor2(&rows, n, device))
         .slice([0..n, 0..act_dim]);
-    // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
-    let p_t = mirror.map(|m| {
-        let mut p = vec![0.0f32; act_dim * act_dim];
-        for i in 0..act_dim {
-            p[m.action.source[i] * act_dim + i] = m.action.sign[i];
-        }
-        tensor2(&p, act_dim, device)
-    });
+    let p_t = mirror.map(|m| tensor2(&image_matrix(&m.action), act_dim, device));
     // the symmetric part of the rows `own` whose mirror images are the rows `image`
     let symmetric = |own: std::ops::Range<usize>, image: std::ops::Range<usize>| {
         let own = mu.clone().slice([own, 0..act_dim]);
