@@ -1,15 +1,17 @@
 //! The clipped PPO objective on one minibatch, as one burn graph (Schulman et al. 2017):
 //!
 //! ```text
-//! log π(a|s) = Σ_i −½ ((a_i − μ_i(s))/σ_i)² − ln σ_i − ½ ln 2π,     ρ = exp(log π − log π_old)
+//! log π(a|s) as in `gaussian.rs`,     ρ = exp(log π − log π_old)
 //! L_π = mean max(−A ρ, −A clip(ρ, 1 − ε, 1 + ε))
 //! L_V = ½ mean (V(s) − R)²   (or the max with the value clipped around V_old)
-//! H   = Σ_i ln σ_i + ½ ln(2πe)
+//! H   = Σ_i ln σ_i + (n/2) ln(2πe)   (`gaussian.rs`)
 //! L   = L_π + c_V L_V − c_H H
 //! ```
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl_envs::env::Mirror;
+use hisrl_envs::policy::{image_matrix, network_rows};
 
+use super::gaussian;
 use super::rollout::Rollout;
 use crate::adam::values;
 use crate::agent::Agent;
@@ -112,8 +114,6 @@ impl LossStats {
     }
 }
 
-const HALF_LN_2PI: f32 = 0.918_938_5;
-
 fn tensor1(v: &[f32], device: &Device) -> Tensor<1> {
     Tensor::from_data(TensorData::new(v.to_vec(), [v.len()]), device)
 }
@@ -125,8 +125,8 @@ fn tensor2(v: &[f32], rows: usize, device: &Device) -> Tensor<2> {
 
 /// The action mean `[b × act_dim]` of `b` normalised observations `obs` (also as the tensor
 /// `obs_t`): the actor's, with `mirror` its symmetric part `½ (μ(x) + μ(P_o x) P_aᵀ)`, and with
-/// `rest` (a normalised observation) less that mean at `rest` (`QnnPolicy` acts the same); one
-/// forward pass over `[x; P_o x; rest]`.
+/// `rest` (a normalised observation) less that mean at `rest`, as `hisrl_envs::policy` defines
+/// it for `QnnPolicy` (its dense form); one forward pass over `[x; P_o x; rest]`.
 fn action_mean(
     agent: &Agent,
     (obs, obs_t): (&[f32], &Tensor<2>),
@@ -139,31 +139,13 @@ fn action_mean(
     if mirror.is_none() && rest.is_none() {
         return agent.actor.forward(obs_t.clone()).slice([0..b, 0..act_dim]);
     }
-    let mut rows = obs.to_vec();
-    if let Some(m) = mirror {
-        rows.resize(2 * obs.len(), 0.0);
-        let (x, mirrored) = rows.split_at_mut(obs.len());
-        for (x, y) in x.chunks(d).zip(mirrored.chunks_mut(d)) {
-            m.observation.apply(x, y);
-        }
-    }
-    let n_obs = rows.len() / d;
-    if let Some(r) = rest {
-        rows.extend_from_slice(r);
-    }
+    let (rows, n_obs) = network_rows(obs, d, mirror, rest);
     let n = rows.len() / d;
     let mu = agent
         .actor
         .forward(tensor2(&rows, n, device))
         .slice([0..n, 0..act_dim]);
-    // (μ_m P_aᵀ)_{r,i} = s_i μ_m[r, π(i)]: P_aᵀ[π(i), i] = s_i
-    let p_t = mirror.map(|m| {
-        let mut p = vec![0.0f32; act_dim * act_dim];
-        for i in 0..act_dim {
-            p[m.action.source[i] * act_dim + i] = m.action.sign[i];
-        }
-        tensor2(&p, act_dim, device)
-    });
+    let p_t = mirror.map(|m| tensor2(&image_matrix(&m.action), act_dim, device));
     // the symmetric part of the rows `own` whose mirror images are the rows `image`
     let symmetric = |own: std::ops::Range<usize>, image: std::ops::Range<usize>| {
         let own = mu.clone().slice([own, 0..act_dim]);
@@ -199,11 +181,7 @@ pub fn ppo_loss(
     let actions = tensor2(&batch.actions, b, device);
     let mu = action_mean(agent, (&batch.obs, &obs), act_dim, mirror, rest, device);
     let log_std = agent.log_std.val().reshape([1, act_dim]);
-    let z = (actions - mu) / log_std.clone().exp();
-    let log_prob = (z.powi_scalar(2).mul_scalar(-0.5) - log_std.clone())
-        .sum_dim(1)
-        .reshape([b])
-        .sub_scalar(HALF_LN_2PI * act_dim as f32);
+    let log_prob = gaussian::log_prob(actions, mu, log_std.clone());
     let log_ratio = log_prob - tensor1(&batch.old_log_probs, device);
     let ratio = log_ratio.clone().exp();
     let adv = tensor1(&batch.advantages, device);
@@ -226,9 +204,7 @@ pub fn ppo_loss(
     } else {
         (value - returns).powi_scalar(2).mean().mul_scalar(0.5)
     };
-    let entropy = log_std
-        .sum()
-        .add_scalar((HALF_LN_2PI + 0.5) * act_dim as f32);
+    let entropy = gaussian::entropy(log_std);
     let loss = policy_loss.clone() + value_loss.clone().mul_scalar(c.vf)
         - entropy.clone().mul_scalar(c.ent);
 
