@@ -90,7 +90,12 @@ impl Controller for PyController {
 
 /// One episode summary per held-out road, as `{"r", "l", "metrics", "terminated_by"}` dicts'
 /// parts: `(return, length, metrics, reason)`.
-type EpisodeRow = (f64, usize, std::collections::BTreeMap<String, f64>, Option<String>);
+type EpisodeRow = (
+    f64,
+    usize,
+    std::collections::BTreeMap<String, f64>,
+    Option<String>,
+);
 
 /// Runs `act` (or, with `act=None`, the uncontrolled suspension) over `episodes` held-out roads
 /// from `first_seed` on env `env_id` with `overrides`, through the runner `hisrl compare` uses.
@@ -103,8 +108,8 @@ pub fn evaluate(
     first_seed: u64,
     overrides: Vec<String>,
 ) -> PyResult<Vec<EpisodeRow>> {
-    let roads =
-        HeldOutRoads::named(episodes, first_seed, ["episodes", "first_seed"]).map_err(errors::config)?;
+    let roads = HeldOutRoads::named(episodes, first_seed, ["episodes", "first_seed"])
+        .map_err(errors::config)?;
     let cfg = env_config(env_id, &overrides).map_err(errors::config)?;
     let mut env = HalfCarEnv::new(cfg).map_err(errors::config)?;
     let specs = roads.specs(env.config());
@@ -114,8 +119,8 @@ pub fn evaluate(
         Some(p) => p,
         None => &mut uncontrolled,
     };
-    let runs = run_roads(&mut env, ctl, &specs, false)
-        .map_err(|e| study_error(StudyError::from(e)))?;
+    let runs =
+        run_roads(&mut env, ctl, &specs, false).map_err(|e| study_error(StudyError::from(e)))?;
     if let Some(e) = python.and_then(|p| p.error) {
         return Err(e);
     }
