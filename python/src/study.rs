@@ -10,7 +10,7 @@ use hisrl_study::controllers::ControllerName;
 use hisrl_study::held_out::{run_roads, HeldOutRoads};
 use hisrl_study::stats;
 use hisrl_study::StudyError;
-use numpy::{PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{PyArray2, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
