@@ -210,7 +210,7 @@ pub struct PpoSection {
     pub normalize_rewards: bool,
 }
 
-/// The paper's specialized learning (`learning.md`, Trainer 2): exploratory data, a QNN plant
+/// The paper's specialized learning (`docs/learning.md`, Trainer 2): exploratory data, a QNN plant
 /// emulator, a QNN controller trained through it, in collect–refit–retrain rounds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -97,7 +97,7 @@ pub struct CylinderConfig {
     /// Viscous seal friction [N·s/m].
     #[serde(default)]
     pub viscous_friction: f64,
-    /// Coulomb seal friction [N], smoothed as `F_c tanh(v / v_eps)`.
+    /// Coulomb seal friction [N], smoothed as the ramp `F_c clamp(v / v_eps, −1, 1)`.
     #[serde(default)]
     pub coulomb_friction: f64,
     /// Smoothing velocity `v_eps` of the Coulomb friction [m/s].
@@ -142,7 +142,7 @@ pub struct PipeConfig {
     /// Fluid inertance on (flow is a state) or off (flow is algebraic).
     #[serde(default = "yes")]
     pub inertance: bool,
-    /// Blasius turbulent correction above Re = 2300 (needs inertance).
+    /// Blasius turbulent correction above Re 2000, blended in up to Re 4000 (needs inertance).
     #[serde(default)]
     pub turbulent: bool,
     /// Optional valve in series.

@@ -246,7 +246,7 @@ mod tests {
     #[test]
     fn static_tyre_load_matches_the_design_figure() {
         let [l, r] = VehicleConfig::default().static_tyre_loads();
-        // physics.md quotes ≈ 3 728 N: 690·9.81/2 + 35·9.81.
+        // by hand: ≈ 3 728 N = 690·9.81/2 + 35·9.81 (half the body, one wheel).
         assert!((l - 3728.0).abs() < 1.0, "{l}");
         assert_eq!(l, r);
     }

@@ -4,7 +4,7 @@
 //!
 //! Layer semantics (component-blocked features: a width-4n vector is `[r (n) | i (n) | j (n) |
 //! k (n)]`): `y = x W + b` with the Hamilton block weight built from the four `[in/4, out/4]`
-//! matrices (`learning.md`). Observations arrive in quaternion groups `[q0 | q1 | …]` of four
+//! matrices (`docs/learning.md`). Observations arrive in quaternion groups `[q0 | q1 | …]` of four
 //! signals; the policy reorders them to component blocks before the first layer. Actions are
 //! the first `act_dim` entries of `tanh` of the last layer, times `action_scale`, plus
 //! `action_bias`.

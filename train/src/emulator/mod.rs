@@ -1,4 +1,4 @@
-//! Trainer 2 (`learning.md`): the paper's specialized learning — a QNN plant emulator fitted to
+//! Trainer 2 (`docs/learning.md`): the paper's specialized learning — a QNN plant emulator fitted to
 //! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{

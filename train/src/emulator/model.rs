@@ -1,4 +1,4 @@
-//! The plant emulator and the controller objective through it (`learning.md`, Trainer 2).
+//! The plant emulator and the controller objective through it (`docs/learning.md`, Trainer 2).
 //!
 //! Emulator: a QNN from the normalised observation and the action (one more quaternion,
 //! `(u_l, u_r, 0, 0)`) to the next normalised observation, as a residual scaled per entry by

@@ -1,4 +1,4 @@
-//! Trainer 1 (`learning.md`): clipped PPO with GAE(λ), a QNN actor and critic, observation
+//! Trainer 1 (`docs/learning.md`): clipped PPO with GAE(λ), a QNN actor and critic, observation
 //! normalisation, reward scaling, Adam with global-norm clipping and LR annealing — one small
 //! module per step of the loop.
 pub use loss::{ppo_loss, LossCoefficients, LossStats, Minibatch};

@@ -514,7 +514,8 @@ impl PpoTrainer {
         Ok(())
     }
 
-    /// The deterministic policy and the passive car on the validation roads.
+    /// The deterministic policy and the uncontrolled suspension (zero force on this env's) on
+    /// the validation roads.
     pub fn evaluate(&mut self) -> Result<EvalResult, TrainError> {
         let policy = self.policy_file();
         Ok(self.evaluator.evaluate(policy)?)

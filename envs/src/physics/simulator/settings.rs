@@ -114,7 +114,8 @@ impl StepSettings {
     }
 }
 
-/// Node pressure at equilibrium [Pa absolute] from which `auto` picks Rosenbrock-W.
+/// Node pressure at equilibrium [Pa absolute] from which `auto` picks the exponential step
+/// (every node at least this: a precharged network).
 const PRECHARGED: f64 = 1.0e6;
 
 impl Integrator {
