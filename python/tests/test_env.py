@@ -70,3 +70,16 @@ def test_overrides_as_strings_mapping_and_keywords_agree() -> None:
     c = hisrl.HalfCarEnv("Passive-Active-v0", reward__w_acc=2.0, road__classes=["D"])
     assert a.config == b.config == c.config
     assert a.config["reward"]["w_acc"] == 2.0 and a.config["road"]["classes"] == ["D"]
+
+
+def test_the_gymnasium_name_of_an_id_works_wherever_an_id_does() -> None:
+    # `hisrl/<Id>` is how Gymnasium's registry (and rl_zoo3, and SB3 scripts) name the envs
+    single = hisrl.HalfCarEnv("hisrl/Passive-Active-v0")
+    vector = hisrl.HalfCarVectorEnv("hisrl/Passive-Active-v0", 2)
+    assert single.env_id == vector.env_id == "Passive-Active-v0"
+    a, _ = single.reset(seed=3)
+    b, _ = hisrl.HalfCarEnv("Passive-Active-v0").reset(seed=3)
+    assert np.array_equal(a, b)
+    episodes = hisrl.evaluate("hisrl/Passive-Active-v0", None, 1, overrides=["episode.seconds=0.1"])
+    assert episodes[0]["l"] == 20
+    vector.close()

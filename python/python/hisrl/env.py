@@ -8,7 +8,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hisrl._native import NativeEnv
-from hisrl.overrides import to_overrides
+from hisrl.overrides import native_id, to_overrides
 
 SEED_LIMIT = 2**64
 """Seeds are unsigned 64-bit integers."""
@@ -54,9 +54,9 @@ class HalfCarEnv(gymnasium.Env):
     ) -> None:
         if render_mode is not None:
             raise ValueError(f"render_mode {render_mode!r}: hisrl environments do not render")
-        self.env_id = env_id
+        self.env_id = native_id(env_id)
         self.overrides = to_overrides(overrides, options)
-        self._native = NativeEnv(env_id, self.overrides)
+        self._native = NativeEnv(self.env_id, self.overrides)
         self.observation_space = spaces.Box(
             low=self._native.obs_low,
             high=self._native.obs_high,

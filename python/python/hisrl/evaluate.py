@@ -18,7 +18,7 @@ import numpy as np
 
 from hisrl import _native
 from hisrl._native import TEST_SEEDS
-from hisrl.overrides import to_overrides
+from hisrl.overrides import native_id, to_overrides
 
 TEST_FIRST_SEED = TEST_SEEDS[0]
 """The first test road seed (10⁹): roads never used for training or tuning."""
@@ -41,7 +41,7 @@ def evaluate(
         return np.ascontiguousarray(np.asarray(act(obs), dtype=np.float32).reshape(-1))
 
     rows = _native.evaluate(
-        env_id,
+        native_id(env_id),
         None if act is None else flat,
         episodes,
         first_seed,
@@ -90,7 +90,7 @@ def compare(
     """The report of ``hisrl compare`` (the object of its ``compare.json``): ``policies`` are
     policy files or checkpoint directories; with one, the env is the one pinned in it."""
     text = _native.compare(
-        env_id,
+        None if env_id is None else native_id(env_id),
         to_overrides(overrides, {}),
         baselines,
         [str(p) for p in policies],

@@ -1,7 +1,18 @@
-"""Environment options as the Rust ``key=value`` overrides (TOML values)."""
+"""Environment ids and options as the Rust side takes them: the registered id (also given as
+its Gymnasium name ``hisrl/<Id>``) and ``key=value`` overrides (TOML values)."""
 
 from collections.abc import Iterable, Mapping
 from typing import Any
+
+
+NAMESPACE = "hisrl/"
+"""The Gymnasium namespace every hisrl id is registered under."""
+
+
+def native_id(env_id: str) -> str:
+    """The registered id of ``env_id``, which may be given as its Gymnasium name
+    (``hisrl/HisClassic-Active-v0`` → ``HisClassic-Active-v0``)."""
+    return env_id[len(NAMESPACE) :] if env_id.startswith(NAMESPACE) else env_id
 
 
 def toml_value(value: Any) -> str:

@@ -11,7 +11,7 @@ from gymnasium.vector.utils import batch_space
 
 from hisrl._native import NativeVecEnv
 from hisrl.env import check_seed, entropy_seed
-from hisrl.overrides import to_overrides
+from hisrl.overrides import native_id, to_overrides
 
 
 class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
@@ -40,9 +40,9 @@ class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
             raise ValueError(f"render_mode {render_mode!r}: hisrl environments do not render")
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be an int >= 1, got {num_envs!r}")
-        self.env_id = env_id
+        self.env_id = native_id(env_id)
         self.overrides = to_overrides(overrides, options)
-        self._native = NativeVecEnv(env_id, num_envs, self.overrides, threads)
+        self._native = NativeVecEnv(self.env_id, num_envs, self.overrides, threads)
         native = self._native
         self.num_envs = num_envs
         self.single_observation_space = spaces.Box(

@@ -4,25 +4,25 @@
 //! at 15 m/s) and a class-C test road; the peak table against the paper's Figs 11–15 and the
 //! sensitivity of its claims to the values it does not give.
 pub mod peaks;
+pub mod runs;
 pub mod sensitivity;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use hisrl_envs::controllers::{Controller, Uncontrolled};
-use hisrl_envs::env::{env_config, EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
-use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl_envs::controllers::Uncontrolled;
+use hisrl_envs::env::{env_config, EnvConfig, HalfCarEnv, RoadKind};
+use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::QnnPolicy;
-use hisrl_envs::roads::Iso8608Class;
-use hisrl_envs::scenario::PAPER_BUMP;
 use hisrl_envs::ConfigError;
 use serde::Serialize;
 
 use crate::controllers::{load_policy_file, policy_env, policy_path};
-use crate::held_out::{metric_map, TEST_SEEDS};
+use crate::held_out::metric_map;
 use crate::StudyError;
 pub use peaks::{peak_table, value, PeakRow, Results, CONFIGS, PAPER_PEAKS};
+pub use runs::{paper_run, ROAD_SECONDS};
 pub use sensitivity::{sensitivity, SensitivityRow};
 
 /// The env of the HIS runs.
@@ -36,9 +36,6 @@ pub const DEFAULT_PPO: &str = "checkpoints/ppo-his";
 
 /// The shipped HIS + QNN controller trained for the paper's objective.
 pub const DEFAULT_PAPER_POLICY: &str = "checkpoints/emulator-paper";
-
-/// Length of the random-road run [s].
-pub const ROAD_SECONDS: f64 = 10.0;
 
 /// The study's scenarios, as its results name them.
 pub const PAPER_SCENARIOS: [(RoadKind, &str); 3] = [
@@ -77,42 +74,6 @@ pub struct PaperReport {
     /// The suspensions of the sensitivity rows, in row order.
     #[serde(skip)]
     pub variants: Vec<SuspensionConfig>,
-}
-
-/// One recorded run of `ctl` on `cfg` (its suspension, or `suspension` when given) under the
-/// study's scenario `kind`: bumps the paper's (3 s, bump at 0.5 s), the road 10 s of class C on
-/// the first test road; 15 m/s, from static equilibrium.
-pub fn paper_run(
-    mut cfg: EnvConfig,
-    suspension: Option<&SuspensionConfig>,
-    kind: RoadKind,
-    ctl: &mut dyn Controller,
-) -> Result<EpisodeRecord, StudyError> {
-    cfg.road.kind = kind;
-    cfg.road.speed = [PAPER_BUMP.speed, PAPER_BUMP.speed];
-    cfg.road.classes = vec![Iso8608Class::C];
-    cfg.episode.initial_noise = 0.0;
-    if kind == RoadKind::Road {
-        cfg.episode.seconds = ROAD_SECONDS;
-    } else {
-        cfg.episode.seconds = PAPER_BUMP.duration;
-        cfg.road.bump_height = PAPER_BUMP.height;
-        cfg.road.bump_length = PAPER_BUMP.length;
-        cfg.road.bump_time = PAPER_BUMP.start_time;
-    }
-    let mut env = match suspension {
-        Some(s) => {
-            cfg.suspension = s.name.clone();
-            HalfCarEnv::with_suspension(cfg, s.clone())?
-        }
-        None => HalfCarEnv::new(cfg)?,
-    };
-    let spec = EpisodeSpec {
-        class: Iso8608Class::C,
-        speed: PAPER_BUMP.speed,
-        road_seed: TEST_SEEDS.start,
-    };
-    Ok(run_episode(&mut env, ctl, spec, true)?)
 }
 
 /// The env config and the loaded policy of the paper-objective QNN `path`: the env it pins,

@@ -10,7 +10,8 @@ use hisrl_envs::policy::QnnPolicy;
 use hisrl_envs::presets;
 use serde::Serialize;
 
-use super::{paper_run, Results};
+use super::peaks::Results;
+use super::runs::paper_run;
 use crate::held_out::metric_map;
 use crate::StudyError;
 

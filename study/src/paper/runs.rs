@@ -1,0 +1,50 @@
+//! One run of the paper's study: a controller on an env turned into one of the study's
+//! scenarios (the paper's bump, or a class-C test road), recorded.
+use hisrl_envs::controllers::Controller;
+use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
+use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl_envs::physics::SuspensionConfig;
+use hisrl_envs::roads::Iso8608Class;
+use hisrl_envs::scenario::PAPER_BUMP;
+
+use crate::held_out::TEST_SEEDS;
+use crate::StudyError;
+
+/// Length of the random-road run [s].
+pub const ROAD_SECONDS: f64 = 10.0;
+
+/// One recorded run of `ctl` on `cfg` (its suspension, or `suspension` when given) under the
+/// study's scenario `kind`: bumps the paper's (3 s, bump at 0.5 s), the road 10 s of class C on
+/// the first test road; 15 m/s, from static equilibrium.
+pub fn paper_run(
+    mut cfg: EnvConfig,
+    suspension: Option<&SuspensionConfig>,
+    kind: RoadKind,
+    ctl: &mut dyn Controller,
+) -> Result<EpisodeRecord, StudyError> {
+    cfg.road.kind = kind;
+    cfg.road.speed = [PAPER_BUMP.speed, PAPER_BUMP.speed];
+    cfg.road.classes = vec![Iso8608Class::C];
+    cfg.episode.initial_noise = 0.0;
+    if kind == RoadKind::Road {
+        cfg.episode.seconds = ROAD_SECONDS;
+    } else {
+        cfg.episode.seconds = PAPER_BUMP.duration;
+        cfg.road.bump_height = PAPER_BUMP.height;
+        cfg.road.bump_length = PAPER_BUMP.length;
+        cfg.road.bump_time = PAPER_BUMP.start_time;
+    }
+    let mut env = match suspension {
+        Some(s) => {
+            cfg.suspension = s.name.clone();
+            HalfCarEnv::with_suspension(cfg, s.clone())?
+        }
+        None => HalfCarEnv::new(cfg)?,
+    };
+    let spec = EpisodeSpec {
+        class: Iso8608Class::C,
+        speed: PAPER_BUMP.speed,
+        road_seed: TEST_SEEDS.start,
+    };
+    Ok(run_episode(&mut env, ctl, spec, true)?)
+}
