@@ -18,14 +18,13 @@ pub struct NativePolicy {
 
 #[pymethods]
 impl NativePolicy {
-    /// Loads a policy file, or `policy.json` inside a run or checkpoint directory.
+    /// Loads a policy file, or the `policy.json` of a checkpoint step directory or of a run
+    /// directory's latest step; a shipped `checkpoints/…` path works from any directory.
     #[new]
     fn new(path: PathBuf) -> PyResult<Self> {
-        let file = if path.is_dir() {
-            path.join("policy.json")
-        } else {
-            path
-        };
+        // a checkpoint directory's latest step, or a shipped `checkpoints/…` path from anywhere
+        let file = hisrl_study::controllers::policy_path(&path)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let policy = QnnPolicy::load(&file).map_err(errors::policy)?;
         Ok(Self { policy })
     }

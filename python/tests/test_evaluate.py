@@ -74,3 +74,13 @@ def test_paired_change_removes_the_road_to_road_spread() -> None:
     assert change["low"] == pytest.approx(-0.3) and change["high"] == pytest.approx(-0.3)
     with pytest.raises(ValueError, match="sums to 0"):
         hisrl.paired_change([1.0, 2.0], [0.0, 0.0])
+    with pytest.raises(ValueError, match="finite"):
+        hisrl.paired_change([1.0, float("nan")], [1.0, 2.0])
+    with pytest.raises(ValueError, match="seed must be an integer"):
+        hisrl.paired_change([1.0], [1.0], seed=-1)
+
+
+def test_a_shipped_policy_loads_from_any_directory(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    policy = hisrl.Policy.load("checkpoints/ppo-default")
+    assert policy.env_id == "HisClassic-Active-v0"

@@ -150,12 +150,16 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             })
         }
     };
-    let (traj, cfg) = simulate(&SimulateSpec {
+    let run = simulate(&SimulateSpec {
         suspension: args.suspension.clone(),
         physics: mode,
         scenario: scenario.clone(),
         controller: args.controller.parse()?,
     })?;
+    for note in &run.notes {
+        eprintln!("{note}");
+    }
+    let (traj, cfg) = (run.trajectory, run.suspension);
     let node_names: Vec<String> = HalfCarModel::new(&cfg)?
         .node_names()
         .iter()

@@ -222,6 +222,11 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
             }
         })
         .collect();
+    for (i, l) in labels.iter().enumerate() {
+        if labels[..i].contains(l) {
+            return Err(StudyError::DuplicateLabel { label: l.clone() });
+        }
+    }
     let on_car: Vec<bool> = names
         .iter()
         .map(|n| *n == ControllerName::PassiveCar)

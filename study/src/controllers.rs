@@ -128,8 +128,8 @@ pub fn build(
         }
         ControllerName::Skyhook => Box::new(Skyhook::new(env, SKYHOOK_GAIN)),
         ControllerName::Groundhook => Box::new(Groundhook::new(env, GROUNDHOOK_GAIN)),
-        ControllerName::Lqr => Box::new(Lqr::new(env).map_err(|e| ConfigError::Override {
-            entry: "controller=lqr".into(),
+        ControllerName::Lqr => Box::new(Lqr::new(env).map_err(|e| StudyError::Controller {
+            name: "lqr".into(),
             reason: e.to_string(),
         })?),
         ControllerName::Untrained => match like {

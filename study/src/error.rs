@@ -35,6 +35,22 @@ pub enum StudyError {
         /// The first difference.
         difference: String,
     },
+    /// A controller that cannot run here (bad input).
+    #[error("controller {name}: {reason}")]
+    Controller {
+        /// Its name as given.
+        name: String,
+        /// Why not.
+        reason: String,
+    },
+    /// Two controllers of one study with the same report label (bad input).
+    #[error(
+        "two controllers are both reported as {label:?}: give the policy files different names"
+    )]
+    DuplicateLabel {
+        /// The label.
+        label: String,
+    },
     /// A controller produced an action the environment refused.
     #[error(transparent)]
     Evaluate(EvaluateError),

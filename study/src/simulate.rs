@@ -3,7 +3,7 @@
 //! `uncontrolled` controller). A policy runs on its pinned env's observation, actions and
 //! control period, on the scenario's road and the asked-for suspension.
 use hisrl_envs::env::{
-    ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
+    env_config, ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
     RewardConfig, RoadKind, RoadSpec,
 };
 use hisrl_envs::evaluate::run_episode;
@@ -12,7 +12,6 @@ use hisrl_envs::physics::{PhysicsMode, SuspensionConfig};
 use hisrl_envs::presets;
 use hisrl_envs::roads::{Coherence, Iso8608Class};
 use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
-use hisrl_envs::ConfigError;
 
 use crate::controllers::{self, ControllerName};
 use crate::StudyError;
@@ -115,39 +114,69 @@ fn scenario_config(
     (cfg, episode)
 }
 
-/// Runs `spec`: the recorded trajectory, its metrics and the circuits' fluid contents, and the
-/// suspension it ran.
-pub fn simulate(spec: &SimulateSpec) -> Result<(Trajectory, SuspensionConfig), StudyError> {
+/// What [`simulate`] ran and recorded.
+#[derive(Clone, Debug)]
+pub struct Simulated {
+    /// The recorded trajectory, its metrics and the circuits' fluid contents.
+    pub trajectory: Trajectory,
+    /// The suspension it ran.
+    pub suspension: SuspensionConfig,
+    /// What the reader should know (a policy run on today's env of its id).
+    pub notes: Vec<String>,
+}
+
+/// Runs `spec`.
+pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
     spec.scenario.validate()?;
     if spec.controller == ControllerName::PassiveCar {
-        return Err(ConfigError::Override {
-            entry: "controller=passive-car".into(),
+        return Err(StudyError::Controller {
+            name: "passive-car".into(),
             reason: "the passive car is a compare baseline; simulate it with --suspension passive"
                 .into(),
-        }
-        .into());
+        });
     }
-    let pinned = match &spec.controller {
-        ControllerName::Policy(p) => controllers::load_policy_file(p)?.env,
+    // a policy's env: the one pinned in it, else (files from before pinning) today's env of
+    // its id, as `compare` and `eval` do
+    let mut notes = Vec::new();
+    let base = match &spec.controller {
+        ControllerName::Policy(p) => {
+            let file = controllers::load_policy_file(p)?;
+            match file.env {
+                Some(pinned) => Some((pinned.config, pinned.suspension)),
+                None => {
+                    notes.push(format!(
+                        "warning: {} predates env pinning: running it on today's {}",
+                        p.display(),
+                        file.env_id
+                    ));
+                    let cfg = env_config(&file.env_id, &[])?;
+                    let suspension = presets::suspension(&cfg.suspension)?;
+                    Some((cfg, suspension))
+                }
+            }
+        }
         _ => None,
     };
-    let suspension = match (&spec.suspension, &pinned) {
+    let suspension = match (&spec.suspension, &base) {
         (Some(name), _) => presets::suspension(name)?,
-        (None, Some(p)) => p.suspension.clone(),
+        (None, Some((_, s))) => s.clone(),
         (None, None) => presets::suspension(DEFAULT_SUSPENSION)?,
     };
     let name = spec
         .suspension
         .clone()
         .unwrap_or_else(|| suspension.name.clone());
-    let (cfg, episode) = scenario_config(spec, &name, pinned.as_ref().map(|p| &p.config));
+    let (cfg, episode) = scenario_config(spec, &name, base.as_ref().map(|(c, _)| c));
     let mut env = HalfCarEnv::with_suspension(cfg, suspension.clone())?;
     let mut c = controllers::build(&spec.controller, &env, None)?;
     let rec = run_episode(&mut env, c.as_mut(), episode, true)?;
-    let trajectory = Trajectory {
-        rows: rec.rows,
-        metrics: rec.summary.metrics,
-        circuit_contents: rec.circuit_contents,
-    };
-    Ok((trajectory, suspension))
+    Ok(Simulated {
+        trajectory: Trajectory {
+            rows: rec.rows,
+            metrics: rec.summary.metrics,
+            circuit_contents: rec.circuit_contents,
+        },
+        suspension,
+        notes,
+    })
 }

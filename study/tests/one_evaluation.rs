@@ -49,3 +49,20 @@ fn compare_eval_and_the_final_compare_agree_to_the_bit() {
     let acc = &eval.change_vs_uncontrolled["rms_acc_w"];
     assert!(acc.ci95[0] < acc.mean && acc.mean < acc.ci95[1], "{acc:?}");
 }
+
+#[test]
+fn two_policies_reported_under_one_name_are_refused() {
+    let a = shipped().join("policy.json");
+    let b = shipped().join("step_0006000640/policy.json");
+    let e = compare(&CompareSpec {
+        env: None,
+        set: Vec::new(),
+        allow_env_mismatch: false,
+        controllers: vec![ControllerName::Policy(a), ControllerName::Policy(b)],
+        roads: HeldOutRoads::test(1).unwrap(),
+        scenarios: false,
+        record: false,
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("policy:policy"), "{e}");
+}

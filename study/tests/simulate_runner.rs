@@ -10,13 +10,14 @@ use hisrl_study::simulate::{simulate, SimulateSpec};
 fn uncontrolled_through_the_env_is_the_plain_simulator_run() {
     for suspension in ["passive", "his-paper", "his-classic"] {
         let scenario = Scenario::Bump(BumpScenario::BumpRight, PAPER_BUMP);
-        let (traj, _) = simulate(&SimulateSpec {
+        let traj = simulate(&SimulateSpec {
             suspension: Some(suspension.into()),
             physics: PhysicsMode::Nonlinear,
             scenario: scenario.clone(),
             controller: ControllerName::Uncontrolled,
         })
-        .unwrap();
+        .unwrap()
+        .trajectory;
         let model = HalfCarModel::new(&presets::suspension(suspension).unwrap()).unwrap();
         let mut sim =
             Simulator::new(model, PhysicsMode::Nonlinear, StepSettings::default()).unwrap();
@@ -36,4 +37,24 @@ fn uncontrolled_through_the_env_is_the_plain_simulator_run() {
             "{suspension}"
         );
     }
+}
+
+#[test]
+fn a_policy_from_before_pinning_runs_on_today_s_env_of_its_id_with_a_note() {
+    // ppo-passive predates env pinning: it was trained on Passive-Active-v0
+    let policy =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../checkpoints/ppo-passive");
+    let run = simulate(&SimulateSpec {
+        suspension: None,
+        physics: PhysicsMode::Nonlinear,
+        scenario: Scenario::Bump(BumpScenario::BumpRight, PAPER_BUMP),
+        controller: ControllerName::Policy(policy),
+    })
+    .unwrap();
+    assert_eq!(run.suspension.name, "passive");
+    assert!(
+        run.notes[0].contains("predates env pinning"),
+        "{:?}",
+        run.notes
+    );
 }

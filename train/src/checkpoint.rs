@@ -13,6 +13,8 @@ use burn::module::Module;
 use burn::tensor::Device;
 use hisrl_envs::env::RunningMeanVar;
 use hisrl_envs::policy::PolicyFile;
+use hisrl_study::controllers::checkpoint_step;
+use hisrl_study::StudyError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -306,25 +308,15 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), Checkpoint
 
 /// The step directory `path` denotes (following a run directory's `latest`).
 pub fn resolve(path: &Path) -> Result<PathBuf, CheckpointError> {
-    if path.join("state.json").exists() {
-        return Ok(path.to_path_buf());
+    if !path.exists() {
+        return Err(invalid(path, "does not exist"));
     }
-    let latest = path.join("latest");
-    if !latest.exists() {
-        return Err(invalid(
-            path,
-            "neither a checkpoint step directory (state.json) nor a run directory (latest)",
-        ));
+    match checkpoint_step(path) {
+        Ok(Some(step)) => Ok(step),
+        Ok(None) => Err(invalid(path, "is a file, not a checkpoint directory")),
+        Err(StudyError::Checkpoint { path, reason }) => Err(invalid(&path, reason)),
+        Err(other) => Err(invalid(path, other)),
     }
-    let name = std::fs::read_to_string(&latest).map_err(io(&latest))?;
-    let name = name.trim();
-    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-        return Err(invalid(
-            &latest,
-            format!("names {name:?}, not a step directory"),
-        ));
-    }
-    Ok(path.join(name))
 }
 
 /// Deletes all but the newest `keep` step directories and any leftover temporaries.

@@ -24,6 +24,13 @@ TEST_FIRST_SEED = TEST_SEEDS[0]
 """The first test road seed (10⁹): roads never used for training or tuning."""
 
 
+def _seed(name: str, value: int) -> int:
+    """``value`` as a road seed (an int in [0, 2⁶⁴)), or ``ValueError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value < 2**64:
+        raise ValueError(f"{name} must be an integer in [0, 2**64), got {value!r}")
+    return int(value)
+
+
 def evaluate(
     env_id: str,
     act: Callable[[np.ndarray], Any] | None,
@@ -44,7 +51,7 @@ def evaluate(
         native_id(env_id),
         None if act is None else flat,
         episodes,
-        first_seed,
+        _seed("first_seed", first_seed),
         to_overrides(overrides, {}),
     )
     return [{"r": r, "l": n, "metrics": m, "terminated_by": why} for r, n, m, why in rows]
@@ -59,7 +66,9 @@ def paired_change(
     a, b = [float(v) for v in values], [float(v) for v in baseline]
     if len(a) != len(b) or not a:
         raise ValueError("values and baseline must be non-empty and of the same length")
-    out = _native.paired_change(a, b, seed)
+    if not all(np.isfinite(a + b)):
+        raise ValueError("values and baseline must be finite")
+    out = _native.paired_change(a, b, _seed("seed", seed))
     if out is None:
         raise ValueError(
             "the baseline sums to 0 on the roads or on a resample of them: a relative change is "
@@ -71,7 +80,7 @@ def paired_change(
 
 def bootstrap(values: Iterable[float], seed: int = TEST_FIRST_SEED) -> dict[str, float]:
     """Mean of ``values`` with its 95 % bootstrap interval: ``{"mean", "low", "high"}``."""
-    out = _native.bootstrap([float(x) for x in values], seed)
+    out = _native.bootstrap([float(x) for x in values], _seed("seed", seed))
     if out is None:
         raise ValueError("values must be non-empty and finite")
     mean, low, high = out
@@ -95,7 +104,7 @@ def compare(
         baselines,
         [str(p) for p in policies],
         episodes,
-        first_seed,
+        _seed("first_seed", first_seed),
         scenarios,
     )
     report: dict[str, Any] = json.loads(text)

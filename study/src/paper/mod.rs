@@ -15,7 +15,6 @@ use hisrl_envs::env::{env_config, EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::QnnPolicy;
-use hisrl_envs::ConfigError;
 use serde::Serialize;
 
 use crate::controllers::{load_policy_file, policy_env, policy_path};
@@ -93,14 +92,13 @@ fn paper_objective_policy(
     )?;
     let (cfg, his) = (env.config(), his_env.config());
     if cfg.suspension != his.suspension || cfg.action != his.action {
-        return Err(ConfigError::Override {
-            entry: format!("--paper-policy {}", path.display()),
+        return Err(StudyError::Controller {
+            name: format!("--paper-policy {}", path.display()),
             reason: format!(
                 "trained on suspension {:?} with {:?}; the study runs {:?} with {:?}",
                 cfg.suspension, cfg.action, his.suspension, his.action
             ),
-        }
-        .into());
+        });
     }
     let qnn = QnnPolicy::load_for(path, &env)?;
     Ok((cfg.clone(), qnn))
