@@ -181,10 +181,17 @@ pub fn untrained_like(trained: &PolicyFile) -> Box<dyn Controller> {
 }
 
 /// The policy file `path` denotes: the file itself, or `policy.json` of a checkpoint step
-/// directory (one holding `state.json`) or of the step a run directory's `latest` names; a
-/// shipped `checkpoints/…` path is found from any directory ([`shipped_path`]).
+/// directory (one holding `state.json`), of the step a run directory's `latest` names, or of a
+/// plain directory; a shipped `checkpoints/…` path is found from any directory
+/// ([`shipped_path`]).
 pub fn policy_path(path: &Path) -> Result<PathBuf, StudyError> {
     let path = shipped_path(path);
+    let plain = path.join("policy.json");
+    let checkpoint = path.join("state.json").exists() || path.join("latest").exists();
+    if path.is_dir() && !checkpoint && plain.is_file() {
+        // a directory that holds a policy file and nothing of a checkpoint
+        return Ok(plain);
+    }
     Ok(checkpoint_step(&path)?.map_or(path, |s| s.join("policy.json")))
 }
 
