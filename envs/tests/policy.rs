@@ -146,10 +146,14 @@ fn corrupt_truncated_and_mismatched_files_are_errors_naming_the_file() {
     renamed.observation = vec!["something else".into(); 12];
     let renamed_path = dir.path().join("renamed.json");
     renamed.save(&renamed_path).unwrap();
-    assert!(matches!(
-        QnnPolicy::load_for(&renamed_path, &env),
-        Err(PolicyError::EnvMismatch { .. })
-    ));
+    let e = QnnPolicy::load_for(&renamed_path, &env).unwrap_err();
+    assert!(matches!(e, PolicyError::EnvMismatch { .. }), "{e}");
+    // same sizes: the message names the entry that differs
+    assert!(
+        e.to_string()
+            .contains("observation entry 0 is \"something else\" in the policy"),
+        "{e}"
+    );
     let other = PolicyFile::zeros("Passive-Active-v0", "0", 20, 2, &[16]);
     let other_path = dir.path().join("other.json");
     other.save(&other_path).unwrap();

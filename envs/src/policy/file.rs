@@ -164,22 +164,19 @@ pub enum PolicyError {
         tensor: &'static str,
     },
     /// The policy was trained for another environment layout.
-    #[error("policy {path:?} was trained on {policy_env} (obs {policy_obs}, actions {policy_act}); this environment is {env} (obs {env_obs}, actions {env_act})")]
+    #[error(
+        "policy {path:?} was trained on {policy_env}; this environment is {env}: {difference}"
+    )]
     EnvMismatch {
         /// The file.
         path: PathBuf,
         /// Env id in the file.
         policy_env: String,
-        /// Its observation size.
-        policy_obs: usize,
-        /// Its action size.
-        policy_act: usize,
         /// The environment's id.
         env: String,
-        /// Its observation size.
-        env_obs: usize,
-        /// Its action size.
-        env_act: usize,
+        /// The first difference, in words: the observation or action sizes, or the first
+        /// observation entry that differs.
+        difference: String,
     },
     /// The file cannot be written.
     #[error("cannot write policy {path:?}")]

@@ -134,17 +134,34 @@ impl QnnPolicy {
     pub fn load_for(path: &Path, env: &HalfCarEnv) -> Result<Self, PolicyError> {
         let p = Self::load(path)?;
         let (obs, act) = (env.observation_space().dim(), env.action_space().dim());
-        let layout_differs =
-            !p.file.observation.is_empty() && p.file.observation != env.observation_names();
-        if p.file.obs_dim != obs || p.file.act_dim != act || layout_differs {
+        let names = env.observation_names();
+        let entry = (!p.file.observation.is_empty())
+            .then(|| {
+                p.file
+                    .observation
+                    .iter()
+                    .zip(names)
+                    .position(|(a, b)| a != b)
+            })
+            .flatten();
+        let difference = if p.file.obs_dim != obs {
+            Some(format!("obs {} against {obs}", p.file.obs_dim))
+        } else if p.file.act_dim != act {
+            Some(format!("actions {} against {act}", p.file.act_dim))
+        } else {
+            entry.map(|i| {
+                format!(
+                    "observation entry {i} is {:?} in the policy, {:?} here",
+                    p.file.observation[i], names[i]
+                )
+            })
+        };
+        if let Some(difference) = difference {
             return Err(PolicyError::EnvMismatch {
                 path: path.to_path_buf(),
                 policy_env: p.file.env_id.clone(),
-                policy_obs: p.file.obs_dim,
-                policy_act: p.file.act_dim,
                 env: env.config().id.clone(),
-                env_obs: obs,
-                env_act: act,
+                difference,
             });
         }
         Ok(p)
