@@ -206,7 +206,9 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
     let (mut env, reference) = study_env(spec, &mut notes)?;
     let cfg = env.config().clone();
     let names = runnable(spec, &cfg, &mut notes);
-    let mut car_env = passive_car(&cfg)?;
+    // the passive car's env only where it runs
+    let car_runs = names.contains(&ControllerName::PassiveCar);
+    let mut car_env = car_runs.then(|| passive_car(&cfg)).transpose()?;
     let mut ctls = names
         .iter()
         .map(|n| controllers::build(n, &env, reference.as_ref()))
@@ -235,7 +237,10 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
     let specs = spec.roads.specs(&cfg);
     let mut runs = Vec::new();
     for (c, &car) in ctls.iter_mut().zip(&on_car) {
-        let plant = if car { &mut car_env } else { &mut env };
+        let plant = match (&mut car_env, car) {
+            (Some(car_env), true) => car_env,
+            _ => &mut env,
+        };
         runs.push(run_roads(plant, c.as_mut(), &specs, spec.record)?);
     }
     let (scenarios, bump_right) = if spec.scenarios {
@@ -295,11 +300,17 @@ fn run_scenarios(
     let mut bump_right = Vec::new();
     for sc in &SCENARIOS {
         let scfg = sc.config(env.config());
-        let mut car_senv = passive_car(&scfg)?;
+        let mut car_senv = on_car
+            .contains(&true)
+            .then(|| passive_car(&scfg))
+            .transpose()?;
         let mut senv = HalfCarEnv::with_suspension(scfg, env.suspension().clone())?;
         let episode = sc.spec(env.config(), spec.roads.first_seed());
         for ((c, label), &car) in ctls.iter_mut().zip(labels).zip(on_car) {
-            let plant = if car { &mut car_senv } else { &mut senv };
+            let plant = match (&mut car_senv, car) {
+                (Some(car_senv), true) => car_senv,
+                _ => &mut senv,
+            };
             let record = spec.record && sc.kind == RoadKind::BumpRight;
             let rec = run_episode(plant, c.as_mut(), episode, record)?;
             table

@@ -8,6 +8,7 @@ use hisrl_envs::roads::Iso8608Class;
 use hisrl_envs::scenario::PAPER_BUMP;
 
 use crate::held_out::TEST_SEEDS;
+use crate::scenarios::SCENARIOS;
 use crate::StudyError;
 
 /// Length of the random-road run [s].
@@ -22,18 +23,17 @@ pub fn paper_run(
     kind: RoadKind,
     ctl: &mut dyn Controller,
 ) -> Result<EpisodeRecord, StudyError> {
-    cfg.road.kind = kind;
-    cfg.road.speed = [PAPER_BUMP.speed, PAPER_BUMP.speed];
-    cfg.road.classes = vec![Iso8608Class::C];
-    cfg.episode.initial_noise = 0.0;
-    if kind == RoadKind::Road {
-        cfg.episode.seconds = ROAD_SECONDS;
-    } else {
-        cfg.episode.seconds = PAPER_BUMP.duration;
-        cfg.road.bump_height = PAPER_BUMP.height;
-        cfg.road.bump_length = PAPER_BUMP.length;
-        cfg.road.bump_time = PAPER_BUMP.start_time;
+    // a bump as `compare`'s catalogue runs it; the road: class C at the paper's speed
+    match SCENARIOS.iter().find(|sc| sc.kind == kind) {
+        Some(sc) => cfg = sc.config(&cfg),
+        None => {
+            cfg.road.kind = kind;
+            cfg.road.speed = [PAPER_BUMP.speed, PAPER_BUMP.speed];
+            cfg.episode.seconds = ROAD_SECONDS;
+            cfg.episode.initial_noise = 0.0;
+        }
     }
+    cfg.road.classes = vec![Iso8608Class::C];
     let mut env = match suspension {
         Some(s) => {
             cfg.suspension = s.name.clone();
