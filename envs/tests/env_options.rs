@@ -199,3 +199,96 @@ fn flat_episodes_are_drawn_from_the_road_seed_are_quiet_and_only_on_training_roa
     assert_eq!(quiet_among(&mut (1_000_000_000..1_000_000_020u64)), 0);
     assert_eq!(quiet_among(&mut (2_000_000_000..2_000_000_010u64)), 0);
 }
+
+#[test]
+fn random_bumps_are_drawn_from_the_road_seed_within_their_ranges_and_only_on_training_roads() {
+    use hisrl_envs::env::{env_config, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
+    use hisrl_envs::roads::Iso8608Class;
+    use hisrl_envs::scenario::BumpScenario;
+    let overrides = [
+        "road.random_bumps.probability=0.7".to_string(),
+        "road.random_bumps.height=[0.05, 0.15]".to_string(),
+        "road.random_bumps.length=[0.5, 3.0]".to_string(),
+        "episode.seconds=5.0".to_string(),
+    ];
+    let cfg = env_config("Passive-Active-v0", &overrides).unwrap();
+    let mut env = HalfCarEnv::new(cfg).unwrap();
+    let mut obs = vec![0.0; env.observation_space().dim()];
+    let (mut bumps, mut sides) = (0, Vec::new());
+    for s in 0..40u64 {
+        let spec = EpisodeSpec {
+            class: Iso8608Class::C,
+            speed: 12.0,
+            road_seed: s | TRAINING_SEED_BIT,
+        };
+        let Some((side, run)) = env.random_bump(&spec) else {
+            continue;
+        };
+        bumps += 1;
+        sides.push(side);
+        assert!((0.05..=0.15).contains(&run.height), "{run:?}");
+        assert!((0.5..=3.0).contains(&run.length), "{run:?}");
+        assert!((0.2..=2.0).contains(&run.start_time), "{run:?}");
+        assert_eq!(run.speed, 12.0);
+        // the same seed draws the same bump
+        assert_eq!(env.random_bump(&spec), Some((side, run.clone())));
+        // the episode's road is that bump, on the side(s) drawn, and nothing else
+        env.reset_to(spec, &mut obs).unwrap();
+        let mut peak = [0.0f64; 2];
+        for _ in 0..(5.0 / 0.005) as usize {
+            let (h, _) = env.road_now();
+            peak = [peak[0].max(h[0].abs()), peak[1].max(h[1].abs())];
+            env.step_into(&[0.0, 0.0], &mut obs).unwrap();
+        }
+        let on = |left| match side {
+            BumpScenario::BumpBoth => true,
+            BumpScenario::BumpLeft => left,
+            BumpScenario::BumpRight => !left,
+        };
+        for (i, left) in [(0, true), (1, false)] {
+            // the half-sine's crest lies within a 5 ms step of a sample at 12 m/s on a ≥ 0.5 m
+            // bump: the sampled peak is within 1 − cos(π · 0.06 / 0.5) ≈ 7 % of the height
+            let want = if on(left) { run.height } else { 0.0 };
+            assert!(
+                (peak[i] - want).abs() <= 0.07 * run.height + 1e-12,
+                "{side:?} {run:?} {peak:?}"
+            );
+        }
+    }
+    // 40 draws at p = 0.7: between 18 and 38 bumps (outside with probability < 0.1 %); all
+    // three sides among them
+    assert!((18..=38).contains(&bumps), "{bumps} bumps");
+    for side in [
+        BumpScenario::BumpLeft,
+        BumpScenario::BumpRight,
+        BumpScenario::BumpBoth,
+    ] {
+        assert!(sides.contains(&side), "{side:?} never drawn: {sides:?}");
+    }
+    // held-out roads (test, validation) never carry one
+    for road_seed in (1_000_000_000..1_000_000_020u64).chain(2_000_000_000..2_000_000_020) {
+        let spec = EpisodeSpec {
+            class: Iso8608Class::C,
+            speed: 12.0,
+            road_seed,
+        };
+        assert_eq!(env.random_bump(&spec), None);
+    }
+    // only on random roads, with ordered ranges
+    for (bad, field) in [
+        ("road.kind=\"bump-right\"", "road.random_bumps"),
+        (
+            "road.random_bumps.height=[0.1, 0.05]",
+            "road.random_bumps.height[1]",
+        ),
+        (
+            "road.random_bumps.probability=1.5",
+            "road.random_bumps.probability",
+        ),
+    ] {
+        let mut o = overrides.to_vec();
+        o.push(bad.into());
+        let e = env_config("Passive-Active-v0", &o).unwrap_err().to_string();
+        assert!(e.contains(field), "{bad}: {e}");
+    }
+}

@@ -87,6 +87,42 @@ pub struct RoadSpec {
     ///
     /// [`TRAINING_SEED_BIT`]: super::TRAINING_SEED_BIT
     pub flat_probability: f64,
+    /// Random bumps on training episodes (`None`, the default: none; the config serialises as
+    /// before). The training distribution of a bump controller, whose test bumps are the
+    /// paper's fixed ones (`docs/road.md`, random bumps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub random_bumps: Option<RandomBumps>,
+}
+
+/// Random bumps on training episodes: with `probability`, a random-road training episode (a
+/// road seed with [`TRAINING_SEED_BIT`] set) runs a half-sine bump on a flat road instead, of a
+/// height and length drawn uniformly from the ranges, under the left, the right or both wheels
+/// (equally likely), reached at a time uniform in `[0.2, 0.4 · episode.seconds]` s, at the
+/// episode's speed (`road.speed`). Drawn from the road seed, like the flat road; held-out roads
+/// never carry one, so a bump controller's test bumps (the paper's) and test roads stay unseen.
+///
+/// [`TRAINING_SEED_BIT`]: super::TRAINING_SEED_BIT
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RandomBumps {
+    /// Chance of a bump episode [–].
+    pub probability: f64,
+    /// Height range `[min, max]` [m].
+    pub height: [f64; 2],
+    /// Length range `[min, max]` along the road [m].
+    pub length: [f64; 2],
+}
+
+impl Default for RandomBumps {
+    /// The training distribution: 5–15 cm high (the paper's 10 cm in the middle),
+    /// 0.5–3 m long (speed bumps to long swells; a judgement), on every episode.
+    fn default() -> Self {
+        Self {
+            probability: 1.0,
+            height: [0.05, 0.15],
+            length: [0.5, 3.0],
+        }
+    }
 }
 
 /// What road an episode runs on.
@@ -144,6 +180,7 @@ impl Default for RoadSpec {
             manoeuvre_probability: 0.0,
             flat_probability: 0.0,
             manoeuvre_g: [0.2, 0.5],
+            random_bumps: None,
         }
     }
 }
@@ -391,6 +428,54 @@ impl Default for EpisodeConfig {
     }
 }
 
+/// Checks `road.random_bumps` (on a road of kind `kind`).
+fn validate_random_bumps(b: &RandomBumps, kind: RoadKind) -> Result<(), ConfigError> {
+    if kind != RoadKind::Road {
+        return Err(ConfigError::OutOfRange {
+            field: "road.random_bumps".into(),
+            value: b.probability,
+            accepted:
+                "only on random roads (road.kind = \"road\"), whose training episodes it replaces",
+        });
+    }
+    if !(0.0..=1.0).contains(&b.probability) {
+        return Err(ConfigError::OutOfRange {
+            field: "road.random_bumps.probability".into(),
+            value: b.probability,
+            accepted: "[0, 1]",
+        });
+    }
+    for i in 0..2 {
+        within(
+            &format!("road.random_bumps.height[{i}]"),
+            b.height[i],
+            -MAX_BUMP_HEIGHT,
+            MAX_BUMP_HEIGHT,
+            BUMP_HEIGHT_RANGE,
+        )?;
+        within(
+            &format!("road.random_bumps.length[{i}]"),
+            b.length[i],
+            BUMP_LENGTH.0,
+            BUMP_LENGTH.1,
+            BUMP_LENGTH_RANGE,
+        )?;
+    }
+    for (field, [lo, hi]) in [
+        ("road.random_bumps.height[1]", b.height),
+        ("road.random_bumps.length[1]", b.length),
+    ] {
+        if hi < lo {
+            return Err(ConfigError::OutOfRange {
+                field: field.into(),
+                value: hi,
+                accepted: "at least the range's first value",
+            });
+        }
+    }
+    Ok(())
+}
+
 impl EnvConfig {
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -468,6 +553,9 @@ impl EnvConfig {
                     accepted: "[0, 1]",
                 });
             }
+        }
+        if let Some(b) = &r.random_bumps {
+            validate_random_bumps(b, r.kind)?;
         }
         if !self.observation.preview.len().is_multiple_of(2) {
             return Err(ConfigError::OutOfRange {

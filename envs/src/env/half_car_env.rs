@@ -74,7 +74,7 @@ use crate::presets;
 /// seeds are below 2^63, so the two sets are disjoint by construction.
 pub const TRAINING_SEED_BIT: u64 = 1 << 63;
 use crate::roads::{CombinedRoad, EventRoad, Iso8608Class, Iso8608Config, Iso8608Road, Road};
-use crate::scenario::BumpRun;
+use crate::scenario::{BumpRun, BumpScenario};
 
 /// Bound of every scaled observation entry.
 const OBS_BOUND: f32 = 10.0;
@@ -357,8 +357,37 @@ impl HalfCarEnv {
             && ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0xf1a7_0000_0000_0001).random::<f64>() < p
     }
 
+    /// The random bump of the random-road episode `spec` (`road.random_bumps`, drawn from its
+    /// road seed; training roads only): which wheels and the run, `None` for a road episode.
+    pub fn random_bump(&self, spec: &EpisodeSpec) -> Option<(BumpScenario, BumpRun)> {
+        let b = self.cfg.road.random_bumps.as_ref()?;
+        if self.cfg.road.kind != RoadKind::Road || spec.road_seed & TRAINING_SEED_BIT == 0 {
+            return None;
+        }
+        let mut draw = ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0xb0b5_0000_0000_0001);
+        if draw.random::<f64>() >= b.probability {
+            return None;
+        }
+        let pick = |[lo, hi]: [f64; 2], u: f64| lo + (hi - lo) * u;
+        let side = [
+            BumpScenario::BumpLeft,
+            BumpScenario::BumpRight,
+            BumpScenario::BumpBoth,
+        ][draw.random_range(0..3)];
+        let seconds = self.cfg.episode.seconds;
+        let run = BumpRun {
+            height: pick(b.height, draw.random()),
+            length: pick(b.length, draw.random()),
+            speed: spec.speed,
+            start_time: pick([0.2, 0.4 * seconds], draw.random()),
+            duration: seconds,
+        };
+        Some((side, run))
+    }
+
     /// Starts an episode on a given road (held-out evaluation uses this directly).
     pub fn start_episode(&mut self, spec: EpisodeSpec) -> Result<(), ConfigError> {
+        let random_bump = self.random_bump(&spec);
         let r = &self.cfg.road;
         self.road = match r.kind.bump() {
             Some(kind) => CombinedRoad {
@@ -371,6 +400,10 @@ impl HalfCarEnv {
                     duration: self.cfg.episode.seconds,
                 }
                 .road(kind),
+            },
+            None if let Some((side, run)) = &random_bump => CombinedRoad {
+                random: None,
+                events: run.road(*side),
             },
             None if r.kind.manoeuvre().is_some()
                 || r.kind == RoadKind::Flat

@@ -3,7 +3,8 @@
 pub use check::{check_env, CheckError};
 pub use config::{
     ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
-    ObservationNoise, RewardConfig, RoadKind, RoadSpec, GYRO_DENSITY, TRAVEL_RESOLUTION,
+    ObservationNoise, RandomBumps, RewardConfig, RoadKind, RoadSpec, GYRO_DENSITY,
+    TRAVEL_RESOLUTION,
 };
 pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
