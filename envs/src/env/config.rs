@@ -447,14 +447,14 @@ fn validate_random_bumps(b: &RandomBumps, kind: RoadKind) -> Result<(), ConfigEr
     }
     for i in 0..2 {
         within(
-            &format!("road.random_bumps.height[{i}]"),
+            format!("road.random_bumps.height[{i}]"),
             b.height[i],
             -MAX_BUMP_HEIGHT,
             MAX_BUMP_HEIGHT,
             BUMP_HEIGHT_RANGE,
         )?;
         within(
-            &format!("road.random_bumps.length[{i}]"),
+            format!("road.random_bumps.length[{i}]"),
             b.length[i],
             BUMP_LENGTH.0,
             BUMP_LENGTH.1,
