@@ -240,14 +240,29 @@ pub struct EmulatorSection {
     pub holdout_fraction: f64,
     /// Emulator hidden widths (multiples of 4).
     pub emulator_hidden: Vec<usize>,
+    /// Members of the emulator ensemble (1: the paper's single emulator; PETS uses 5), each
+    /// initialised and shuffled from its own seed and fitted alone; the ensemble predicts with
+    /// their mean.
+    #[serde(default = "one_member")]
+    pub ensemble: usize,
+    /// How the controller's cost rolls the ensemble: `mean` (every step the members' mean) or
+    /// `sample` (one member drawn per gradient step, the others' cost saved).
+    #[serde(default)]
+    pub ensemble_cost: EnsembleCost,
     /// Emulator passes over the data per round.
     pub emulator_epochs: usize,
     /// Emulator Adam learning rate.
     pub emulator_lr: f32,
     /// Samples per gradient step (emulator and controller).
     pub minibatch_size: usize,
-    /// Horizon H of the controller cost through the emulator (1 = eq 21's one-step rule).
+    /// Horizon H of the controller cost through the emulator (1 = eq 21's one-step rule); with
+    /// `auto_horizon`, the longest it may be.
     pub horizon: usize,
+    /// Choose H after every refit: the longest of the accuracy report's horizons (1, 2, 5, 10,
+    /// 20, 40, …, at most `horizon`) up to which the ensemble's held-out error stays below
+    /// persistence's ("no change") at every reported horizon.
+    #[serde(default)]
+    pub auto_horizon: bool,
     /// Steps of the emulator's fit: each recorded window is rolled out this far by the
     /// recorded actions and every prediction scored (1 = the one-step fit; more teaches the
     /// emulator not to drift over the controller's horizon).
@@ -264,10 +279,26 @@ pub struct EmulatorSection {
     pub controller_lr: f32,
     /// Cost weight per observation entry (raw units), `J = Σ_h Σ_k w_k ô_k² + λ Σ u²`.
     pub cost_weights: Vec<f32>,
+    /// Cost weight per observation entry on its squared rate of change (raw units per second;
+    /// on the body's heave and roll rates, its accelerations: the comfort term), one per entry
+    /// or empty for none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub change_weights: Vec<f32>,
     /// λ: weight of the squared actions.
     pub action_penalty: f32,
     /// Global L2 norm gradients are clipped to.
     pub max_grad_norm: f32,
+}
+
+/// How the controller's cost rolls an emulator ensemble.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnsembleCost {
+    /// The members' mean at every step.
+    #[default]
+    Mean,
+    /// One member, drawn per gradient step.
+    Sample,
 }
 
 /// Evaluation of the deterministic policy on validation roads (PPO: every
@@ -548,6 +579,10 @@ fn one_step() -> usize {
     1
 }
 
+fn one_member() -> usize {
+    1
+}
+
 fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
     positive(&[
         ("emulator.rounds", e.rounds as f64),
@@ -566,14 +601,22 @@ fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
         ("emulator.explore_std", e.explore_std),
         ("emulator.action_penalty", e.action_penalty),
     ])?;
-    if let Some(w) = e
-        .cost_weights
-        .iter()
-        .find(|w| !(**w >= 0.0 && w.is_finite()))
-    {
-        return Err(ConfigError::Negative {
-            field: "emulator.cost_weights".into(),
-            value: f64::from(*w),
+    for (field, weights) in [
+        ("emulator.cost_weights", &e.cost_weights),
+        ("emulator.change_weights", &e.change_weights),
+    ] {
+        if let Some(w) = weights.iter().find(|w| !(**w >= 0.0 && w.is_finite())) {
+            return Err(ConfigError::Negative {
+                field: field.into(),
+                value: f64::from(*w),
+            });
+        }
+    }
+    if !(1..=16).contains(&e.ensemble) {
+        return Err(ConfigError::OutOfRange {
+            field: "emulator.ensemble".into(),
+            value: e.ensemble as f64,
+            accepted: "1 to 16 members",
         });
     }
     if !(0.0..0.9).contains(&e.holdout_fraction) {

@@ -47,7 +47,8 @@ fn the_controller_learns_through_the_emulator_and_the_emulator_stays_frozen() {
     assert!(loss.is_finite());
     // fitting lowers the held-out one-step error, below persistence (ô' = o)
     let after = t.measure_accuracy().unwrap();
-    // (measured: one step 0.078 → 0.021 against persistence 0.058; 20 steps 0.34 against 1.09)
+    // (measured: one step 0.078 → 0.021 against persistence 0.058; 40 steps against persistence
+    // as for 20 steps, 0.34 against 1.09)
     assert!(
         after.one_step_mse < 0.5 * before.one_step_mse,
         "{before:?} → {after:?}"
@@ -102,9 +103,11 @@ fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulato
     };
     let weights = [1.0f32; 12];
     let obj = ControllerObjective {
-        emulator: &emulator,
+        emulators: std::slice::from_ref(&emulator),
         scales: &scales,
         weights: &weights,
+        change_weights: &[],
+        dt: 0.005,
         action_penalty: 0.0,
         horizon: 2,
         act_dim: 2,
@@ -136,7 +139,10 @@ fn a_run_reports_accuracy_evaluates_and_writes_a_policy() {
     let out = t.run().unwrap();
     let acc = t.accuracy();
     assert!(acc.one_step_mse.is_finite() && acc.one_step_persistence_mse > 0.0);
-    assert_eq!(acc.steps, 20);
+    assert_eq!(acc.steps, 40);
+    let at: Vec<usize> = acc.curve.iter().map(|e| e.steps).collect();
+    assert_eq!(at, [1, 2, 5, 10, 20, 40]);
+    assert_eq!(acc.curve[5].mse, acc.multi_step_mse);
     assert!(out.eval.unwrap().rms_acc_w > 0.0);
     assert_eq!(out.policy.metadata.algorithm, "emulator");
     let step = out.checkpoint.unwrap();
@@ -180,7 +186,7 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         actions: &actions,
         batch: 2,
     };
-    let end = emulator_rollout(&emulator, all, &mask, &scales, &device);
+    let end = emulator_rollout(std::slice::from_ref(&emulator), all, &mask, &scales, &device);
     for b in 0..2 {
         assert_eq!(
             end[b * 4 + 3],
@@ -189,7 +195,13 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         );
         assert_ne!(end[b * 4], window[3][b * 4], "the others are predicted");
     }
-    let free = emulator_rollout(&emulator, all, &[0.0; 4], &scales, &device);
+    let free = emulator_rollout(
+        std::slice::from_ref(&emulator),
+        all,
+        &[0.0; 4],
+        &scales,
+        &device,
+    );
     assert_ne!(
         free[3], window[3][3],
         "without the mask it is predicted too"
@@ -207,4 +219,107 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
     let (one, _) = emulator_loss_and_grad(&emulator, first, &mask, &scales, &ad);
     let (three, _) = emulator_loss_and_grad(&emulator, all, &mask, &scales, &ad);
     assert!(one.is_finite() && three.is_finite() && one != three);
+}
+
+#[test]
+fn an_ensemble_fits_every_member_reports_its_spread_and_chooses_the_horizon_by_persistence() {
+    let dir = tempfile::tempdir().unwrap();
+    let paths = RunPaths {
+        log_dir: dir.path().join("runs"),
+        checkpoint_dir: dir.path().join("checkpoints"),
+    };
+    let mut cfg = small();
+    if let hisrl_train::config::Algorithm::Emulator(e) = &mut cfg.algorithm {
+        e.ensemble = 3;
+        e.ensemble_cost = hisrl_train::config::EnsembleCost::Sample;
+        e.auto_horizon = true;
+        e.horizon = 20;
+        e.controller_steps = 20;
+        e.emulator_epochs = 10;
+    }
+    let mut t = EmulatorTrainer::new(cfg, paths, None).unwrap();
+    let mut log = ScalarLog::open(&dir.path().join("runs"), 0).unwrap();
+    t.collect_round().unwrap();
+    let before = t.emulator_params();
+    t.fit_emulator(&mut log).unwrap();
+    let after = t.emulator_params();
+    // three members of equal size, each moved by its fit and different from the others
+    let n = after.len() / 3;
+    assert_eq!(after.len(), before.len());
+    for m in 0..3 {
+        assert_ne!(after[m * n..(m + 1) * n], before[m * n..(m + 1) * n], "member {m}");
+    }
+    assert_ne!(after[..n], after[n..2 * n]);
+    let acc = t.measure_accuracy().unwrap();
+    assert!(acc.curve.iter().all(|e| e.spread > 0.0), "{acc:?}");
+    // H is the longest reported horizon ≤ 20 below persistence all the way
+    let want = hisrl_train::emulator::horizon_below_persistence(&acc.curve, 20);
+    assert_eq!((acc.horizon, t.horizon()), (want, want));
+    assert!(want <= 20 && acc.curve.iter().any(|e| e.steps == want));
+    // a member sampled per step: the controller still learns, the members stay frozen
+    let j = t.train_controller(&mut log).unwrap();
+    assert!(j.is_finite());
+    assert_eq!(t.emulator_params(), after);
+}
+
+#[test]
+fn the_horizon_is_the_longest_below_persistence_at_every_shorter_one() {
+    use hisrl_train::emulator::{horizon_below_persistence, report_horizons, HorizonError};
+    assert_eq!(report_horizons(40), [1, 2, 5, 10, 20, 40]);
+    assert_eq!(report_horizons(50), [1, 2, 5, 10, 20, 40, 50]);
+    assert_eq!(report_horizons(3), [1, 2, 3]);
+    let curve: Vec<HorizonError> = [(1, 0.1, 0.5), (5, 0.2, 0.9), (10, 1.2, 1.0), (20, 0.5, 2.0)]
+        .into_iter()
+        .map(|(steps, mse, persistence_mse)| HorizonError {
+            steps,
+            mse,
+            persistence_mse,
+            spread: 0.0,
+        })
+        .collect();
+    // 10 is above persistence: 20 is not reached though it is below again
+    assert_eq!(horizon_below_persistence(&curve, 40), 5);
+    assert_eq!(horizon_below_persistence(&curve, 3), 1);
+    assert_eq!(horizon_below_persistence(&curve[2..], 40), 1);
+}
+
+#[test]
+fn the_comfort_term_charges_the_rate_of_change_of_an_entry() {
+    use burn::tensor::Device;
+    use hisrl_train::quaternion::QuaternionMlpConfig;
+    let device = Device::flex().autodiff();
+    let emulator = QuaternionMlpConfig::new(8, vec![8], 4)
+        .with_seed(7)
+        .init(&device);
+    let controller = QuaternionMlpConfig::new(4, vec![4], 2)
+        .with_seed(8)
+        .init(&device);
+    let scales = Scales {
+        obs_mean: vec![0.0; 4],
+        obs_std: vec![1.0; 4],
+        delta_std: vec![0.1; 4],
+    };
+    let obs: Vec<f32> = (0..2 * 4).map(|k| (k as f32 * 0.7).sin()).collect();
+    let window = vec![obs.clone(); 3];
+    let objective = |change_weights: &[f32]| {
+        let obj = ControllerObjective {
+            emulators: std::slice::from_ref(&emulator),
+            scales: &scales,
+            weights: &[0.0; 4],
+            change_weights,
+            dt: 0.005,
+            action_penalty: 0.0,
+            horizon: 2,
+            act_dim: 2,
+            exogenous: &[0.0; 4],
+        };
+        obj.loss_and_grad(&controller, &window, 2, &device).0
+    };
+    // no position or action cost: only the change term is left, and it is positive
+    assert_eq!(objective(&[]), 0.0);
+    let one = objective(&[1.0, 0.0, 0.0, 0.0]);
+    let two = objective(&[2.0, 0.0, 0.0, 0.0]);
+    assert!(one > 0.0, "{one}");
+    // linear in its weight (f32 sums: 1e-5 relative)
+    assert!((two - 2.0 * one).abs() <= 1e-5 * two, "{one} {two}");
 }

@@ -2,10 +2,13 @@
 //! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{
-    emulator_loss_and_grad, emulator_predict, emulator_rollout, grads_on_objective,
+    emulator_loss_and_grad, emulator_rollout, emulator_rollout_at, grads_on_objective,
     ControllerObjective, Scales, Windows,
 };
-pub use trainer::{EmulatorAccuracy, EmulatorState, EmulatorTrainer};
+pub use trainer::{
+    horizon_below_persistence, report_horizons, EmulatorAccuracy, EmulatorState, EmulatorTrainer,
+    HorizonError,
+};
 
 mod dataset;
 mod model;

@@ -1,16 +1,23 @@
 //! The plant emulator and the controller objective through it (`docs/learning.md`, Trainer 2).
 //!
-//! Emulator: a QNN from the normalised observation and the action (one more quaternion,
-//! `(u_l, u_r, 0, 0)`) to the next normalised observation, as a residual scaled per entry by
-//! the spread of one-step changes: `ô_{t+1} = o_t + σ_Δ ⊙ E([o_t | u_t])` (linear output).
+//! Emulator: an ensemble of QNNs `E_m` (one member is the paper's single emulator) from the
+//! normalised observation and the action (one more quaternion, `(u_l, u_r, 0, 0)`) to the next
+//! normalised observation, as a residual scaled per entry by the spread of one-step changes;
+//! the ensemble predicts with its members' mean:
+//! `ô_{t+1} = o_t + σ_Δ ⊙ (1/M) Σ_m E_m([o_t | u_t])` (linear outputs). Each member is fitted
+//! alone; the ensemble's mean and its members' disagreement are what the accuracy reports.
 //!
 //! Controller objective (eq 21, generalised to a horizon H; H = 1 is the paper's one-step
 //! rule): from observed states `o_0`, roll the frozen emulator with the controller's actions
 //! and minimise
 //!
 //! ```text
-//! J = (1/H) Σ_{h=1..H} [ Σ_k w_k ô_{h,k}² + λ Σ_i u_{h−1,i}² ]      (ô in raw observation units)
+//! J = (1/H) Σ_{h=1..H} [ Σ_k w_k ô_{h,k}² + Σ_k c_k ((ô_{h,k} − ô_{h−1,k}) / Δt)² + λ Σ_i u_{h−1,i}² ]
 //! ```
+//!
+//! (ô in raw observation units, Δt the control step [s]): the position cost `w`, a cost `c` on
+//! each entry's rate of change — on the body's heave and roll rates, the body's heave and roll
+//! accelerations, the comfort term — and the action cost `λ`.
 //!
 //! The emulator supplies ∂ô/∂u — the paper's "Jacobian of the system"; its own parameters are
 //! frozen (`no_grad`), so only the controller learns.
@@ -52,15 +59,32 @@ fn emulator_input(obs: Tensor<2>, action: Tensor<2>) -> Tensor<2> {
     }
 }
 
-/// One prediction step: next normalised observations `[B, d]`.
+/// One prediction step of the ensemble `emulators` (their mean): next normalised observations
+/// `[B, d]`.
 fn predict(
-    emulator: &QuaternionMlp,
+    emulators: &[QuaternionMlp],
     obs: Tensor<2>,
     action: Tensor<2>,
     delta_std: Tensor<2>,
 ) -> Tensor<2> {
-    let out = emulator.forward_linear_output(emulator_input(obs.clone(), action));
-    obs + out * delta_std
+    let input = emulator_input(obs.clone(), action);
+    let mut sum: Option<Tensor<2>> = None;
+    for e in emulators {
+        let out = e.forward_linear_output(input.clone());
+        sum = Some(match sum {
+            Some(s) => s + out,
+            None => out,
+        });
+    }
+    match sum {
+        Some(s) => obs + s.div_scalar(emulators.len() as f32) * delta_std,
+        None => obs,
+    }
+}
+
+/// Every member on the inference device (no autodiff).
+fn valid(emulators: &[QuaternionMlp]) -> Vec<QuaternionMlp> {
+    emulators.iter().map(Module::valid).collect()
 }
 
 /// Replaces the exogenous entries of `predicted` (mask 1: road heights and rates, which no
@@ -81,7 +105,7 @@ pub struct Windows<'a> {
     pub batch: usize,
 }
 
-/// Mean squared error of the emulator's scaled residual over recorded windows, and its
+/// Mean squared error of one emulator member's scaled residual over recorded windows, and its
 /// gradients: from `obs[0]`, `H` predictions driven by the recorded actions, each compared
 /// with `obs[h]` in units of the one-step spread `σ_Δ`, the exogenous entries (`exogenous`
 /// mask) replaced by the recorded ones between steps. `H = 1` is the one-step fit.
@@ -99,7 +123,12 @@ pub fn emulator_loss_and_grad(
     let mut loss: Option<Tensor<1>> = None;
     for (h, u) in actions.iter().enumerate() {
         let target = matrix(&obs[h + 1], batch, device);
-        let pred = predict(emulator, o, matrix(u, batch, device), delta.clone());
+        let pred = predict(
+            std::slice::from_ref(emulator),
+            o,
+            matrix(u, batch, device),
+            delta.clone(),
+        );
         let step = ((pred.clone() - target.clone()) / delta.clone())
             .powi_scalar(2)
             .mean()
@@ -120,54 +149,66 @@ pub fn emulator_loss_and_grad(
     (value, loss.backward())
 }
 
-/// Next normalised observations predicted for `[B, d]` normalised observations and actions
-/// (no gradient; accuracy reports).
-pub fn emulator_predict(
-    emulator: &QuaternionMlp,
-    obs: &[f32],
-    actions: &[f32],
+/// Rolls the ensemble from `obs[0]` over `actions` (no gradient), the exogenous entries forced
+/// to the recorded `obs[h]` between steps; the prediction `[B, d]` after each of `at` steps
+/// (ascending, each at most `actions.len()`), in that order.
+pub fn emulator_rollout_at(
+    emulators: &[QuaternionMlp],
+    w: Windows<'_>,
+    exogenous: &[f32],
     scales: &Scales,
-    batch: usize,
+    at: &[usize],
     device: &Device,
-) -> Vec<f32> {
-    values(predict(
-        &emulator.valid(),
-        matrix(obs, batch, device),
-        matrix(actions, batch, device),
-        row(&scales.delta_std, device),
-    ))
+) -> Vec<Vec<f32>> {
+    let (obs, actions, batch) = (w.obs, w.actions, w.batch);
+    let emu = valid(emulators);
+    let delta = row(&scales.delta_std, device);
+    let mask = row(exogenous, device);
+    let mut o = matrix(&obs[0], batch, device);
+    let mut out = Vec::with_capacity(at.len());
+    for (h, u) in actions.iter().enumerate() {
+        if out.len() == at.len() {
+            break;
+        }
+        let pred = predict(&emu, o, matrix(u, batch, device), delta.clone());
+        o = force_exogenous(pred, matrix(&obs[h + 1], batch, device), &mask);
+        if at.get(out.len()) == Some(&(h + 1)) {
+            out.push(values(o.clone()));
+        }
+    }
+    out
 }
 
-/// Rolls the emulator from `obs[0]` over `actions` (no gradient), the exogenous entries forced
-/// to the recorded `obs[h]` between steps; the last prediction `[B, d]`.
+/// Rolls the ensemble from `obs[0]` over all of `actions` (as [`emulator_rollout_at`]); the
+/// last prediction `[B, d]`.
 pub fn emulator_rollout(
-    emulator: &QuaternionMlp,
+    emulators: &[QuaternionMlp],
     w: Windows<'_>,
     exogenous: &[f32],
     scales: &Scales,
     device: &Device,
 ) -> Vec<f32> {
-    let (obs, actions, batch) = (w.obs, w.actions, w.batch);
-    let emu = emulator.valid();
-    let delta = row(&scales.delta_std, device);
-    let mask = row(exogenous, device);
-    let mut o = matrix(&obs[0], batch, device);
-    for (h, u) in actions.iter().enumerate() {
-        let pred = predict(&emu, o, matrix(u, batch, device), delta.clone());
-        o = force_exogenous(pred, matrix(&obs[h + 1], batch, device), &mask);
-    }
-    values(o)
+    let n = w.actions.len();
+    emulator_rollout_at(emulators, w, exogenous, scales, &[n], device)
+        .pop()
+        .unwrap_or_else(|| w.obs[0].clone())
 }
 
 /// The controller objective's constants.
 #[derive(Clone, Debug)]
 pub struct ControllerObjective<'a> {
-    /// The frozen emulator.
-    pub emulator: &'a QuaternionMlp,
+    /// The frozen emulator: the ensemble's members whose mean the rollout follows (all of them,
+    /// or the one sampled for this minibatch).
+    pub emulators: &'a [QuaternionMlp],
     /// Normalisation.
     pub scales: &'a Scales,
     /// `w_k` per observation entry (raw units).
     pub weights: &'a [f32],
+    /// `c_k` per observation entry on its squared rate of change (raw units per second); empty:
+    /// none.
+    pub change_weights: &'a [f32],
+    /// The control step `Δt` [s].
+    pub dt: f32,
     /// `λ`.
     pub action_penalty: f32,
     /// `H`.
@@ -189,26 +230,33 @@ impl ControllerObjective<'_> {
         batch: usize,
         device: &Device,
     ) -> (f32, Gradients) {
-        let emu = self.emulator.clone().no_grad();
+        let emu: Vec<QuaternionMlp> = self.emulators.iter().map(|e| e.clone().no_grad()).collect();
         let (mean, std) = (
             row(&self.scales.obs_mean, device),
             row(&self.scales.obs_std, device),
         );
         let delta = row(&self.scales.delta_std, device);
         let w = row(self.weights, device);
+        let c = (!self.change_weights.is_empty()).then(|| row(self.change_weights, device));
         let mask = row(self.exogenous, device);
         let mut o = matrix(&obs[0], batch, device);
+        let mut raw_before = o.clone() * std.clone() + mean.clone();
         let mut cost: Option<Tensor<1>> = None;
         for h in 0..self.horizon {
             let u = ctl.forward(o.clone()).slice([0..batch, 0..self.act_dim]);
             o = predict(&emu, o, u.clone(), delta.clone());
             o = force_exogenous(o, matrix(&obs[h + 1], batch, device), &mask);
             let raw = o.clone() * std.clone() + mean.clone();
-            let step = (raw.powi_scalar(2) * w.clone()).sum_dim(1).mean()
+            let mut step = (raw.clone().powi_scalar(2) * w.clone()).sum_dim(1).mean()
                 + u.powi_scalar(2)
                     .sum_dim(1)
                     .mean()
                     .mul_scalar(self.action_penalty);
+            if let Some(c) = &c {
+                let rate = (raw.clone() - raw_before).div_scalar(self.dt);
+                step = step + (rate.powi_scalar(2) * c.clone()).sum_dim(1).mean();
+            }
+            raw_before = raw;
             let step = step.reshape([1]);
             cost = Some(match cost {
                 Some(c) => c + step,
@@ -226,8 +274,8 @@ impl ControllerObjective<'_> {
     }
 }
 
-/// The emulator's gradient on the controller objective (all zeros: it is frozen) and the
-/// controller's; for tests.
+/// The emulator members' gradients on the controller objective (all zeros: they are frozen) and
+/// the controller's; for tests.
 pub fn grads_on_objective(
     obj: &ControllerObjective<'_>,
     ctl: &QuaternionMlp,
@@ -235,10 +283,14 @@ pub fn grads_on_objective(
     batch: usize,
     device: &Device,
 ) -> (Vec<f32>, Vec<f32>) {
-    let emu = obj.emulator.clone().no_grad();
+    let emu: Vec<QuaternionMlp> = obj.emulators.iter().map(|e| e.clone().no_grad()).collect();
     let o = matrix(obs0, batch, device);
     let u = ctl.forward(o.clone()).slice([0..batch, 0..obj.act_dim]);
     let next = predict(&emu, o, u, row(&obj.scales.delta_std, device));
     let grads = next.powi_scalar(2).sum().backward();
-    (gradient_values(&emu, &grads), gradient_values(ctl, &grads))
+    let frozen = emu
+        .iter()
+        .flat_map(|e| gradient_values(e, &grads))
+        .collect();
+    (frozen, gradient_values(ctl, &grads))
 }

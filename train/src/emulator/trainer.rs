@@ -1,7 +1,8 @@
 //! The specialized-learning loop: per round, collect transitions with the current controller
-//! plus held exploration noise, refit the emulator on everything collected, report its one-step
-//! and H-step accuracy on held-out episodes, train the controller through it, evaluate on
-//! held-out roads and checkpoint (same `policy.json` as PPO, so eval/compare treat both alike).
+//! plus held exploration noise, refit the emulator ensemble on everything collected, report its
+//! held-out error against persistence over a range of horizons (choosing H by it when asked),
+//! train the controller through it, evaluate on held-out roads and checkpoint (same
+//! `policy.json` as PPO, so eval/compare treat both alike).
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -17,12 +18,11 @@ use serde::{Deserialize, Serialize};
 
 use super::dataset::{collect, Dataset};
 use super::model::{
-    emulator_loss_and_grad, emulator_predict, emulator_rollout, ControllerObjective, Scales,
-    Windows,
+    emulator_loss_and_grad, emulator_rollout_at, ControllerObjective, Scales, Windows,
 };
 use crate::adam::{parameter_values, Adam};
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
-use crate::config::{EmulatorSection, TrainConfig};
+use crate::config::{EmulatorSection, EnsembleCost, TrainConfig};
 use crate::evaluation::{EvalResult, Evaluator};
 use crate::export::{export_policy, Provenance};
 use crate::logging::ScalarLog;
@@ -32,8 +32,45 @@ use crate::quaternion::{QuaternionMlp, QuaternionMlpConfig};
 use crate::seeds;
 use crate::TrainError;
 
-/// Accuracy of the emulator on held-out episodes (normalised observation units).
+/// The ensemble's held-out error after a number of steps (normalised observation units, mean
+/// squared over the predicted entries).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct HorizonError {
+    /// Steps rolled, driven by the recorded actions.
+    pub steps: usize,
+    /// The ensemble mean's error.
+    pub mse: f64,
+    /// "No change" (`ô_{t+h} = o_t`).
+    pub persistence_mse: f64,
+    /// The members' disagreement: their variance about their mean (0 for one member).
+    pub spread: f64,
+}
+
+/// The horizons the accuracy report rolls to: 1, 2, 5, 10, 20, 40, 80, … up to `last`, and
+/// `last`.
+pub fn report_horizons(last: usize) -> Vec<usize> {
+    let mut v: Vec<usize> = [1, 2, 5]
+        .into_iter()
+        .chain((0..).map(|k| 10 << k).take_while(|&h| h < last))
+        .filter(|&h| h < last)
+        .collect();
+    v.push(last.max(1));
+    v.dedup();
+    v
+}
+
+/// The longest of `curve`'s horizons, at most `max`, up to which the error stays below
+/// persistence's at every horizon (1 when none does).
+pub fn horizon_below_persistence(curve: &[HorizonError], max: usize) -> usize {
+    curve
+        .iter()
+        .take_while(|e| e.steps <= max && e.mse < e.persistence_mse)
+        .last()
+        .map_or(1, |e| e.steps)
+}
+
+/// Accuracy of the emulator on held-out episodes (normalised observation units).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EmulatorAccuracy {
     /// One-step mean squared error of the predicted next observation.
     pub one_step_mse: f64,
@@ -45,6 +82,12 @@ pub struct EmulatorAccuracy {
     pub multi_step_mse: f64,
     /// The same for "no change".
     pub multi_step_persistence_mse: f64,
+    /// The error at each of [`report_horizons`]`(steps)`.
+    #[serde(default)]
+    pub curve: Vec<HorizonError>,
+    /// The controller's horizon H after this report (`emulator.auto_horizon` chooses it).
+    #[serde(default)]
+    pub horizon: usize,
 }
 
 /// `state.json` of an emulator checkpoint.
@@ -77,9 +120,13 @@ pub struct EmulatorTrainer {
     /// The controller (the policy), on the autodiff device.
     controller: QuaternionMlp,
     controller_adam: Adam,
-    /// The plant emulator, on the autodiff device.
-    emulator: QuaternionMlp,
-    emulator_adam: Adam,
+    /// The plant emulator's members, on the autodiff device.
+    emulators: Vec<QuaternionMlp>,
+    emulator_adams: Vec<Adam>,
+    /// The controller's horizon H (`emulator.horizon`, or chosen by `auto_horizon`).
+    horizon: usize,
+    /// The control step [s].
+    dt: f32,
     norm: RunningMeanVar,
     scales: Option<Scales>,
     rng: ChaCha8Rng,
@@ -143,11 +190,34 @@ impl EmulatorTrainer {
                 .with_scheme(scheme)
                 .with_output_gain(cfg.network.actor_output_gain)
                 .init(&device);
+        if !es.change_weights.is_empty() && es.change_weights.len() != obs_dim {
+            return Err(ConfigError::Override {
+                entry: "emulator.change_weights".into(),
+                reason: format!(
+                    "{} weights for {} observation entries ({}); empty for none",
+                    es.change_weights.len(),
+                    obs_dim,
+                    probe.observation_names().join(", ")
+                ),
+            }
+            .into());
+        }
         let emu_in = obs_dim + 4 * act_dim.div_ceil(4);
-        let emulator = QuaternionMlpConfig::new(emu_in, es.emulator_hidden.clone(), obs_dim)
-            .with_seed(seeds::derive(cfg.seed, seeds::EMULATOR))
-            .with_scheme(scheme)
-            .init(&device);
+        // member 0 from the single emulator's seed (one member is the paper's emulator)
+        let emulators: Vec<QuaternionMlp> = (0..es.ensemble)
+            .map(|m| {
+                let seed = seeds::derive(cfg.seed, seeds::EMULATOR);
+                let seed = if m == 0 {
+                    seed
+                } else {
+                    seeds::derive(seed, m as u64)
+                };
+                QuaternionMlpConfig::new(emu_in, es.emulator_hidden.clone(), obs_dim)
+                    .with_seed(seed)
+                    .with_scheme(scheme)
+                    .init(&device)
+            })
+            .collect();
         let envs = (0..cfg.env.num_envs)
             .map(|_| HalfCarEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
@@ -155,9 +225,11 @@ impl EmulatorTrainer {
         envs.reset(seeds::derive(cfg.seed, seeds::ROADS));
         Ok(Self {
             controller_adam: Adam::new(),
-            emulator_adam: Adam::new(),
+            emulator_adams: (0..es.ensemble).map(|_| Adam::new()).collect(),
             controller,
-            emulator,
+            emulators,
+            horizon: es.horizon,
+            dt: env_cfg.episode.control_dt as f32,
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
             rng: ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::SPECIALIZED)),
             norm: RunningMeanVar::new(obs_dim),
@@ -190,14 +262,19 @@ impl EmulatorTrainer {
         parameter_values(&self.controller)
     }
 
-    /// The emulator's parameter values (visiting order).
+    /// The emulator members' parameter values (member by member, visiting order).
     pub fn emulator_params(&self) -> Vec<f32> {
-        parameter_values(&self.emulator)
+        self.emulators.iter().flat_map(parameter_values).collect()
     }
 
     /// The last emulator accuracy report.
-    pub fn accuracy(&self) -> EmulatorAccuracy {
-        self.accuracy
+    pub fn accuracy(&self) -> &EmulatorAccuracy {
+        &self.accuracy
+    }
+
+    /// The controller's horizon H now.
+    pub fn horizon(&self) -> usize {
+        self.horizon
     }
 
     /// The frozen controller with the normaliser and metadata.
@@ -288,8 +365,8 @@ impl EmulatorTrainer {
         v
     }
 
-    /// Refits the emulator on all training transitions (`emulator_epochs` passes); mean loss
-    /// of the last pass.
+    /// Refits every emulator member on all training transitions (`emulator_epochs` passes, each
+    /// member in its own order); the members' mean loss of the last pass.
     pub fn fit_emulator(&mut self, log: &mut ScalarLog) -> Result<f32, TrainError> {
         let Some(scales) = self.scales.clone() else {
             return Ok(f32::NAN);
@@ -297,47 +374,53 @@ impl EmulatorTrainer {
         let device = Device::flex().autodiff();
         let horizon = self.es.fit_horizon;
         let mut starts = self.data.starts(horizon);
+        let members = self.emulators.len();
         let mut last = 0.0;
         for _ in 0..self.es.emulator_epochs {
-            starts.shuffle(&mut self.rng);
-            let (mut sum, mut n) = (0.0, 0);
-            for chunk in starts.chunks(self.es.minibatch_size) {
-                let (o, u) = self.data.windows(chunk, horizon);
-                let o: Vec<Vec<f32>> = o.iter().map(|oh| self.normalised(oh)).collect();
-                let windows = Windows {
-                    obs: &o,
-                    actions: &u,
-                    batch: chunk.len(),
-                };
-                let (loss, grads) = emulator_loss_and_grad(
-                    &self.emulator,
-                    windows,
-                    &self.exogenous,
-                    &scales,
-                    &device,
-                );
-                (self.emulator, _) = self.emulator_adam.step(
-                    self.emulator.clone(),
-                    &grads,
-                    self.es.emulator_lr,
-                    self.es.max_grad_norm,
-                );
-                sum += loss;
-                n += 1;
+            let mut epoch = 0.0;
+            for m in 0..members {
+                starts.shuffle(&mut self.rng);
+                let (mut sum, mut n) = (0.0, 0);
+                for chunk in starts.chunks(self.es.minibatch_size) {
+                    let (o, u) = self.data.windows(chunk, horizon);
+                    let o: Vec<Vec<f32>> = o.iter().map(|oh| self.normalised(oh)).collect();
+                    let windows = Windows {
+                        obs: &o,
+                        actions: &u,
+                        batch: chunk.len(),
+                    };
+                    let (loss, grads) = emulator_loss_and_grad(
+                        &self.emulators[m],
+                        windows,
+                        &self.exogenous,
+                        &scales,
+                        &device,
+                    );
+                    (self.emulators[m], _) = self.emulator_adams[m].step(
+                        self.emulators[m].clone(),
+                        &grads,
+                        self.es.emulator_lr,
+                        self.es.max_grad_norm,
+                    );
+                    sum += loss;
+                    n += 1;
+                }
+                epoch += sum / n.max(1) as f32;
+                self.grad_step += n as u64;
             }
-            last = sum / n.max(1) as f32;
-            self.grad_step += n as u64;
+            last = epoch / members as f32;
             log.scalar("emulator/train_loss", f64::from(last), self.grad_step)?;
         }
         Ok(last)
     }
 
-    /// One-step and multi-step accuracy on the held-out episodes (`None` without held-out
-    /// pieces of at least the multi-step length).
+    /// The ensemble's held-out error against persistence after 1, 2, 5, 10, 20, 40, … steps
+    /// up to `max(horizon, 40)`, and its members' spread (`None` without held-out pieces of at
+    /// least that length); with `auto_horizon` it also sets H from it.
     pub fn measure_accuracy(&mut self) -> Option<EmulatorAccuracy> {
         let scales = self.scales.clone()?;
         let device = Device::flex();
-        let steps = self.es.horizon.max(20);
+        let steps = self.es.horizon.max(40);
         let starts = self.holdout.starts(steps);
         let stride = (starts.len() / 2000).max(1);
         let picked: Vec<(usize, usize)> = starts.into_iter().step_by(stride).collect();
@@ -360,21 +443,58 @@ impl EmulatorTrainer {
             }
             sum / count.max(1) as f64
         };
-        let (o0, o1) = (&window[0], &window[1]);
-        let pred1 = emulator_predict(&self.emulator, o0, &actions[0], &scales, b, &device);
         let windows = Windows {
             obs: &window,
             actions: &actions,
             batch: b,
         };
-        let pred = emulator_rollout(&self.emulator, windows, &self.exogenous, &scales, &device);
-        let on = &window[steps];
+        let at = report_horizons(steps);
+        let roll = |members: &[QuaternionMlp]| {
+            emulator_rollout_at(members, windows, &self.exogenous, &scales, &at, &device)
+        };
+        let mean = roll(&self.emulators);
+        let each: Vec<Vec<Vec<f32>>> = if self.emulators.len() > 1 {
+            self.emulators
+                .iter()
+                .map(|e| roll(std::slice::from_ref(e)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let curve: Vec<HorizonError> = at
+            .iter()
+            .enumerate()
+            .map(|(i, &h)| {
+                // the members' variance about their own mean trajectory at this horizon
+                let spread = if each.is_empty() {
+                    0.0
+                } else {
+                    let centre: Vec<f32> = (0..b * d)
+                        .map(|k| each.iter().map(|m| m[i][k]).sum::<f32>() / each.len() as f32)
+                        .collect();
+                    each.iter().map(|m| mse(&m[i], &centre)).sum::<f64>() / each.len() as f64
+                };
+                HorizonError {
+                    steps: h,
+                    mse: mse(&mean[i], &window[h]),
+                    persistence_mse: mse(&window[0], &window[h]),
+                    spread,
+                }
+            })
+            .collect();
+        if self.es.auto_horizon {
+            self.horizon = horizon_below_persistence(&curve, self.es.horizon);
+        }
+        let one = curve[0];
+        let last = curve[curve.len() - 1];
         Some(EmulatorAccuracy {
-            one_step_mse: mse(&pred1, o1),
-            one_step_persistence_mse: mse(o0, o1),
+            one_step_mse: one.mse,
+            one_step_persistence_mse: one.persistence_mse,
             steps,
-            multi_step_mse: mse(&pred, on),
-            multi_step_persistence_mse: mse(o0, on),
+            multi_step_mse: last.mse,
+            multi_step_persistence_mse: last.persistence_mse,
+            curve,
+            horizon: self.horizon,
         })
     }
 
@@ -385,23 +505,33 @@ impl EmulatorTrainer {
             return Ok(f32::NAN);
         };
         let device = Device::flex().autodiff();
-        let starts = self.data.starts(self.es.horizon);
+        let h = self.horizon;
+        let starts = self.data.starts(h);
         if starts.is_empty() {
             return Ok(f32::NAN);
         }
-        let obj = ControllerObjective {
-            emulator: &self.emulator,
-            scales: &scales,
-            weights: &self.es.cost_weights,
-            action_penalty: self.es.action_penalty,
-            horizon: self.es.horizon,
-            act_dim: self.act_dim,
-            exogenous: &self.exogenous,
-        };
-        let h = self.es.horizon;
+        let members = self.emulators.len();
         let tail = (self.es.controller_steps / 10).max(1);
         let mut recent = 0.0;
         for step in 0..self.es.controller_steps {
+            let rolled = match self.es.ensemble_cost {
+                EnsembleCost::Sample if members > 1 => {
+                    let m = self.rng.random_range(0..members);
+                    &self.emulators[m..m + 1]
+                }
+                _ => &self.emulators[..],
+            };
+            let obj = ControllerObjective {
+                emulators: rolled,
+                scales: &scales,
+                weights: &self.es.cost_weights,
+                change_weights: &self.es.change_weights,
+                dt: self.dt,
+                action_penalty: self.es.action_penalty,
+                horizon: h,
+                act_dim: self.act_dim,
+                exogenous: &self.exogenous,
+            };
             let picked: Vec<(usize, usize)> = (0..self.es.minibatch_size)
                 .map(|_| starts[self.rng.random_range(0..starts.len())])
                 .collect();
@@ -437,17 +567,23 @@ impl EmulatorTrainer {
                 .as_ref()
                 .map(|s| s.delta_std.clone())
                 .unwrap_or_default(),
-            accuracy: self.accuracy,
+            accuracy: self.accuracy.clone(),
         };
         Ok(write_step_dir(
             &self.paths.checkpoint_dir,
             self.global_step,
             self.cfg.checkpoint.keep_last,
             |tmp| {
-                for (name, layers) in [
-                    ("controller.bpk", &self.controller),
-                    ("emulator.bpk", &self.emulator),
-                ] {
+                // member 0 as `emulator.bpk` (a single emulator's name), the others numbered
+                let names: Vec<String> = (0..self.emulators.len())
+                    .map(|m| match m {
+                        0 => "emulator.bpk".to_string(),
+                        m => format!("emulator_{m}.bpk"),
+                    })
+                    .collect();
+                let networks = std::iter::once(("controller.bpk", &self.controller))
+                    .chain(names.iter().map(String::as_str).zip(&self.emulators));
+                for (name, layers) in networks {
                     let p = tmp.join(name);
                     layers.clone().save_file(&p).map_err(|source| {
                         crate::checkpoint::CheckpointError::Record {
@@ -484,7 +620,16 @@ impl EmulatorTrainer {
             let step = self.global_step;
             let held_out = match self.measure_accuracy() {
                 Some(acc) => {
-                    self.accuracy = acc;
+                    for e in &acc.curve {
+                        for (tag, v) in [
+                            ("mse", e.mse),
+                            ("persistence_mse", e.persistence_mse),
+                            ("spread", e.spread),
+                        ] {
+                            log.scalar(&format!("emulator/{tag}_h{}", e.steps), v, step)?;
+                        }
+                    }
+                    log.scalar("emulator/horizon", acc.horizon as f64, step)?;
                     for (tag, v) in [
                         ("emulator/one_step_mse", acc.one_step_mse),
                         (
@@ -499,14 +644,17 @@ impl EmulatorTrainer {
                     ] {
                         log.scalar(tag, v, step)?;
                     }
-                    format!(
-                        "held-out MSE one step {:.4} (no-change {:.4}), {} steps {:.4} (no-change {:.4})",
+                    let text = format!(
+                        "held-out MSE one step {:.4} (no-change {:.4}), {} steps {:.4} (no-change {:.4}); H = {}",
                         acc.one_step_mse,
                         acc.one_step_persistence_mse,
                         acc.steps,
                         acc.multi_step_mse,
-                        acc.multi_step_persistence_mse
-                    )
+                        acc.multi_step_persistence_mse,
+                        acc.horizon,
+                    );
+                    self.accuracy = acc;
+                    text
                 }
                 None => "no held-out episode piece long enough to measure the emulator".into(),
             };
