@@ -1,11 +1,15 @@
 //! `hisrl paper`: the paper's study (`hisrl_study::paper`) — passive car, HIS, HIS + QNN (the
-//! paper's objective), HIS + PPO (comfort) on its bumps and a class-C road, beside its numbers;
-//! `paper.md`, `paper.json`, the Figs 11–15 as PNGs, the sensitivity variants as presets.
+//! paper's method), HIS + PPO (comfort), skyhook and H2 on its bumps and a class-C road, on
+//! `his-paper` and `his-classic`, beside its numbers; which claims hold; `paper.md`,
+//! `paper.json`, the Figs 11–15 as PNGs, the sensitivity variants as presets.
 use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::render;
-use hisrl::study::paper::{paper, PaperSpec, DEFAULT_PAPER_POLICY, DEFAULT_PPO};
+use hisrl::study::paper::{
+    paper, PaperSpec, DEFAULT_CLASSIC_POLICY, DEFAULT_CLASSIC_PPO, DEFAULT_PAPER_POLICY,
+    DEFAULT_PPO,
+};
 use hisrl::train::run::{train, TrainRequest};
 
 use super::output::{create_dir, to_json, write_json, Written};
@@ -19,11 +23,18 @@ pub struct PaperArgs {
     /// HisPaper-Active-v0 (the shipped one is found from any directory).
     #[arg(long, default_value = DEFAULT_PPO)]
     policy: PathBuf,
-    /// The HIS + QNN trained for the paper's objective (bump position cost, e.g. by the
-    /// emulator trainer): a policy file or checkpoint directory of an env on `his-paper` with
-    /// active strut forces; run on the env it pins, under each scenario.
+    /// The HIS + QNN trained by the paper's method (the emulator trainer): a policy file or
+    /// checkpoint directory of an env on `his-paper` with active strut forces; run on the env it
+    /// pins, under each scenario.
     #[arg(long, default_value = DEFAULT_PAPER_POLICY)]
     paper_policy: PathBuf,
+    /// The same for the retuned HIS: an env on `his-classic` with active strut forces.
+    #[arg(long, default_value = DEFAULT_CLASSIC_POLICY)]
+    classic_policy: PathBuf,
+    /// The HIS + PPO controller of the `his-classic` study: any env on `his-classic` with active
+    /// strut forces (run on the env it pins).
+    #[arg(long, default_value = DEFAULT_CLASSIC_PPO)]
+    classic_ppo: PathBuf,
     /// Train a fresh controller first (PPO, the recipe of checkpoints/ppo-his — the
     /// passive-car config on HisPaper-Active-v0 — into `--out`/train) and use it instead of
     /// `--policy`.
@@ -52,6 +63,8 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     let report = paper(&PaperSpec {
         ppo,
         paper_policy: args.paper_policy,
+        classic_policy: args.classic_policy,
+        classic_ppo: args.classic_ppo,
     })?;
     create_dir(&args.out)?;
     let mut written = Written::default();

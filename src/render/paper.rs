@@ -3,20 +3,119 @@
 use std::path::{Path, PathBuf};
 
 use hisrl_envs::scenario::TrajectoryRow;
-use hisrl_study::paper::{value, PaperReport, PeakRow, Results, SensitivityRow, CONFIGS};
+use hisrl_study::paper::{
+    value, Claim, PaperReport, PeakRow, Results, SensitivityRow, SuspensionStudy, CONFIGS, QNN,
+};
 
 use crate::plot::{bar_chart, line_chart, Chart, PlotError, Series};
 
-/// The whole `paper.md`: the study, then its sensitivity section.
+/// The whole `paper.md`: the study on `his-paper`, the same on `his-classic`, the claims, then
+/// the sensitivity section.
 pub fn markdown(r: &PaperReport) -> String {
+    let p = &r.his_paper;
     let mut md = report(
-        &r.results,
-        &r.paper_peaks,
-        &r.paper_policy.display().to_string(),
-        &r.policy.display().to_string(),
+        &p.results,
+        &p.paper_peaks,
+        &p.paper_policy.display().to_string(),
+        &p.policy.display().to_string(),
     );
+    md.push_str(&classic_markdown(&r.his_classic));
+    md.push_str(&claims_markdown(&r.claims));
     md.push_str(&sensitivity_markdown(&r.sensitivity));
     md
+}
+
+/// The peak table of one suspension's study.
+fn peak_markdown(peaks: &[PeakRow]) -> String {
+    let mut s = String::from(
+        "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN / HIS+PPO / skyhook / H2 [m] | ours displacement [mm] | HIS, HIS+QNN vs passive: paper | ours | vs HIS: paper HIS+QNN / ours HIS+QNN, HIS+PPO, skyhook, H2 |\n|---|---|---|---|---|---|---|\n",
+    );
+    let join = |v: &[f64], f: &dyn Fn(f64) -> String| {
+        v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(" / ")
+    };
+    for r in peaks {
+        s += &format!(
+            "| {} | {} | {} | {} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % | {:+.1} % / {} |\n",
+            r.label,
+            join(&r.paper, &|x| format!("{x:.2}")),
+            join(&r.ours_absolute, &|x| format!("{x:.3}")),
+            join(&r.ours_displacement, &|x| format!("{:.1}", 1e3 * x)),
+            100.0 * r.paper_change[0],
+            100.0 * r.paper_change[1],
+            100.0 * r.ours_change[0],
+            100.0 * r.ours_change[1],
+            100.0 * r.vs_his[0],
+            join(&r.vs_his[1..], &|x| format!("{:+.1} %", 100.0 * x)),
+        );
+    }
+    s
+}
+
+/// The comfort and travel table of one suspension's study.
+fn comfort_markdown(results: &Results) -> String {
+    let mut s = String::from("| scenario | metric |");
+    for c in CONFIGS {
+        s += &format!(" {c} |");
+    }
+    s += "\n|---|---|";
+    s += &"---|".repeat(CONFIGS.len());
+    s += "\n";
+    for scenario in ["bump-both", "bump-right", "road-C"] {
+        for metric in [
+            "rms_acc_w",
+            "vdv_w",
+            "rms_roll_acc_w",
+            "max_travel",
+            "contact_loss_frac",
+            "cavitation_frac",
+        ] {
+            s += &format!("| {scenario} | `{metric}` |");
+            for c in CONFIGS {
+                s += &format!(" {:.4} |", value(results, scenario, c, metric));
+            }
+            s += "\n";
+        }
+    }
+    s
+}
+
+/// The `his-classic` section of `paper.md`.
+fn classic_markdown(st: &SuspensionStudy) -> String {
+    format!(
+        "\n## The same study on the retuned HIS (`{}`)\n\nThe paper's bumps and road on `{}` \
+         (the HIS of the HIS literature: precharged, damped, with accumulators); **HIS + QNN** is \
+         `{}` (the paper's method trained on this suspension), **HIS + PPO** is `{}` on the env \
+         it pins (the default `hisrl train`: its actuator lags), skyhook and H2 as above.\n\n{}\n{}",
+        st.suspension,
+        st.env,
+        st.paper_policy.display(),
+        st.policy.display(),
+        peak_markdown(&st.paper_peaks),
+        comfort_markdown(&st.results)
+    )
+}
+
+/// The claims table of `paper.md`.
+fn claims_markdown(claims: &[Claim]) -> String {
+    let mut s = String::from(
+        "\n## The paper's claims: which hold, with which controller, on which suspension\n\n\
+         Claim 1 (the HIS below the passive car) and claim 2 (a controller — in the paper its \
+         QNN — below the HIS) on every peak of Figs 11-15, and the guard the paper does not \
+         state: the controller keeps the HIS's random-road comfort. Bumps: the paper's (10 cm, \
+         15 m/s), on which no controller here was trained or tuned; road: the first class-C test \
+         road.\n\n| claim | suspension | controller | holds | evidence |\n|---|---|---|---|---|\n",
+    );
+    for c in claims {
+        s += &format!(
+            "| {} | `{}` | {} | {} | {} |\n",
+            c.claim,
+            c.suspension,
+            c.controller,
+            if c.holds { "**yes**" } else { "no" },
+            c.evidence
+        );
+    }
+    s
 }
 
 fn direction(x: f64) -> &'static str {
@@ -34,45 +133,21 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
     let mut s = String::from("# The paper's study, reproduced with hisrl\n\n");
     s += &format!(
         "Columns: **passive** = the passive car (Table 1), uncontrolled; **HIS** = `his-paper`, \
-         uncontrolled; **HIS + QNN** = `his-paper` driven by `{paper_policy}` (the paper's \
-         method: trained through a learned plant emulator for the bump position cost); **HIS + \
-         PPO** = `his-paper` driven by `{ppo}` (trained by PPO for ISO 2631 comfort).\n\n"
+         uncontrolled; **HIS + QNN** = {QNN}: `his-paper` driven by `{paper_policy}` (trained \
+         through a learned plant emulator ensemble for a bump position cost plus a comfort term, \
+         on random bumps — never the paper's — and random and flat roads); **HIS + PPO** = \
+         `his-paper` driven by `{ppo}` (trained by PPO for ISO 2631 comfort); **HIS + skyhook** \
+         = skyhook at its literature gain; **HIS + H2** = the H2-optimal ISO-weighted oracle at \
+         matched travel (designed on random roads).\n\n"
     );
     s += &format!(
-        "Passive car (`passive` preset), HIS (`his-paper`, 1 atm, no dampers, zero actuator force), HIS + QNN (`his-paper` with ±2 kN strut forces from the QNN `{paper_policy}`, trained for what the paper trained for: body and wheel positions on the bump, through a learned plant emulator, eq 21) and, beside them, HIS + PPO (the same HIS with the QNN `{ppo}`, trained by PPO for ISO 2631 comfort on random roads), on the paper's 10 cm bump at 15 m/s under both wheels and under the right wheel, and on a class-C random road (held-out seed 10⁹, 10 s). Every run starts in static equilibrium (the settled state the paper plots from t = 3 s on), the bump arrives at 0.5 s.\n\n"
+        "Passive car (`passive` preset), HIS (`his-paper`, 1 atm, no dampers, zero actuator force), HIS + QNN (`his-paper` with ±2 kN strut forces from the QNN `{paper_policy}`, trained for what the paper trained for: body and wheel positions on bumps, through a learned plant emulator, eq 21) and, beside them, HIS + PPO (the same HIS with the QNN `{ppo}`, trained by PPO for ISO 2631 comfort on random roads), on the paper's 10 cm bump at 15 m/s under both wheels and under the right wheel, and on a class-C random road (held-out seed 10⁹, 10 s). Every run starts in static equilibrium (the settled state the paper plots from t = 3 s on), the bump arrives at 0.5 s.\n\n"
     );
     s += "## Peak overshoot (the paper's Figs 11–15)\n\n";
     s += "Absolute heights are anchored: the static body and wheel heights are set so that our passive `bump-both` peaks equal the paper's 0.73 m and 0.30 m; every other absolute number is a prediction. Displacements are from static equilibrium.\n\n";
-    s += "| peak | paper passive / HIS / HIS+QNN [m] | ours passive / HIS / HIS+QNN / HIS+PPO [m] | ours displacement [mm] | HIS, HIS+QNN vs passive: paper | ours | HIS+QNN vs HIS: paper / ours (HIS+PPO vs HIS) |\n|---|---|---|---|---|---|---|\n";
-    for r in peaks {
-        s += &format!(
-            "| {} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} / {:.3} | {:.1} / {:.1} / {:.1} / {:.1} | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % | {:+.1} % / {:+.1} % ({:+.1} %) |\n",
-            r.label,
-            r.paper[0], r.paper[1], r.paper[2],
-            r.ours_absolute[0], r.ours_absolute[1], r.ours_absolute[2], r.ours_absolute[3],
-            1e3 * r.ours_displacement[0], 1e3 * r.ours_displacement[1], 1e3 * r.ours_displacement[2], 1e3 * r.ours_displacement[3],
-            100.0 * r.paper_change[0], 100.0 * r.paper_change[1],
-            100.0 * r.ours_change[0], 100.0 * r.ours_change[1],
-            100.0 * r.qnn_vs_his[0], 100.0 * r.qnn_vs_his[1], 100.0 * r.qnn_vs_his[2],
-        );
-    }
-    s += "\n## Comfort (ISO 2631) and travel\n\n| scenario | metric | passive | HIS | HIS + QNN | HIS + PPO |\n|---|---|---|---|---|---|\n";
-    for scenario in ["bump-both", "bump-right", "road-C"] {
-        for metric in [
-            "rms_acc_w",
-            "vdv_w",
-            "rms_roll_acc_w",
-            "max_travel",
-            "contact_loss_frac",
-            "cavitation_frac",
-        ] {
-            s += &format!("| {scenario} | `{metric}` |");
-            for c in CONFIGS {
-                s += &format!(" {:.4} |", value(results, scenario, c, metric));
-            }
-            s += "\n";
-        }
-    }
+    s += &peak_markdown(peaks);
+    s += "\n## Comfort (ISO 2631) and travel\n\n";
+    s += &comfort_markdown(results);
     s += "\n## Where we agree with the paper, and where not\n\n";
     let mut agree = Vec::new();
     let mut differ = Vec::new();
@@ -83,7 +158,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
             (2, "HIS + QNN vs HIS"),
         ] {
             let (p, o) = match k {
-                2 => (r.qnn_vs_his[0], r.qnn_vs_his[1]),
+                2 => (r.vs_his[0], r.vs_his[1]),
                 _ => (r.paper_change[k], r.ours_change[k]),
             };
             let line = format!(
@@ -121,7 +196,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
     let ppo_acc = value(results, "road-C", "HIS + PPO", "rms_acc_w")
         / value(results, "road-C", "HIS", "rms_acc_w")
         - 1.0;
-    let qnn_acc = value(results, "road-C", "HIS + QNN", "rms_acc_w")
+    let qnn_acc = value(results, "road-C", QNN, "rms_acc_w")
         / value(results, "road-C", "HIS", "rms_acc_w")
         - 1.0;
     let cav = value(results, "bump-right", "HIS", "cavitation_frac");
@@ -141,7 +216,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
         100.0 * qnn_acc,
         100.0 * ppo_acc
     );
-    s += "\nPlots: `body_bump_both.png` (Fig 11), `body_bump_right.png` (Fig 12), `wheel_bump_both.png` (Fig 13), `right_wheel_bump_right.png` (Fig 14), `left_wheel_bump_right.png` (Fig 15), `body_acc_road.png` (random road).\n";
+    s += "\nPlots: `body_bump_both.png` (Fig 11), `body_bump_right.png` (Fig 12), `wheel_bump_both.png` (Fig 13), `right_wheel_bump_right.png` (Fig 14), `left_wheel_bump_right.png` (Fig 15), `body_acc_road.png` (random road); the same with the prefix `his_classic_` for the retuned HIS below.\n";
     s
 }
 
@@ -149,12 +224,12 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
 pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
     let mut s = String::from(
         "\n## Sensitivity: under which assumptions the paper's claims hold\n\n\
-         One value at a time around `his-paper` (the controller columns run the HIS + PPO comfort \
-         policy unchanged on every variant, not the paper's QNN); ratios < 1 are the \
+         One value at a time around `his-paper` (the controller columns run the HIS + QNN of the \
+         paper's method, trained on `his-paper`, unchanged on every variant); ratios < 1 are the \
          paper's direction. Peaks: Fig 11 body (bump-both), Fig 12 body (bump-right), Fig 13 \
          wheel (bump-both), Fig 14 right wheel, Fig 15 left wheel (bump-right). Presets in \
          `variants/variant_NN.toml`; plot `sensitivity.png` (x = the row number).\n\n\
-         | # | variant | HIS / passive, Figs 11-15 | HIS below passive on all | HIS+PPO / HIS | HIS+PPO below HIS on all | road rms_acc_w HIS / passive | cavitation |\n\
+         | # | variant | HIS / passive, Figs 11-15 | HIS below passive on all | HIS+QNN (the paper's method) / HIS | HIS+QNN below HIS on all | road rms_acc_w HIS / passive | cavitation |\n\
          |---|---|---|---|---|---|---|---|\n",
     );
     let f = |v: &[f64]| {
@@ -169,8 +244,8 @@ pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
             r.variant,
             f(&r.his_over_passive),
             if r.his_below_passive { "yes" } else { "no" },
-            f(&r.ppo_over_his),
-            if r.ppo_below_his { "yes" } else { "no" },
+            f(&r.qnn_over_his),
+            if r.qnn_below_his { "yes" } else { "no" },
             r.road_his_over_passive,
             100.0 * r.cavitation_frac
         ));
@@ -243,10 +318,14 @@ const FIGURES: [(&str, &str, &str, &str, Pick); 6] = [
 /// The PNGs into `out` (the figures, `sensitivity.png`); returns their paths.
 pub fn plots(r: &PaperReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let mut written = Vec::new();
-    for (png, scenario, title, y, pick) in FIGURES {
+    let studies = [(&r.his_paper, ""), (&r.his_classic, "his_classic_")];
+    for ((study, prefix), (png, scenario, title, y, pick)) in studies
+        .into_iter()
+        .flat_map(|s| FIGURES.into_iter().map(move |f| (s, f)))
+    {
         let series = CONFIGS
             .iter()
-            .zip(&r.records[scenario])
+            .zip(&study.records[scenario])
             .enumerate()
             .map(|(i, (c, rec))| {
                 let pts: Vec<(f64, f64)> = rec
@@ -262,11 +341,11 @@ pub fn plots(r: &PaperReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
                 }
             })
             .collect();
-        let path = out.join(png);
+        let path = out.join(format!("{prefix}{png}"));
         line_chart(
             &path,
             &Chart {
-                title: title.into(),
+                title: format!("{}: {title}", study.suspension),
                 x_label: "time [s]".into(),
                 y_label: y.into(),
                 series,
@@ -313,7 +392,7 @@ mod tests {
 
     /// Results with `peaks[config] = [peak_body, peak_wheel_l, peak_wheel_r]` in both bump
     /// scenarios, and `rms_acc_w` 1 everywhere.
-    fn results(peaks: [[f64; 3]; 4]) -> Results {
+    fn results(peaks: [[f64; 3]; 6]) -> Results {
         let mut r: Results = BTreeMap::new();
         for s in ["bump-both", "bump-right", "road-C"] {
             for (c, p) in CONFIGS.iter().zip(peaks) {
@@ -338,6 +417,8 @@ mod tests {
             [0.04, 0.09, 0.11],
             [0.03, 0.08, 0.10],
             [0.045, 0.095, 0.115],
+            [0.035, 0.085, 0.105],
+            [0.05, 0.10, 0.12],
         ]));
         assert_eq!(t.len(), 5);
         // body anchor 0.73 − 0.05, wheel anchor 0.30 − 0.12
@@ -354,8 +435,13 @@ mod tests {
         assert!((t[0].ours_change[2] - (0.725 / 0.73 - 1.0)).abs() < 1e-12);
         assert!((t[0].paper_change[0] - (0.70 / 0.73 - 1.0)).abs() < 1e-12);
         // HIS + PPO against the HIS
-        assert!((t[0].qnn_vs_his[2] - (0.725 / 0.72 - 1.0)).abs() < 1e-12);
-        assert_eq!(t[1].ours_displacement, [0.05, 0.04, 0.03, 0.045]);
+        assert!((t[0].vs_his[2] - (0.725 / 0.72 - 1.0)).abs() < 1e-12);
+        // the references after it
+        assert!((t[0].vs_his[3] - (0.715 / 0.72 - 1.0)).abs() < 1e-12);
+        assert_eq!(
+            t[1].ours_displacement,
+            [0.05, 0.04, 0.03, 0.045, 0.035, 0.05]
+        );
     }
 
     #[test]
@@ -366,6 +452,8 @@ mod tests {
             [0.04, 0.09, 0.11],
             [0.03, 0.08, 0.10],
             [0.06, 0.11, 0.13],
+            [0.06, 0.11, 0.13],
+            [0.06, 0.11, 0.13],
         ];
         let md = report(&results(four), &peak_table(&results(four)), "p", "q");
         let differ = md.split("Differ:").nth(1).unwrap();
@@ -374,6 +462,8 @@ mod tests {
         let r = results([
             [0.05, 0.10, 0.12],
             [0.08, 0.15, 0.16],
+            [0.03, 0.08, 0.10],
+            [0.03, 0.08, 0.10],
             [0.03, 0.08, 0.10],
             [0.03, 0.08, 0.10],
         ]);

@@ -255,6 +255,7 @@ impl HalfCarEnv {
     pub fn rest_observation(&self) -> Result<Vec<f32>, ConfigError> {
         let mut cfg = self.cfg.clone();
         cfg.road.kind = RoadKind::Flat;
+        cfg.road.random_bumps = None;
         // valid for any episode length
         cfg.road.bump_time = 0.0;
         cfg.episode.initial_noise = 0.0;

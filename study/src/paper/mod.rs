@@ -1,40 +1,54 @@
-//! The paper's study (`hisrl paper`) on `his-paper`: the passive car, the HIS, the HIS with the
-//! QNN trained for the paper's objective (the emulator trainer, bump position cost) and, beside
-//! it, the HIS with the PPO comfort QNN — on `bump-both`, `bump-right` (the paper's 10 cm bump
-//! at 15 m/s) and a class-C test road; the peak table against the paper's Figs 11–15 and the
-//! sensitivity of its claims to the values it does not give.
+//! The paper's study (`hisrl paper`) on `his-paper` and on the retuned `his-classic`: the
+//! passive car, the HIS, the HIS with the QNN trained by the paper's method (the emulator
+//! trainer, eq 21: bump position and comfort costs, random training bumps), and beside it the
+//! HIS with the PPO comfort QNN, skyhook and the H2 reference — on `bump-both`, `bump-right`
+//! (the paper's 10 cm bump at 15 m/s, never a training bump) and a class-C test road; the peak
+//! tables against the paper's Figs 11–15, which of its claims hold with which controller on
+//! which suspension, and the sensitivity of its claims to the values it does not give.
+pub mod claims;
 pub mod peaks;
 pub mod runs;
 pub mod sensitivity;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use hisrl_envs::controllers::Uncontrolled;
+use hisrl_envs::controllers::{Controller, Uncontrolled};
 use hisrl_envs::env::{env_config, EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::QnnPolicy;
 use serde::Serialize;
 
-use crate::controllers::{load_policy_file, policy_env, policy_path};
+use crate::controllers::{build, load_policy_file, policy_env, policy_path, ControllerName};
 use crate::held_out::metric_map;
 use crate::StudyError;
-pub use peaks::{peak_table, value, PeakRow, Results, CONFIGS, PAPER_PEAKS};
+pub use claims::{claims, Claim};
+pub use peaks::{peak_table, value, PeakRow, Results, CONFIGS, PAPER_PEAKS, QNN};
 pub use runs::{paper_run, ROAD_SECONDS};
 pub use sensitivity::{sensitivity, SensitivityRow};
 
-/// The env of the HIS runs.
+/// The env of the paper's HIS runs.
 pub const HIS_ENV: &str = "HisPaper-Active-v0";
+
+/// The env of the retuned HIS's runs.
+pub const CLASSIC_ENV: &str = "HisClassic-Active-v0";
 
 /// The env of the passive-car runs.
 pub const PASSIVE_CAR_ENV: &str = "Passive-Active-v0";
 
-/// The shipped HIS + PPO comfort controller.
+/// The shipped HIS + PPO comfort controller on `his-paper`.
 pub const DEFAULT_PPO: &str = "checkpoints/ppo-his";
 
-/// The shipped HIS + QNN controller trained for the paper's objective.
+/// The shipped HIS + QNN controller trained by the paper's method on `his-paper`.
 pub const DEFAULT_PAPER_POLICY: &str = "checkpoints/emulator-paper";
+
+/// The shipped HIS + QNN controller trained by the paper's method on `his-classic`.
+pub const DEFAULT_CLASSIC_POLICY: &str = "checkpoints/emulator-classic";
+
+/// The shipped PPO controller on `his-classic` (the default `hisrl train`, on its realistic
+/// actuator).
+pub const DEFAULT_CLASSIC_PPO: &str = "checkpoints/ppo-default";
 
 /// The study's scenarios, as its results name them.
 pub const PAPER_SCENARIOS: [(RoadKind, &str); 3] = [
@@ -46,41 +60,64 @@ pub const PAPER_SCENARIOS: [(RoadKind, &str); 3] = [
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct PaperSpec {
-    /// The HIS + PPO comfort controller (a policy file or checkpoint directory on
-    /// [`HIS_ENV`]).
+    /// The HIS + PPO comfort controller on `his-paper` (a policy file or checkpoint directory
+    /// on [`HIS_ENV`]).
     pub ppo: PathBuf,
-    /// The HIS + QNN trained for the paper's objective (an env on `his-paper` with active
-    /// strut forces); run on the env it pins, under each scenario.
+    /// The HIS + QNN trained by the paper's method on `his-paper` (an env on `his-paper` with
+    /// active strut forces); run on the env it pins, under each scenario.
     pub paper_policy: PathBuf,
+    /// The same on `his-classic`.
+    pub classic_policy: PathBuf,
+    /// A PPO controller on `his-classic` (any env of it with active strut forces; run on the env
+    /// it pins).
+    pub classic_ppo: PathBuf,
+}
+
+/// One suspension's part of the study.
+#[derive(Clone, Debug, Serialize)]
+pub struct SuspensionStudy {
+    /// The suspension preset.
+    pub suspension: String,
+    /// The env of its uncontrolled, skyhook and H2 runs.
+    pub env: String,
+    /// The policy file of "HIS + PPO".
+    pub policy: PathBuf,
+    /// The policy file of "HIS + QNN (the paper's method)".
+    pub paper_policy: PathBuf,
+    /// Our peaks beside the paper's.
+    pub paper_peaks: Vec<PeakRow>,
+    /// Per scenario, per configuration ([`CONFIGS`]): metric → value.
+    pub results: Results,
+    /// Per scenario: the recorded runs, in [`CONFIGS`] order.
+    #[serde(skip)]
+    pub records: BTreeMap<String, Vec<EpisodeRecord>>,
 }
 
 /// The result of [`paper`]; serialises as `paper.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct PaperReport {
-    /// The policy file of "HIS + PPO".
-    pub policy: PathBuf,
-    /// The policy file of "HIS + QNN".
-    pub paper_policy: PathBuf,
-    /// Our peaks beside the paper's.
-    pub paper_peaks: Vec<PeakRow>,
-    /// Per scenario, per configuration: metric → value.
-    pub results: Results,
+    /// The study on the paper's `his-paper`.
+    #[serde(flatten)]
+    pub his_paper: SuspensionStudy,
+    /// The study on the retuned `his-classic`.
+    pub his_classic: SuspensionStudy,
+    /// The paper's claims: per suspension and controller, whether each holds.
+    pub claims: Vec<Claim>,
     /// The sensitivity rows.
     pub sensitivity: Vec<SensitivityRow>,
-    /// Per scenario: the recorded runs, in [`CONFIGS`] order.
-    #[serde(skip)]
-    pub records: BTreeMap<String, Vec<EpisodeRecord>>,
     /// The suspensions of the sensitivity rows, in row order.
     #[serde(skip)]
     pub variants: Vec<SuspensionConfig>,
 }
 
-/// The env config and the loaded policy of the paper-objective QNN `path`: the env it pins,
-/// which must be `his-paper` with active strut forces like the HIS runs (its observation may
-/// differ, e.g. the full state), and the policy checked against it.
-fn paper_objective_policy(
-    path: &std::path::Path,
+/// The env config and the loaded policy `path` (`what` names it in errors): the env it pins,
+/// which must run `his_env`'s suspension, and with `same_action` its actions too (its
+/// observation may differ, e.g. the full state).
+fn pinned_policy(
+    path: &Path,
+    what: &str,
     his_env: &HalfCarEnv,
+    same_action: bool,
 ) -> Result<(EnvConfig, QnnPolicy), StudyError> {
     let env = policy_env(
         &load_policy_file(path)?,
@@ -91,9 +128,9 @@ fn paper_objective_policy(
         &mut Vec::new(),
     )?;
     let (cfg, his) = (env.config(), his_env.config());
-    if cfg.suspension != his.suspension || cfg.action != his.action {
+    if cfg.suspension != his.suspension || (same_action && cfg.action != his.action) {
         return Err(StudyError::Controller {
-            name: format!("--paper-policy {}", path.display()),
+            name: format!("{what} {}", path.display()),
             reason: format!(
                 "trained on suspension {:?} with {:?}; the study runs {:?} with {:?}",
                 cfg.suspension, cfg.action, his.suspension, his.action
@@ -104,49 +141,97 @@ fn paper_objective_policy(
     Ok((cfg.clone(), qnn))
 }
 
-/// Runs the study `spec`.
-pub fn paper(spec: &PaperSpec) -> Result<PaperReport, StudyError> {
-    let file = policy_path(&spec.ppo)?;
-    let his_cfg = env_config(HIS_ENV, &[])?;
-    let car_cfg = env_config(PASSIVE_CAR_ENV, &[])?;
-    let his_env = HalfCarEnv::new(his_cfg.clone())?;
-    let mut ppo = QnnPolicy::load_for(&file, &his_env)?;
-    let paper_file = policy_path(&spec.paper_policy)?;
-    let (paper_cfg, mut paper_qnn) = paper_objective_policy(&paper_file, &his_env)?;
+/// The controllers of one suspension's study beside the passive car and the HIS.
+struct Controllers {
+    /// The paper's method: its env and policy.
+    qnn: (EnvConfig, QnnPolicy),
+    /// PPO: its env and policy.
+    ppo: (EnvConfig, QnnPolicy),
+}
+
+/// Every configuration of [`CONFIGS`] on every scenario, on `his_env`'s suspension.
+fn study(
+    his_env: &HalfCarEnv,
+    car_cfg: &EnvConfig,
+    ctl: &mut Controllers,
+    files: (PathBuf, PathBuf),
+) -> Result<SuspensionStudy, StudyError> {
+    let his_cfg = his_env.config().clone();
     let car_env = HalfCarEnv::new(car_cfg.clone())?;
+    let mut skyhook = build(&ControllerName::Skyhook, his_env, None)?;
+    let mut h2 = build(&ControllerName::H2, his_env, None)?;
     let mut results: Results = BTreeMap::new();
     let mut records: BTreeMap<String, Vec<EpisodeRecord>> = BTreeMap::new();
     for (kind, name) in PAPER_SCENARIOS {
-        let recs = vec![
-            paper_run(
-                car_cfg.clone(),
-                None,
-                kind,
-                &mut Uncontrolled::new(&car_env),
-            )?,
-            paper_run(
-                his_cfg.clone(),
-                None,
-                kind,
-                &mut Uncontrolled::new(&his_env),
-            )?,
-            paper_run(paper_cfg.clone(), None, kind, &mut paper_qnn)?,
-            paper_run(his_cfg.clone(), None, kind, &mut ppo)?,
+        let runs: [(&EnvConfig, &mut dyn Controller); 6] = [
+            (car_cfg, &mut Uncontrolled::new(&car_env)),
+            (&his_cfg, &mut Uncontrolled::new(his_env)),
+            (&ctl.qnn.0, &mut ctl.qnn.1),
+            (&ctl.ppo.0, &mut ctl.ppo.1),
+            (&his_cfg, skyhook.as_mut()),
+            (&his_cfg, h2.as_mut()),
         ];
+        let mut recs = Vec::with_capacity(runs.len());
+        for (cfg, c) in runs {
+            recs.push(paper_run(cfg.clone(), None, kind, c)?);
+        }
         let m = results.entry(name.into()).or_default();
         for (c, r) in CONFIGS.iter().zip(&recs) {
             m.insert((*c).into(), metric_map(&r.summary.metrics));
         }
         records.insert(name.into(), recs);
     }
-    let (sensitivity, variants) = sensitivity(&his_env, &mut ppo, &results)?;
-    Ok(PaperReport {
-        policy: file,
-        paper_policy: paper_file,
+    Ok(SuspensionStudy {
+        suspension: his_cfg.suspension.clone(),
+        env: his_cfg.id.clone(),
+        policy: files.0,
+        paper_policy: files.1,
         paper_peaks: peak_table(&results),
         results,
-        sensitivity,
         records,
+    })
+}
+
+/// Runs the study `spec`.
+pub fn paper(spec: &PaperSpec) -> Result<PaperReport, StudyError> {
+    let car_cfg = env_config(PASSIVE_CAR_ENV, &[])?;
+    let his_env = HalfCarEnv::new(env_config(HIS_ENV, &[])?)?;
+    let ppo_file = policy_path(&spec.ppo)?;
+    let ppo = QnnPolicy::load_for(&ppo_file, &his_env)?;
+    let paper_file = policy_path(&spec.paper_policy)?;
+    let mut paper_ctl = Controllers {
+        qnn: pinned_policy(&paper_file, "--paper-policy", &his_env, true)?,
+        ppo: (his_env.config().clone(), ppo),
+    };
+    let his_paper = study(
+        &his_env,
+        &car_cfg,
+        &mut paper_ctl,
+        (ppo_file, paper_file.clone()),
+    )?;
+    let classic_env = HalfCarEnv::new(env_config(CLASSIC_ENV, &[])?)?;
+    let classic_file = policy_path(&spec.classic_policy)?;
+    let classic_ppo_file = policy_path(&spec.classic_ppo)?;
+    let mut classic_ctl = Controllers {
+        qnn: pinned_policy(&classic_file, "--classic-policy", &classic_env, true)?,
+        ppo: pinned_policy(&classic_ppo_file, "--classic-ppo", &classic_env, false)?,
+    };
+    let his_classic = study(
+        &classic_env,
+        &car_cfg,
+        &mut classic_ctl,
+        (classic_ppo_file, classic_file),
+    )?;
+    let (qnn_cfg, qnn) = &mut paper_ctl.qnn;
+    let (sensitivity, variants) = sensitivity(&his_env, qnn_cfg, qnn, &his_paper.results)?;
+    Ok(PaperReport {
+        claims: [&his_paper, &his_classic]
+            .into_iter()
+            .flat_map(claims)
+            .collect(),
+        his_paper,
+        his_classic,
+        sensitivity,
         variants,
     })
 }

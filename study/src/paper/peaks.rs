@@ -8,8 +8,19 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-/// The configurations of the study, in order: the paper's three, then the PPO comfort QNN.
-pub const CONFIGS: [&str; 4] = ["passive", "HIS", "HIS + QNN", "HIS + PPO"];
+/// The paper's controller: a QNN trained by its method (through a learned plant emulator).
+pub const QNN: &str = "HIS + QNN (the paper's method)";
+
+/// The configurations of the study, in order: the paper's three, then the PPO comfort QNN, then
+/// the references (skyhook at its literature gain, the H2 oracle at matched travel).
+pub const CONFIGS: [&str; 6] = [
+    "passive",
+    "HIS",
+    QNN,
+    "HIS + PPO",
+    "HIS + skyhook",
+    "HIS + H2",
+];
 
 /// One row of the paper's peak table.
 #[derive(Clone, Copy, Debug)]
@@ -76,15 +87,16 @@ pub struct PeakRow {
     /// The paper's values [m].
     pub paper: [f64; 3],
     /// Our peaks, anchored to the paper's absolute heights, per [`CONFIGS`] [m].
-    pub ours_absolute: [f64; 4],
+    pub ours_absolute: [f64; 6],
     /// Our peak displacements from static equilibrium, per [`CONFIGS`] [m].
-    pub ours_displacement: [f64; 4],
+    pub ours_displacement: [f64; 6],
     /// The paper's changes vs passive (HIS, HIS + QNN) [–].
     pub paper_change: [f64; 2],
-    /// Ours (HIS, HIS + QNN, HIS + PPO) [–].
-    pub ours_change: [f64; 3],
-    /// HIS + QNN vs HIS: the paper's, ours, and ours for HIS + PPO (absolute heights) [–].
-    pub qnn_vs_his: [f64; 3],
+    /// Ours, every configuration after the passive car's ([`CONFIGS`]`[1..]`) [–].
+    pub ours_change: [f64; 5],
+    /// Against the HIS: the paper's HIS + QNN, then ours for every controller
+    /// ([`CONFIGS`]`[2..]`; absolute heights) [–].
+    pub vs_his: [f64; 5],
 }
 
 /// `metric` of `config` on `scenario` (NaN when absent).
@@ -106,10 +118,10 @@ pub fn peak_table(results: &Results) -> Vec<PeakRow> {
     PAPER_PEAKS
         .iter()
         .map(|p| {
-            let d: [f64; 4] =
+            let d: [f64; 6] =
                 std::array::from_fn(|i| value(results, p.scenario, CONFIGS[i], p.metric));
             let h = if p.body { anchor_body } else { anchor_wheel };
-            let abs: [f64; 4] = std::array::from_fn(|i| h + d[i]);
+            let abs: [f64; 6] = std::array::from_fn(|i| h + d[i]);
             PeakRow {
                 label: p.label.into(),
                 paper: p.paper,
@@ -117,11 +129,10 @@ pub fn peak_table(results: &Results) -> Vec<PeakRow> {
                 ours_displacement: d,
                 paper_change: [p.paper[1] / p.paper[0] - 1.0, p.paper[2] / p.paper[0] - 1.0],
                 ours_change: std::array::from_fn(|i| abs[i + 1] / abs[0] - 1.0),
-                qnn_vs_his: [
-                    p.paper[2] / p.paper[1] - 1.0,
-                    abs[2] / abs[1] - 1.0,
-                    abs[3] / abs[1] - 1.0,
-                ],
+                vs_his: std::array::from_fn(|i| match i {
+                    0 => p.paper[2] / p.paper[1] - 1.0,
+                    i => abs[i + 1] / abs[1] - 1.0,
+                }),
             }
         })
         .collect()

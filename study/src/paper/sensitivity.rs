@@ -1,10 +1,10 @@
-//! The sensitivity section of the paper's study: the paper's HIS (and the HIS + PPO comfort
-//! policy, unchanged) against the passive car as one unsourced value at a time varies around
-//! `his-paper` — viscosity, precharge, entrained air, pipe diameter, an accumulator — and the
-//! retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive on
-//! every peak of Figs 11–15; a controller below the HIS on every peak) hold.
+//! The sensitivity section of the paper's study: the paper's HIS (and the HIS + QNN of the
+//! paper's method, unchanged) against the passive car as one unsourced value at a time varies
+//! around `his-paper` — viscosity, precharge, entrained air, pipe diameter, an accumulator — and
+//! the retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive
+//! on every peak of Figs 11–15; its QNN below the HIS on every peak) hold.
 use hisrl_envs::controllers::Uncontrolled;
-use hisrl_envs::env::{HalfCarEnv, RoadKind};
+use hisrl_envs::env::{EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::physics::{AccumulatorConfig, SuspensionConfig};
 use hisrl_envs::policy::QnnPolicy;
 use hisrl_envs::presets;
@@ -37,16 +37,16 @@ pub struct SensitivityRow {
     pub variant: String,
     /// HIS peaks of Figs 11–15 over the passive car's [–].
     pub his_over_passive: Vec<f64>,
-    /// HIS + PPO (the comfort policy) peaks over the HIS's [–].
-    pub ppo_over_his: Vec<f64>,
+    /// HIS + QNN (the paper's method, trained on `his-paper`) peaks over the HIS's [–].
+    pub qnn_over_his: Vec<f64>,
     /// Class-C `rms_acc_w` of the HIS over the passive car's [–].
     pub road_his_over_passive: f64,
     /// Share of the road run with a node cavitated (HIS) [–].
     pub cavitation_frac: f64,
     /// Claim 1: HIS below passive on every peak.
     pub his_below_passive: bool,
-    /// HIS + PPO below HIS on every peak (the paper's claim 2 is for its own QNN).
-    pub ppo_below_his: bool,
+    /// Claim 2: HIS + QNN (the paper's method) below HIS on every peak.
+    pub qnn_below_his: bool,
 }
 
 /// 1 atm → `p` [Pa] in every chamber, the upper chambers at `A1/A2` times the gauge pressure so
@@ -132,12 +132,13 @@ fn variants() -> Vec<Variant> {
     v
 }
 
-/// Runs the study with the comfort policy `ppo` on every variant; returns the rows and the
-/// variants' suspensions (what was simulated: a caller can write them as presets and rerun any
-/// with `--suspension FILE`).
+/// Runs the study with the paper's-method policy `qnn` (on its env `qnn_cfg`) on every variant;
+/// returns the rows and the variants' suspensions (what was simulated: a caller can write them
+/// as presets and rerun any with `--suspension FILE`).
 pub fn sensitivity(
     his_env: &HalfCarEnv,
-    ppo: &mut QnnPolicy,
+    qnn_cfg: &EnvConfig,
+    qnn: &mut QnnPolicy,
     results: &Results,
 ) -> Result<(Vec<SensitivityRow>, Vec<SuspensionConfig>), StudyError> {
     let passive_peaks: Vec<f64> = PEAKS
@@ -161,30 +162,32 @@ pub fn sensitivity(
     let cfg = his_env.config();
     let mut rows = Vec::new();
     for (label, suspension) in &cases {
-        let run = |kind, ctl: &mut dyn hisrl_envs::controllers::Controller| {
+        let run = |cfg: &EnvConfig, kind, ctl: &mut dyn hisrl_envs::controllers::Controller| {
             paper_run(cfg.clone(), Some(suspension), kind, ctl)
         };
         let mut his = Vec::new();
-        let mut with_ppo = Vec::new();
+        let mut with_qnn = Vec::new();
         for (kind, _) in BUMPS {
             his.push(metric_map(
-                &run(kind, &mut Uncontrolled::new(his_env))?.summary.metrics,
+                &run(cfg, kind, &mut Uncontrolled::new(his_env))?
+                    .summary
+                    .metrics,
             ));
-            with_ppo.push(metric_map(&run(kind, ppo)?.summary.metrics));
+            with_qnn.push(metric_map(&run(qnn_cfg, kind, qnn)?.summary.metrics));
         }
         let his_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| his[b][key]).collect();
-        let ppo_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_ppo[b][key]).collect();
-        let road = run(RoadKind::Road, &mut Uncontrolled::new(his_env))?;
+        let qnn_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_qnn[b][key]).collect();
+        let road = run(cfg, RoadKind::Road, &mut Uncontrolled::new(his_env))?;
         let ratio =
             |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a / b).collect() };
         let his_over_passive = ratio(&his_peaks, &passive_peaks);
-        let ppo_over_his = ratio(&ppo_peaks, &his_peaks);
+        let qnn_over_his = ratio(&qnn_peaks, &his_peaks);
         rows.push(SensitivityRow {
             variant: label.clone(),
             his_below_passive: his_over_passive.iter().all(|&r| r < 1.0),
-            ppo_below_his: ppo_over_his.iter().all(|&r| r < 1.0),
+            qnn_below_his: qnn_over_his.iter().all(|&r| r < 1.0),
             his_over_passive,
-            ppo_over_his,
+            qnn_over_his,
             road_his_over_passive: road.summary.metrics.rms_acc_w / passive_road,
             cavitation_frac: road.summary.metrics.cavitation_frac,
         });

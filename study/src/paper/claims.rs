@@ -1,0 +1,102 @@
+//! Which of the paper's claims hold in one suspension's study, with which controller: the HIS
+//! below the passive car on every peak of Figs 11–15 (its claim 1), a controller below the HIS
+//! on every peak (claim 2, made for its QNN; checked for every controller), and the guard the
+//! paper does not state: the controller keeps the HIS's random-road comfort.
+use serde::Serialize;
+
+use super::peaks::{value, CONFIGS, PAPER_PEAKS};
+use super::SuspensionStudy;
+
+/// How much worse than the HIS a controller's class-C `rms_acc_w` may be and still "keep" its
+/// comfort [–]: 5 %, the margin of the issue that asked for it (a judgement: about the paired
+/// CI's half-width over 10 test roads).
+pub const COMFORT_MARGIN: f64 = 0.05;
+
+/// One claim, checked.
+#[derive(Clone, Debug, Serialize)]
+pub struct Claim {
+    /// What is claimed.
+    pub claim: String,
+    /// On which suspension.
+    pub suspension: String,
+    /// With which controller (its configuration name and policy file, if any).
+    pub controller: String,
+    /// Whether it holds.
+    pub holds: bool,
+    /// The numbers behind it.
+    pub evidence: String,
+}
+
+/// The five peaks of Figs 11–15 of `config` over `base`'s, as "Fig 11 −3 %, …".
+fn peak_ratios(s: &SuspensionStudy, config: &str, base: &str) -> Vec<(String, f64)> {
+    PAPER_PEAKS
+        .iter()
+        .map(|p| {
+            let fig = p
+                .label
+                .rsplit_once("(Fig ")
+                .map_or(p.label, |(_, f)| f.trim_end_matches(')'));
+            let r = value(&s.results, p.scenario, config, p.metric)
+                / value(&s.results, p.scenario, base, p.metric);
+            (format!("Fig {fig}"), r)
+        })
+        .collect()
+}
+
+fn describe(ratios: &[(String, f64)]) -> String {
+    ratios
+        .iter()
+        .map(|(f, r)| format!("{f} {:+.0} %", 100.0 * (r - 1.0)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The claims of `s`: the HIS against the passive car, then for each controller the peaks and
+/// the road comfort against the HIS.
+pub fn claims(s: &SuspensionStudy) -> Vec<Claim> {
+    let suspension = s.suspension.clone();
+    let his = peak_ratios(s, CONFIGS[1], CONFIGS[0]);
+    let mut out = vec![Claim {
+        claim: "the HIS's peak displacements are below the passive car's on all five of Figs 11-15"
+            .into(),
+        suspension: suspension.clone(),
+        controller: "none (uncontrolled)".into(),
+        holds: his.iter().all(|(_, r)| *r < 1.0),
+        evidence: describe(&his),
+    }];
+    let road = |c: &str| value(&s.results, "road-C", c, "rms_acc_w");
+    for (i, config) in CONFIGS.iter().enumerate().skip(2) {
+        let controller = match i {
+            2 => format!("{config}: {}", s.paper_policy.display()),
+            3 => format!("{config}: {}", s.policy.display()),
+            _ => (*config).to_string(),
+        };
+        let ratios = peak_ratios(s, config, CONFIGS[1]);
+        out.push(Claim {
+            claim: "the controller lowers the HIS's peak displacement on all five of Figs 11-15"
+                .into(),
+            suspension: suspension.clone(),
+            controller: controller.clone(),
+            holds: ratios.iter().all(|(_, r)| *r < 1.0),
+            evidence: describe(&ratios),
+        });
+        let change = road(config) / road(CONFIGS[1]) - 1.0;
+        out.push(Claim {
+            claim: format!(
+                "the controller keeps the HIS's class-C comfort (rms_acc_w at most {:+.0} %)",
+                100.0 * COMFORT_MARGIN
+            ),
+            suspension: suspension.clone(),
+            controller,
+            holds: change <= COMFORT_MARGIN,
+            evidence: format!(
+                "rms_acc_w {:.3} against the HIS's {:.3} m/s² ({:+.1} %) on the study's class-C \
+                 test road",
+                road(config),
+                road(CONFIGS[1]),
+                100.0 * change
+            ),
+        });
+    }
+    out
+}
