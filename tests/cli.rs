@@ -849,19 +849,48 @@ fn paper_writes_the_report_table_and_figures() {
         ((col(1) - col(0)) - (peak("HIS") - peak("passive"))).abs() < 1e-9,
         "{peaks:?}"
     );
-    // the paper-objective QNN (default: the shipped checkpoints/emulator-paper) and PPO
-    for cfg in ["HIS + QNN", "HIS + PPO"] {
-        assert!(
-            v["results"]["road-C"][cfg]["rms_acc_w"].as_f64().unwrap() > 0.0,
-            "{cfg}"
-        );
+    // the paper's-method QNN (default: the shipped checkpoints/emulator-paper), PPO and the
+    // references, on both suspensions
+    for study in [&v, &v["his_classic"]] {
+        for cfg in [
+            "HIS + QNN (the paper's method)",
+            "HIS + PPO",
+            "HIS + skyhook",
+            "HIS + H2",
+        ] {
+            assert!(
+                study["results"]["road-C"][cfg]["rms_acc_w"]
+                    .as_f64()
+                    .unwrap()
+                    > 0.0,
+                "{cfg}"
+            );
+        }
     }
+    assert_eq!(v["his_classic"]["suspension"], "his-classic");
+    assert!(v["his_classic"]["paper_policy"]
+        .as_str()
+        .unwrap()
+        .contains("emulator-classic"));
+    // every claim names its suspension and controller and says whether it holds: claim 1 per
+    // suspension, then peaks and road comfort per controller (4 each)
+    let claims = v["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 2 * (1 + 2 * 4));
+    for c in claims {
+        assert!(c["holds"].is_boolean() && !c["evidence"].as_str().unwrap().is_empty());
+    }
+    assert!(claims.iter().any(|c| c["suspension"] == "his-classic"
+        && c["controller"]
+            .as_str()
+            .unwrap()
+            .contains("the paper's method")));
     assert!(v["paper_policy"]
         .as_str()
         .unwrap()
         .contains("emulator-paper"));
     let md = std::fs::read_to_string(out.join("paper.md")).unwrap();
     assert!(md.contains("Where we agree with the paper"));
+    assert!(md.contains("which hold, with which controller, on which suspension"));
     for png in [
         "body_bump_both.png",
         "body_bump_right.png",
@@ -871,6 +900,7 @@ fn paper_writes_the_report_table_and_figures() {
         "body_acc_road.png",
     ] {
         assert!(is_png(&out.join(png)), "{png}");
+        assert!(is_png(&out.join(format!("his_classic_{png}"))), "{png}");
     }
     // a policy for another observation layout (16 observations, the lateral group on) is
     // refused, naming both sizes; so is a missing file

@@ -15,6 +15,10 @@ pub const DEFAULT_PPO: &str = include_str!("../configs/ppo.toml");
 pub const PASSIVE_PPO: &str = include_str!("../configs/ppo-passive.toml");
 /// The paper's specialized learning (`train/configs/emulator.toml`), embedded.
 pub const DEFAULT_EMULATOR: &str = include_str!("../configs/emulator.toml");
+/// The paper's method on `his-paper` (`train/configs/emulator-paper.toml`), embedded.
+pub const PAPER_EMULATOR: &str = include_str!("../configs/emulator-paper.toml");
+/// The paper's method on `his-classic` (`train/configs/emulator-classic.toml`), embedded.
+pub const CLASSIC_EMULATOR: &str = include_str!("../configs/emulator-classic.toml");
 
 /// A complete, resolved training configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -286,6 +290,9 @@ pub struct EmulatorSection {
     pub change_weights: Vec<f32>,
     /// λ: weight of the squared actions.
     pub action_penalty: f32,
+    /// μ: weight of the squared change of the actions between steps (0: none).
+    #[serde(default)]
+    pub rate_penalty: f32,
     /// Global L2 norm gradients are clipped to.
     pub max_grad_norm: f32,
 }
@@ -336,6 +343,8 @@ impl TrainConfig {
             Some("train/configs/ppo.toml") => Some(DEFAULT_PPO),
             Some("train/configs/ppo-passive.toml") => Some(PASSIVE_PPO),
             Some("train/configs/emulator.toml") => Some(DEFAULT_EMULATOR),
+            Some("train/configs/emulator-paper.toml") => Some(PAPER_EMULATOR),
+            Some("train/configs/emulator-classic.toml") => Some(CLASSIC_EMULATOR),
             _ => None,
         };
         match path {
@@ -600,6 +609,7 @@ fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {
     non_negative(&[
         ("emulator.explore_std", e.explore_std),
         ("emulator.action_penalty", e.action_penalty),
+        ("emulator.rate_penalty", e.rate_penalty),
     ])?;
     for (field, weights) in [
         ("emulator.cost_weights", &e.cost_weights),

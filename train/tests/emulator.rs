@@ -109,6 +109,7 @@ fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulato
         change_weights: &[],
         dt: 0.005,
         action_penalty: 0.0,
+        rate_penalty: 0.0,
         horizon: 2,
         act_dim: 2,
         exogenous: &[0.0; 12],
@@ -186,7 +187,13 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         actions: &actions,
         batch: 2,
     };
-    let end = emulator_rollout(std::slice::from_ref(&emulator), all, &mask, &scales, &device);
+    let end = emulator_rollout(
+        std::slice::from_ref(&emulator),
+        all,
+        &mask,
+        &scales,
+        &device,
+    );
     for b in 0..2 {
         assert_eq!(
             end[b * 4 + 3],
@@ -247,7 +254,11 @@ fn an_ensemble_fits_every_member_reports_its_spread_and_chooses_the_horizon_by_p
     let n = after.len() / 3;
     assert_eq!(after.len(), before.len());
     for m in 0..3 {
-        assert_ne!(after[m * n..(m + 1) * n], before[m * n..(m + 1) * n], "member {m}");
+        assert_ne!(
+            after[m * n..(m + 1) * n],
+            before[m * n..(m + 1) * n],
+            "member {m}"
+        );
     }
     assert_ne!(after[..n], after[n..2 * n]);
     let acc = t.measure_accuracy().unwrap();
@@ -284,7 +295,7 @@ fn the_horizon_is_the_longest_below_persistence_at_every_shorter_one() {
 }
 
 #[test]
-fn the_comfort_term_charges_the_rate_of_change_of_an_entry() {
+fn the_comfort_term_charges_the_rate_of_change_of_an_entry_and_the_rate_term_the_actions_change() {
     use burn::tensor::Device;
     use hisrl_train::quaternion::QuaternionMlpConfig;
     let device = Device::flex().autodiff();
@@ -301,7 +312,7 @@ fn the_comfort_term_charges_the_rate_of_change_of_an_entry() {
     };
     let obs: Vec<f32> = (0..2 * 4).map(|k| (k as f32 * 0.7).sin()).collect();
     let window = vec![obs.clone(); 3];
-    let objective = |change_weights: &[f32]| {
+    let objective = |change_weights: &[f32], rate_penalty: f32| {
         let obj = ControllerObjective {
             emulators: std::slice::from_ref(&emulator),
             scales: &scales,
@@ -309,6 +320,7 @@ fn the_comfort_term_charges_the_rate_of_change_of_an_entry() {
             change_weights,
             dt: 0.005,
             action_penalty: 0.0,
+            rate_penalty,
             horizon: 2,
             act_dim: 2,
             exogenous: &[0.0; 4],
@@ -316,10 +328,15 @@ fn the_comfort_term_charges_the_rate_of_change_of_an_entry() {
         obj.loss_and_grad(&controller, &window, 2, &device).0
     };
     // no position or action cost: only the change term is left, and it is positive
-    assert_eq!(objective(&[]), 0.0);
-    let one = objective(&[1.0, 0.0, 0.0, 0.0]);
-    let two = objective(&[2.0, 0.0, 0.0, 0.0]);
+    assert_eq!(objective(&[], 0.0), 0.0);
+    let one = objective(&[1.0, 0.0, 0.0, 0.0], 0.0);
+    let two = objective(&[2.0, 0.0, 0.0, 0.0], 0.0);
     assert!(one > 0.0, "{one}");
     // linear in its weight (f32 sums: 1e-5 relative)
     assert!((two - 2.0 * one).abs() <= 1e-5 * two, "{one} {two}");
+    // the action-rate term: the controller's two actions differ (its input moved), so it
+    // charges, linearly in μ
+    let rate = objective(&[], 1.0);
+    assert!(rate > 0.0, "{rate}");
+    assert!((objective(&[], 3.0) - 3.0 * rate).abs() <= 1e-5 * 3.0 * rate);
 }

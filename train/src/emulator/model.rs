@@ -12,12 +12,15 @@
 //! and minimise
 //!
 //! ```text
-//! J = (1/H) Σ_{h=1..H} [ Σ_k w_k ô_{h,k}² + Σ_k c_k ((ô_{h,k} − ô_{h−1,k}) / Δt)² + λ Σ_i u_{h−1,i}² ]
+//! J = (1/H) Σ_{h=1..H} [ Σ_k w_k ô_{h,k}² + Σ_k c_k ((ô_{h,k} − ô_{h−1,k}) / Δt)²
+//!                        + λ Σ_i u_{h−1,i}² + μ Σ_i (u_{h−1,i} − u_{h−2,i})² ]
 //! ```
 //!
-//! (ô in raw observation units, Δt the control step [s]): the position cost `w`, a cost `c` on
-//! each entry's rate of change — on the body's heave and roll rates, the body's heave and roll
-//! accelerations, the comfort term — and the action cost `λ`.
+//! (ô in raw observation units, Δt the control step [s]; the last term from h = 2): the
+//! position cost `w`, a cost `c` on each entry's rate of change — on the body's heave and roll
+//! rates, the body's heave and roll accelerations, the comfort term — the action cost `λ` and
+//! the action-rate cost `μ`, which keeps the controller from chattering on the emulator's
+//! errors at the control rate.
 //!
 //! The emulator supplies ∂ô/∂u — the paper's "Jacobian of the system"; its own parameters are
 //! frozen (`no_grad`), so only the controller learns.
@@ -211,6 +214,8 @@ pub struct ControllerObjective<'a> {
     pub dt: f32,
     /// `λ`.
     pub action_penalty: f32,
+    /// `μ`: on the squared change of the actions between steps.
+    pub rate_penalty: f32,
     /// `H`.
     pub horizon: usize,
     /// Actions the controller drives.
@@ -241,9 +246,20 @@ impl ControllerObjective<'_> {
         let mask = row(self.exogenous, device);
         let mut o = matrix(&obs[0], batch, device);
         let mut raw_before = o.clone() * std.clone() + mean.clone();
+        let mut u_before: Option<Tensor<2>> = None;
         let mut cost: Option<Tensor<1>> = None;
         for h in 0..self.horizon {
             let u = ctl.forward(o.clone()).slice([0..batch, 0..self.act_dim]);
+            let rate = match u_before.replace(u.clone()) {
+                Some(before) if self.rate_penalty > 0.0 => Some(
+                    (u.clone() - before)
+                        .powi_scalar(2)
+                        .sum_dim(1)
+                        .mean()
+                        .mul_scalar(self.rate_penalty),
+                ),
+                _ => None,
+            };
             o = predict(&emu, o, u.clone(), delta.clone());
             o = force_exogenous(o, matrix(&obs[h + 1], batch, device), &mask);
             let raw = o.clone() * std.clone() + mean.clone();
@@ -253,8 +269,11 @@ impl ControllerObjective<'_> {
                     .mean()
                     .mul_scalar(self.action_penalty);
             if let Some(c) = &c {
-                let rate = (raw.clone() - raw_before).div_scalar(self.dt);
-                step = step + (rate.powi_scalar(2) * c.clone()).sum_dim(1).mean();
+                let change = (raw.clone() - raw_before).div_scalar(self.dt);
+                step = step + (change.powi_scalar(2) * c.clone()).sum_dim(1).mean();
+            }
+            if let Some(rate) = rate {
+                step = step + rate;
             }
             raw_before = raw;
             let step = step.reshape([1]);

@@ -528,6 +528,7 @@ impl EmulatorTrainer {
                 change_weights: &self.es.change_weights,
                 dt: self.dt,
                 action_penalty: self.es.action_penalty,
+                rate_penalty: self.es.rate_penalty,
                 horizon: h,
                 act_dim: self.act_dim,
                 exogenous: &self.exogenous,
