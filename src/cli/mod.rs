@@ -53,7 +53,7 @@ enum Command {
     /// Export a policy file or checkpoint for deployment: an ONNX graph of its observation →
     /// action (and force) computation.
     Export(export::ExportArgs),
-    /// The paper's study: passive vs HIS vs HIS + QNN (the paper's objective) vs HIS + PPO on its bumps and a random road, beside its numbers.
+    /// The paper's study on his-paper and his-classic: passive vs HIS vs HIS + QNN (the paper's method) vs HIS + PPO, skyhook and H2 on its bumps and a random road, beside its numbers; which claims hold.
     Paper(paper::PaperArgs),
     /// Throughput figures of the environment, the policy and training on this machine.
     Bench(bench::BenchArgs),

@@ -85,7 +85,7 @@ fn classic_markdown(st: &SuspensionStudy) -> String {
         "\n## The same study on the retuned HIS (`{}`)\n\nThe paper's bumps and road on `{}` \
          (the HIS of the HIS literature: precharged, damped, with accumulators); **HIS + QNN** is \
          `{}` (the paper's method trained on this suspension), **HIS + PPO** is `{}` on the env \
-         it pins (the default `hisrl train`: its actuator lags), skyhook and H2 as above.\n\n{}\n{}",
+         it pins (by default `checkpoints/ppo-default`, whose actuator lags), skyhook and H2 as above.\n\n{}\n{}",
         st.suspension,
         st.env,
         st.paper_policy.display(),
@@ -102,7 +102,8 @@ fn claims_markdown(claims: &[Claim]) -> String {
          Claim 1 (the HIS below the passive car) and claim 2 (a controller — in the paper its \
          QNN — below the HIS) on every peak of Figs 11-15, and the guard the paper does not \
          state: the controller keeps the HIS's random-road comfort. Bumps: the paper's (10 cm, \
-         15 m/s), on which no controller here was trained or tuned; road: the first class-C test \
+         15 m/s), on which no controller here was trained (some of the emulator recipe's \
+         settings were chosen on them earlier, `checkpoints/README.md`); road: the first class-C test \
          road.\n\n| claim | suspension | controller | holds | evidence |\n|---|---|---|---|---|\n",
     );
     for c in claims {
@@ -134,7 +135,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
     s += &format!(
         "Columns: **passive** = the passive car (Table 1), uncontrolled; **HIS** = `his-paper`, \
          uncontrolled; **HIS + QNN** = {QNN}: `his-paper` driven by `{paper_policy}` (trained \
-         through a learned plant emulator ensemble for a bump position cost plus a comfort term, \
+         through a learned plant emulator ensemble for the bump position cost, \
          on random bumps — never the paper's — and random and flat roads); **HIS + PPO** = \
          `his-paper` driven by `{ppo}` (trained by PPO for ISO 2631 comfort); **HIS + skyhook** \
          = skyhook at its literature gain; **HIS + H2** = the H2-optimal ISO-weighted oracle at \
@@ -210,7 +211,7 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
         "Even so the HIS body peaks come out below the passive car's, as in the paper."
     };
     s += &format!(
-        "\nWhy. The paper's circuit is closed at 1 atm without dampers; with the fluid's compressibility and entrained air modelled (`docs/physics.md`), it is soft for the first millimetre of stroke and liquid-stiff after it, so the HIS car rides on a much stiffer suspension than the passive car: on the class-C road its weighted heave acceleration is {:+.0} % against the passive car, and under the one-sided bump the falling chambers cavitate ({:.1} % of the time at the pressure floor). {body_sentence} The paper does not say what its QNN actuates; here both QNNs add ±2 kN strut forces. HIS + QNN learned them for the bump's position peaks (the paper's objective, under the right wheel only) and changes the HIS's random-road comfort by {:+.0} %; HIS + PPO learned them for comfort on random roads (not for bump peaks) and changes it by {:+.0} %. The paper's absolute heights depend on static heights it does not give, so only the anchored comparison and the changes are meaningful.\n",
+        "\nWhy. The paper's circuit is closed at 1 atm without dampers; with the fluid's compressibility and entrained air modelled (`docs/physics.md`), it is soft for the first millimetre of stroke and liquid-stiff after it, so the HIS car rides on a much stiffer suspension than the passive car: on the class-C road its weighted heave acceleration is {:+.0} % against the passive car, and under the one-sided bump the falling chambers cavitate ({:.1} % of the time at the pressure floor). {body_sentence} The paper does not say what its QNN actuates; here both QNNs add ±2 kN strut forces. HIS + QNN learned them for bumps' position peaks (the paper's objective, on random training bumps under either or both wheels, beside random and flat roads) and changes the HIS's random-road comfort by {:+.0} %; HIS + PPO learned them for comfort on random roads (not for bump peaks) and changes it by {:+.0} %. The paper's absolute heights depend on static heights it does not give, so only the anchored comparison and the changes are meaningful.\n",
         100.0 * his_acc,
         100.0 * cav,
         100.0 * qnn_acc,

@@ -98,12 +98,10 @@ pub const SCENARIOS: [FixedScenario; 5] = [
 
 impl FixedScenario {
     /// `base` (suspension, actuators, observation, reward) on this scenario's road at the
-    /// paper's speed (a bump: the paper's), with no initial displacement noise and none of the
-    /// base's random training bumps.
+    /// paper's speed (a bump: the paper's), with no initial displacement noise.
     pub fn config(&self, base: &EnvConfig) -> EnvConfig {
         let mut cfg = base.clone();
         cfg.road.kind = self.kind;
-        cfg.road.random_bumps = None;
         cfg.road.speed = [PAPER_BUMP.speed, PAPER_BUMP.speed];
         cfg.road.lateral_g = self.lateral_g;
         cfg.episode.seconds = self.seconds;

@@ -474,6 +474,9 @@ impl TrainConfig {
         if self.network.mirror {
             env.mirror()?;
         }
+        if let Algorithm::Emulator(e) = &self.algorithm {
+            validate_emulator_for(e, &env)?;
+        }
         Ok(())
     }
 
@@ -590,6 +593,43 @@ fn one_step() -> usize {
 
 fn one_member() -> usize {
     1
+}
+
+/// The emulator section's per-observation entries against the env's observation.
+fn validate_emulator_for(
+    e: &EmulatorSection,
+    env: &hisrl_envs::env::HalfCarEnv,
+) -> Result<(), ConfigError> {
+    let obs_dim = hisrl_envs::env::Env::observation_space(env).dim();
+    let names = || env.observation_names().join(", ");
+    if e.cost_weights.len() != obs_dim {
+        return Err(ConfigError::Override {
+            entry: "emulator.cost_weights".into(),
+            reason: format!(
+                "{} weights for {obs_dim} observation entries ({})",
+                e.cost_weights.len(),
+                names()
+            ),
+        });
+    }
+    if !e.change_weights.is_empty() && e.change_weights.len() != obs_dim {
+        return Err(ConfigError::Override {
+            entry: "emulator.change_weights".into(),
+            reason: format!(
+                "{} weights for {obs_dim} observation entries ({}); empty for none",
+                e.change_weights.len(),
+                names()
+            ),
+        });
+    }
+    if let Some(&bad) = e.exogenous.iter().find(|&&i| i >= obs_dim) {
+        return Err(ConfigError::OutOfRange {
+            field: "emulator.exogenous".into(),
+            value: bad as f64,
+            accepted: "observation indices below the observation's length",
+        });
+    }
+    Ok(())
 }
 
 fn validate_emulator(e: &EmulatorSection) -> Result<(), ConfigError> {

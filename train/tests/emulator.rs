@@ -2,7 +2,7 @@
 //! the gradient path (the controller learns through the emulator; the emulator stays frozen).
 use hisrl_train::config::TrainConfig;
 use hisrl_train::emulator::{
-    emulator_loss_and_grad, emulator_rollout, grads_on_objective, ControllerObjective,
+    emulator_loss_and_grad, emulator_rollout_at, grads_on_objective, ControllerObjective,
     EmulatorTrainer, Scales, Windows,
 };
 use hisrl_train::logging::ScalarLog;
@@ -142,8 +142,9 @@ fn a_run_reports_accuracy_evaluates_and_writes_a_policy() {
     assert!(acc.one_step_mse.is_finite() && acc.one_step_persistence_mse > 0.0);
     assert_eq!(acc.steps, 40);
     let at: Vec<usize> = acc.curve.iter().map(|e| e.steps).collect();
-    assert_eq!(at, [1, 2, 5, 10, 20, 40]);
-    assert_eq!(acc.curve[5].mse, acc.multi_step_mse);
+    // H = 3 among them
+    assert_eq!(at, [1, 2, 3, 5, 10, 20, 40]);
+    assert_eq!(acc.curve[6].mse, acc.multi_step_mse);
     assert!(out.eval.unwrap().rms_acc_w > 0.0);
     assert_eq!(out.policy.metadata.algorithm, "emulator");
     let step = out.checkpoint.unwrap();
@@ -187,13 +188,13 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         actions: &actions,
         batch: 2,
     };
-    let end = emulator_rollout(
-        std::slice::from_ref(&emulator),
-        all,
-        &mask,
-        &scales,
-        &device,
-    );
+    let ensemble = std::slice::from_ref(&emulator);
+    // the predictions after 0, 1, 1 and 3 steps: obs[0] itself, a repeat, the end
+    let at = emulator_rollout_at(ensemble, all, &mask, &scales, &[0, 1, 1, 3], &device);
+    assert_eq!(at.len(), 4);
+    assert_eq!(at[0], window[0]);
+    assert_eq!(at[1], at[2]);
+    let end = at[3].clone();
     for b in 0..2 {
         assert_eq!(
             end[b * 4 + 3],
@@ -202,13 +203,7 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
         );
         assert_ne!(end[b * 4], window[3][b * 4], "the others are predicted");
     }
-    let free = emulator_rollout(
-        std::slice::from_ref(&emulator),
-        all,
-        &[0.0; 4],
-        &scales,
-        &device,
-    );
+    let free = emulator_rollout_at(ensemble, all, &[0.0; 4], &scales, &[3], &device).remove(0);
     assert_ne!(
         free[3], window[3][3],
         "without the mask it is predicted too"
@@ -264,7 +259,10 @@ fn an_ensemble_fits_every_member_reports_its_spread_and_chooses_the_horizon_by_p
     let acc = t.measure_accuracy().unwrap();
     assert!(acc.curve.iter().all(|e| e.spread > 0.0), "{acc:?}");
     // H is the longest reported horizon ≤ 20 below persistence all the way
-    let want = hisrl_train::emulator::horizon_below_persistence(&acc.curve, 20);
+    let want = hisrl_train::emulator::horizon_below_persistence(&acc.curve, 20, true);
+    // sampled members: each member's own error, at least the ensemble mean's at every horizon
+    // of this fit (measured; not a theorem for other fits)
+    assert!(acc.curve.iter().all(|e| e.member_mse > 0.0), "{acc:?}");
     assert_eq!((acc.horizon, t.horizon()), (want, want));
     assert!(want <= 20 && acc.curve.iter().any(|e| e.steps == want));
     // a member sampled per step: the controller still learns, the members stay frozen
@@ -276,22 +274,33 @@ fn an_ensemble_fits_every_member_reports_its_spread_and_chooses_the_horizon_by_p
 #[test]
 fn the_horizon_is_the_longest_below_persistence_at_every_shorter_one() {
     use hisrl_train::emulator::{horizon_below_persistence, report_horizons, HorizonError};
+    // up to max(H, 40), H itself among them
     assert_eq!(report_horizons(40), [1, 2, 5, 10, 20, 40]);
     assert_eq!(report_horizons(50), [1, 2, 5, 10, 20, 40, 50]);
-    assert_eq!(report_horizons(3), [1, 2, 3]);
-    let curve: Vec<HorizonError> = [(1, 0.1, 0.5), (5, 0.2, 0.9), (10, 1.2, 1.0), (20, 0.5, 2.0)]
-        .into_iter()
-        .map(|(steps, mse, persistence_mse)| HorizonError {
-            steps,
-            mse,
-            persistence_mse,
-            spread: 0.0,
-        })
-        .collect();
+    assert_eq!(report_horizons(30), [1, 2, 5, 10, 20, 30, 40]);
+    assert_eq!(report_horizons(3), [1, 2, 3, 5, 10, 20, 40]);
+    // (steps, ensemble mean's error, members' own, persistence)
+    let curve: Vec<HorizonError> = [
+        (1, 0.1, 0.2, 0.5),
+        (5, 0.2, 0.95, 0.9),
+        (10, 1.2, 1.3, 1.0),
+        (20, 0.5, 0.6, 2.0),
+    ]
+    .into_iter()
+    .map(|(steps, mse, member_mse, persistence_mse)| HorizonError {
+        steps,
+        mse,
+        member_mse,
+        persistence_mse,
+        spread: 0.0,
+    })
+    .collect();
     // 10 is above persistence: 20 is not reached though it is below again
-    assert_eq!(horizon_below_persistence(&curve, 40), 5);
-    assert_eq!(horizon_below_persistence(&curve, 3), 1);
-    assert_eq!(horizon_below_persistence(&curve[2..], 40), 1);
+    assert_eq!(horizon_below_persistence(&curve, 40, false), 5);
+    assert_eq!(horizon_below_persistence(&curve, 3, false), 1);
+    assert_eq!(horizon_below_persistence(&curve[2..], 40, false), 1);
+    // a sampled member is judged by its own error: above persistence already at 5
+    assert_eq!(horizon_below_persistence(&curve, 40, true), 1);
 }
 
 #[test]
@@ -339,4 +348,41 @@ fn the_comfort_term_charges_the_rate_of_change_of_an_entry_and_the_rate_term_the
     let rate = objective(&[], 1.0);
     assert!(rate > 0.0, "{rate}");
     assert!((objective(&[], 3.0) - 3.0 * rate).abs() <= 1e-5 * 3.0 * rate);
+}
+
+#[test]
+fn the_shipped_emulator_configs_validate_and_bad_emulator_fields_are_named() {
+    use hisrl_train::config::TrainConfig;
+    for path in [
+        "train/configs/emulator.toml",
+        "train/configs/emulator-paper.toml",
+        "train/configs/emulator-classic.toml",
+    ] {
+        let cfg = TrainConfig::load(Some(std::path::Path::new(path)), &[]).unwrap();
+        assert!(cfg.emulator().is_some(), "{path}");
+    }
+    let paper = std::path::Path::new("train/configs/emulator-paper.toml");
+    for (bad, field) in [
+        ("emulator.ensemble=0", "emulator.ensemble"),
+        ("emulator.ensemble=17", "emulator.ensemble"),
+        ("emulator.rate_penalty=-1.0", "emulator.rate_penalty"),
+        ("emulator.rate_penalty=nan", "emulator.rate_penalty"),
+        (
+            "emulator.change_weights=[1.0, -1.0]",
+            "emulator.change_weights",
+        ),
+        // one weight per observation entry (16 here), or none
+        (
+            "emulator.change_weights=[1.0, 1.0]",
+            "emulator.change_weights",
+        ),
+        ("emulator.cost_weights=[1.0]", "emulator.cost_weights"),
+        ("emulator.exogenous=[16]", "emulator.exogenous"),
+        ("emulator.ensemble_cost=\"median\"", "ensemble_cost"),
+    ] {
+        let e = TrainConfig::load(Some(paper), &[bad.into()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{bad}: {e}");
+    }
 }

@@ -97,9 +97,12 @@ pub struct RoadSpec {
 /// Random bumps on training episodes: with `probability`, a random-road training episode (a
 /// road seed with [`TRAINING_SEED_BIT`] set) runs a half-sine bump on a flat road instead, of a
 /// height and length drawn uniformly from the ranges, under the left, the right or both wheels
-/// (equally likely), reached at a time uniform in `[0.2, 0.4 · episode.seconds]` s, at the
-/// episode's speed (`road.speed`). Drawn from the road seed, like the flat road; held-out roads
-/// never carry one, so a bump controller's test bumps (the paper's) and test roads stay unseen.
+/// (equally likely), reached at a time uniform in `[min(0.2, 0.4 · T), 0.4 · T]` s (`T` =
+/// `episode.seconds`), at the episode's speed (`randomize.speed` on training episodes when set,
+/// else `road.speed`). Drawn from the road seed, like the flat road; held-out roads never carry
+/// one, so a bump controller's test bumps (the paper's) and test roads are never training
+/// episodes. Inert on a road of another kind (a bump, flat or manoeuvre env: its road is fixed),
+/// so a policy trained with it runs on any scenario.
 ///
 /// [`TRAINING_SEED_BIT`]: super::TRAINING_SEED_BIT
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -428,16 +431,8 @@ impl Default for EpisodeConfig {
     }
 }
 
-/// Checks `road.random_bumps` (on a road of kind `kind`).
-fn validate_random_bumps(b: &RandomBumps, kind: RoadKind) -> Result<(), ConfigError> {
-    if kind != RoadKind::Road {
-        return Err(ConfigError::OutOfRange {
-            field: "road.random_bumps".into(),
-            value: b.probability,
-            accepted:
-                "only on random roads (road.kind = \"road\"), whose training episodes it replaces",
-        });
-    }
+/// Checks `road.random_bumps`.
+fn validate_random_bumps(b: &RandomBumps) -> Result<(), ConfigError> {
     if !(0.0..=1.0).contains(&b.probability) {
         return Err(ConfigError::OutOfRange {
             field: "road.random_bumps.probability".into(),
@@ -555,7 +550,7 @@ impl EnvConfig {
             }
         }
         if let Some(b) = &r.random_bumps {
-            validate_random_bumps(b, r.kind)?;
+            validate_random_bumps(b)?;
         }
         if !self.observation.preview.len().is_multiple_of(2) {
             return Err(ConfigError::OutOfRange {

@@ -255,7 +255,6 @@ impl HalfCarEnv {
     pub fn rest_observation(&self) -> Result<Vec<f32>, ConfigError> {
         let mut cfg = self.cfg.clone();
         cfg.road.kind = RoadKind::Flat;
-        cfg.road.random_bumps = None;
         // valid for any episode length
         cfg.road.bump_time = 0.0;
         cfg.episode.initial_noise = 0.0;
@@ -380,7 +379,7 @@ impl HalfCarEnv {
             height: pick(b.height, draw.random()),
             length: pick(b.length, draw.random()),
             speed: spec.speed,
-            start_time: pick([0.2, 0.4 * seconds], draw.random()),
+            start_time: pick([0.2f64.min(0.4 * seconds), 0.4 * seconds], draw.random()),
             duration: seconds,
         };
         Some((side, run))
@@ -390,40 +389,43 @@ impl HalfCarEnv {
     pub fn start_episode(&mut self, spec: EpisodeSpec) -> Result<(), ConfigError> {
         let random_bump = self.random_bump(&spec);
         let r = &self.cfg.road;
-        self.road = match r.kind.bump() {
-            Some(kind) => CombinedRoad {
-                random: None,
-                events: BumpRun {
-                    height: r.bump_height,
-                    length: r.bump_length,
-                    speed: spec.speed,
-                    start_time: r.bump_time,
-                    duration: self.cfg.episode.seconds,
-                }
-                .road(kind),
-            },
-            None if let Some((side, run)) = &random_bump => CombinedRoad {
+        self.road = if let Some((side, run)) = &random_bump {
+            CombinedRoad {
                 random: None,
                 events: run.road(*side),
-            },
-            None if r.kind.manoeuvre().is_some()
-                || r.kind == RoadKind::Flat
-                || self.flat_episode(&spec) =>
-            {
-                CombinedRoad {
-                    random: None,
-                    events: EventRoad::default(),
-                }
             }
-            None => CombinedRoad {
-                random: Some(Iso8608Road::new(Iso8608Config {
-                    class: spec.class,
-                    seed: spec.road_seed,
-                    coherence: r.coherence,
-                    ..Iso8608Config::default()
-                })?),
-                events: EventRoad::default(),
-            },
+        } else {
+            match r.kind.bump() {
+                Some(kind) => CombinedRoad {
+                    random: None,
+                    events: BumpRun {
+                        height: r.bump_height,
+                        length: r.bump_length,
+                        speed: spec.speed,
+                        start_time: r.bump_time,
+                        duration: self.cfg.episode.seconds,
+                    }
+                    .road(kind),
+                },
+                None if r.kind.manoeuvre().is_some()
+                    || r.kind == RoadKind::Flat
+                    || self.flat_episode(&spec) =>
+                {
+                    CombinedRoad {
+                        random: None,
+                        events: EventRoad::default(),
+                    }
+                }
+                None => CombinedRoad {
+                    random: Some(Iso8608Road::new(Iso8608Config {
+                        class: spec.class,
+                        seed: spec.road_seed,
+                        coherence: r.coherence,
+                        ..Iso8608Config::default()
+                    })?),
+                    events: EventRoad::default(),
+                },
+            }
         };
         self.manoeuvre = self.episode_manoeuvre(&spec);
         self.episode = spec;

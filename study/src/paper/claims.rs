@@ -100,3 +100,69 @@ pub fn claims(s: &SuspensionStudy) -> Vec<Claim> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::paper::peaks::{peak_table, Results};
+
+    /// A study whose configurations have `peaks[c]` (body, left, right wheel) on both bumps and
+    /// `road[c]` as the road's `rms_acc_w`.
+    fn study(peaks: [[f64; 3]; 6], road: [f64; 6]) -> SuspensionStudy {
+        let mut results: Results = BTreeMap::new();
+        for s in ["bump-both", "bump-right", "road-C"] {
+            for (i, c) in CONFIGS.iter().enumerate() {
+                let m = results
+                    .entry(s.into())
+                    .or_default()
+                    .entry((*c).into())
+                    .or_default();
+                m.insert("peak_body".into(), peaks[i][0]);
+                m.insert("peak_wheel_l".into(), peaks[i][1]);
+                m.insert("peak_wheel_r".into(), peaks[i][2]);
+                m.insert("rms_acc_w".into(), road[i]);
+            }
+        }
+        SuspensionStudy {
+            suspension: "his-paper".into(),
+            env: "HisPaper-Active-v0".into(),
+            policy: PathBuf::from("ppo.json"),
+            paper_policy: PathBuf::from("qnn.json"),
+            paper_peaks: peak_table(&results),
+            results,
+            records: BTreeMap::new(),
+        }
+    }
+
+    #[test]
+    fn a_claim_holds_only_on_all_five_peaks_and_within_the_comfort_margin() {
+        let his = [0.04, 0.02, 0.10];
+        let lower = [0.03, 0.01, 0.09];
+        let one_higher = [0.03, 0.03, 0.09];
+        let s = study(
+            [[0.05, 0.01, 0.12], his, lower, one_higher, lower, lower],
+            // QNN at exactly +5 %, PPO −10 %, skyhook +5.1 %, H2 +4 %
+            [0.5, 1.0, 1.05, 0.9, 1.051, 1.04],
+        );
+        let c = claims(&s);
+        assert_eq!(c.len(), 1 + 2 * 4);
+        // claim 1: the HIS's body peak is above the passive car's
+        assert!(
+            !c[0].holds && c[0].evidence.contains("Fig 11 -20 %"),
+            "{:?}",
+            c[0]
+        );
+        let holds: Vec<(bool, bool)> = c[1..].chunks(2).map(|p| (p[0].holds, p[1].holds)).collect();
+        // QNN: all peaks lower, comfort at the margin; PPO: the left wheel higher (Fig 15);
+        // skyhook: just over the margin; H2: both hold
+        assert_eq!(
+            holds,
+            [(true, true), (false, true), (true, false), (true, true)]
+        );
+        assert!(c[1].controller.contains("qnn.json") && c[3].controller.contains("ppo.json"));
+        assert!(c[1..].iter().all(|x| x.suspension == "his-paper"));
+    }
+}

@@ -1,6 +1,6 @@
 //! The paper's study (`hisrl paper`) on `his-paper` and on the retuned `his-classic`: the
 //! passive car, the HIS, the HIS with the QNN trained by the paper's method (the emulator
-//! trainer, eq 21: bump position and comfort costs, random training bumps), and beside it the
+//! trainer, eq 21: the bump position cost, random training bumps), and beside it the
 //! HIS with the PPO comfort QNN, skyhook and the H2 reference — on `bump-both`, `bump-right`
 //! (the paper's 10 cm bump at 15 m/s, never a training bump) and a class-C test road; the peak
 //! tables against the paper's Figs 11–15, which of its claims hold with which controller on
@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use hisrl_envs::controllers::{Controller, Uncontrolled};
-use hisrl_envs::env::{env_config, EnvConfig, HalfCarEnv, RoadKind};
+use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::QnnPolicy;
@@ -128,7 +128,8 @@ fn pinned_policy(
         &mut Vec::new(),
     )?;
     let (cfg, his) = (env.config(), his_env.config());
-    if cfg.suspension != his.suspension || (same_action && cfg.action != his.action) {
+    let active = cfg.action.mode == ActionMode::Active;
+    if cfg.suspension != his.suspension || !active || (same_action && cfg.action != his.action) {
         return Err(StudyError::Controller {
             name: format!("{what} {}", path.display()),
             reason: format!(

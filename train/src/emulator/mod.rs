@@ -2,8 +2,8 @@
 //! exploratory transitions and a QNN controller trained by gradient through it (eq 21).
 pub use dataset::{collect, Dataset, Segment};
 pub use model::{
-    emulator_loss_and_grad, emulator_rollout, emulator_rollout_at, grads_on_objective,
-    ControllerObjective, Scales, Windows,
+    emulator_loss_and_grad, emulator_rollout_at, grads_on_objective, ControllerObjective, Scales,
+    Windows,
 };
 pub use trainer::{
     horizon_below_persistence, report_horizons, EmulatorAccuracy, EmulatorState, EmulatorTrainer,

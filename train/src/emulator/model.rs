@@ -153,8 +153,9 @@ pub fn emulator_loss_and_grad(
 }
 
 /// Rolls the ensemble from `obs[0]` over `actions` (no gradient), the exogenous entries forced
-/// to the recorded `obs[h]` between steps; the prediction `[B, d]` after each of `at` steps
-/// (ascending, each at most `actions.len()`), in that order.
+/// to the recorded `obs[h]` between steps; the prediction `[B, d]` after each of `at` steps, in
+/// that order (`at` non-decreasing, each at most `actions.len()`; 0 is `obs[0]` itself; an
+/// entry past the recording ends the list there).
 pub fn emulator_rollout_at(
     emulators: &[QuaternionMlp],
     w: Windows<'_>,
@@ -167,34 +168,23 @@ pub fn emulator_rollout_at(
     let emu = valid(emulators);
     let delta = row(&scales.delta_std, device);
     let mask = row(exogenous, device);
+    debug_assert!(at.windows(2).all(|p| p[0] <= p[1]), "{at:?} not ascending");
     let mut o = matrix(&obs[0], batch, device);
     let mut out = Vec::with_capacity(at.len());
+    while at.get(out.len()) == Some(&0) {
+        out.push(obs[0].clone());
+    }
     for (h, u) in actions.iter().enumerate() {
         if out.len() == at.len() {
             break;
         }
         let pred = predict(&emu, o, matrix(u, batch, device), delta.clone());
         o = force_exogenous(pred, matrix(&obs[h + 1], batch, device), &mask);
-        if at.get(out.len()) == Some(&(h + 1)) {
+        while at.get(out.len()) == Some(&(h + 1)) {
             out.push(values(o.clone()));
         }
     }
     out
-}
-
-/// Rolls the ensemble from `obs[0]` over all of `actions` (as [`emulator_rollout_at`]); the
-/// last prediction `[B, d]`.
-pub fn emulator_rollout(
-    emulators: &[QuaternionMlp],
-    w: Windows<'_>,
-    exogenous: &[f32],
-    scales: &Scales,
-    device: &Device,
-) -> Vec<f32> {
-    let n = w.actions.len();
-    emulator_rollout_at(emulators, w, exogenous, scales, &[n], device)
-        .pop()
-        .unwrap_or_else(|| w.obs[0].clone())
 }
 
 /// The controller objective's constants.

@@ -40,31 +40,40 @@ pub struct HorizonError {
     pub steps: usize,
     /// The ensemble mean's error.
     pub mse: f64,
+    /// The members' own errors, averaged (each rolled alone; what the controller's cost sees
+    /// with `ensemble_cost = "sample"`; equal to `mse` for one member).
+    #[serde(default)]
+    pub member_mse: f64,
     /// "No change" (`ô_{t+h} = o_t`).
     pub persistence_mse: f64,
     /// The members' disagreement: their variance about their mean (0 for one member).
     pub spread: f64,
 }
 
-/// The horizons the accuracy report rolls to: 1, 2, 5, 10, 20, 40, 80, … up to `last`, and
-/// `last`.
-pub fn report_horizons(last: usize) -> Vec<usize> {
+/// The horizons the accuracy report rolls to for a controller horizon `horizon`: 1, 2, 5, 10,
+/// 20, 40, 80, … up to `max(horizon, 40)`, with `horizon` itself among them.
+pub fn report_horizons(horizon: usize) -> Vec<usize> {
+    let last = horizon.max(40);
     let mut v: Vec<usize> = [1, 2, 5]
         .into_iter()
         .chain((0..).map(|k| 10 << k).take_while(|&h| h < last))
-        .filter(|&h| h < last)
+        .chain([horizon.max(1), last])
         .collect();
-    v.push(last.max(1));
+    v.sort_unstable();
     v.dedup();
     v
 }
 
-/// The longest of `curve`'s horizons, at most `max`, up to which the error stays below
-/// persistence's at every horizon (1 when none does).
-pub fn horizon_below_persistence(curve: &[HorizonError], max: usize) -> usize {
+/// The longest of `curve`'s horizons, at most `max`, up to which the error (`member`: the
+/// members' own, else the ensemble mean's) stays below persistence's at every horizon (1 when
+/// none does).
+pub fn horizon_below_persistence(curve: &[HorizonError], max: usize, member: bool) -> usize {
     curve
         .iter()
-        .take_while(|e| e.steps <= max && e.mse < e.persistence_mse)
+        .take_while(|e| {
+            let mse = if member { e.member_mse } else { e.mse };
+            e.steps <= max && mse < e.persistence_mse
+        })
         .last()
         .map_or(1, |e| e.steps)
 }
@@ -82,7 +91,7 @@ pub struct EmulatorAccuracy {
     pub multi_step_mse: f64,
     /// The same for "no change".
     pub multi_step_persistence_mse: f64,
-    /// The error at each of [`report_horizons`]`(steps)`.
+    /// The error at each of [`report_horizons`]`(horizon)`.
     #[serde(default)]
     pub curve: Vec<HorizonError>,
     /// The controller's horizon H after this report (`emulator.auto_horizon` chooses it).
@@ -158,26 +167,7 @@ impl EmulatorTrainer {
         let env_cfg = env_config(&cfg.env.id, &cfg.env.set)?;
         let probe = HalfCarEnv::new(env_cfg.clone())?;
         let (obs_dim, act_dim) = (probe.observation_space().dim(), probe.action_space().dim());
-        if es.cost_weights.len() != obs_dim {
-            return Err(ConfigError::Override {
-                entry: "emulator.cost_weights".into(),
-                reason: format!(
-                    "{} weights for {} observation entries ({})",
-                    es.cost_weights.len(),
-                    obs_dim,
-                    probe.observation_names().join(", ")
-                ),
-            }
-            .into());
-        }
-        if let Some(&bad) = es.exogenous.iter().find(|&&i| i >= obs_dim) {
-            return Err(ConfigError::OutOfRange {
-                field: "emulator.exogenous".into(),
-                value: bad as f64,
-                accepted: "observation indices below the observation's length",
-            }
-            .into());
-        }
+        // the weights' lengths and the exogenous indices are checked by `TrainConfig::validate`
         let mut exogenous = vec![0.0; obs_dim];
         for &i in &es.exogenous {
             exogenous[i] = 1.0;
@@ -190,18 +180,6 @@ impl EmulatorTrainer {
                 .with_scheme(scheme)
                 .with_output_gain(cfg.network.actor_output_gain)
                 .init(&device);
-        if !es.change_weights.is_empty() && es.change_weights.len() != obs_dim {
-            return Err(ConfigError::Override {
-                entry: "emulator.change_weights".into(),
-                reason: format!(
-                    "{} weights for {} observation entries ({}); empty for none",
-                    es.change_weights.len(),
-                    obs_dim,
-                    probe.observation_names().join(", ")
-                ),
-            }
-            .into());
-        }
         let emu_in = obs_dim + 4 * act_dim.div_ceil(4);
         // member 0 from the single emulator's seed (one member is the paper's emulator)
         let emulators: Vec<QuaternionMlp> = (0..es.ensemble)
@@ -448,7 +426,7 @@ impl EmulatorTrainer {
             actions: &actions,
             batch: b,
         };
-        let at = report_horizons(steps);
+        let at = report_horizons(self.es.horizon);
         let roll = |members: &[QuaternionMlp]| {
             emulator_rollout_at(members, windows, &self.exogenous, &scales, &at, &device)
         };
@@ -465,25 +443,33 @@ impl EmulatorTrainer {
             .iter()
             .enumerate()
             .map(|(i, &h)| {
-                // the members' variance about their own mean trajectory at this horizon
-                let spread = if each.is_empty() {
-                    0.0
+                // the members' variance about their own mean trajectory at this horizon, and
+                // their own errors
+                let ensemble_mse = mse(&mean[i], &window[h]);
+                let (spread, member_mse) = if each.is_empty() {
+                    (0.0, ensemble_mse)
                 } else {
                     let centre: Vec<f32> = (0..b * d)
                         .map(|k| each.iter().map(|m| m[i][k]).sum::<f32>() / each.len() as f32)
                         .collect();
-                    each.iter().map(|m| mse(&m[i], &centre)).sum::<f64>() / each.len() as f64
+                    let n = each.len() as f64;
+                    (
+                        each.iter().map(|m| mse(&m[i], &centre)).sum::<f64>() / n,
+                        each.iter().map(|m| mse(&m[i], &window[h])).sum::<f64>() / n,
+                    )
                 };
                 HorizonError {
                     steps: h,
-                    mse: mse(&mean[i], &window[h]),
+                    mse: ensemble_mse,
+                    member_mse,
                     persistence_mse: mse(&window[0], &window[h]),
                     spread,
                 }
             })
             .collect();
         if self.es.auto_horizon {
-            self.horizon = horizon_below_persistence(&curve, self.es.horizon);
+            let member = self.es.ensemble_cost == EnsembleCost::Sample;
+            self.horizon = horizon_below_persistence(&curve, self.es.horizon, member);
         }
         let one = curve[0];
         let last = curve[curve.len() - 1];
@@ -624,6 +610,7 @@ impl EmulatorTrainer {
                     for e in &acc.curve {
                         for (tag, v) in [
                             ("mse", e.mse),
+                            ("member_mse", e.member_mse),
                             ("persistence_mse", e.persistence_mse),
                             ("spread", e.spread),
                         ] {
@@ -657,7 +644,10 @@ impl EmulatorTrainer {
                     self.accuracy = acc;
                     text
                 }
-                None => "no held-out episode piece long enough to measure the emulator".into(),
+                None => format!(
+                    "no held-out episode piece long enough to measure the emulator; H stays {}",
+                    self.horizon
+                ),
             };
             progress.note(&format!(
                 "round {}: {} transitions, emulator loss {fit:.4}; {held_out}",
