@@ -274,9 +274,22 @@ fn random_bumps_are_drawn_from_the_road_seed_within_their_ranges_and_only_on_tra
         };
         assert_eq!(env.random_bump(&spec), None);
     }
-    // only on random roads, with ordered ranges
+    // inert on a road of another kind: its road is the fixed one
+    let mut bump = overrides.to_vec();
+    bump.push("road.kind=\"bump-right\"".into());
+    let fixed = HalfCarEnv::new(env_config("Passive-Active-v0", &bump).unwrap()).unwrap();
+    let spec = EpisodeSpec {
+        class: Iso8608Class::C,
+        speed: 12.0,
+        road_seed: 3 | TRAINING_SEED_BIT,
+    };
+    assert_eq!(fixed.random_bump(&spec), None);
+    // ranges ordered and in bounds
     for (bad, field) in [
-        ("road.kind=\"bump-right\"", "road.random_bumps"),
+        (
+            "road.random_bumps.length=[0.5, 60.0]",
+            "road.random_bumps.length[1]",
+        ),
         (
             "road.random_bumps.height=[0.1, 0.05]",
             "road.random_bumps.height[1]",
