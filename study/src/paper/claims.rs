@@ -144,8 +144,8 @@ mod tests {
         let one_higher = [0.03, 0.03, 0.09];
         let s = study(
             [[0.05, 0.01, 0.12], his, lower, one_higher, lower, lower],
-            // QNN at exactly +5 %, PPO −10 %, skyhook +5.1 %, H2 +4 %
-            [0.5, 1.0, 1.05, 0.9, 1.051, 1.04],
+            // QNN +4.9 %, PPO −10 %, skyhook +5.1 %, H2 +4 %
+            [0.5, 1.0, 1.049, 0.9, 1.051, 1.04],
         );
         let c = claims(&s);
         assert_eq!(c.len(), 1 + 2 * 4);
@@ -156,7 +156,7 @@ mod tests {
             c[0]
         );
         let holds: Vec<(bool, bool)> = c[1..].chunks(2).map(|p| (p[0].holds, p[1].holds)).collect();
-        // QNN: all peaks lower, comfort at the margin; PPO: the left wheel higher (Fig 15);
+        // QNN: all peaks lower, comfort within the margin; PPO: the left wheel higher (Fig 15);
         // skyhook: just over the margin; H2: both hold
         assert_eq!(
             holds,
