@@ -256,13 +256,25 @@ pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
         .filter(|r| r.his_below_passive)
         .map(|r| r.variant.as_str())
         .collect();
-    s.push_str(&format!(
-        "\nHIS below passive on every peak holds for: {}.\n",
-        if holds.is_empty() {
+    let qnn_holds: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.qnn_below_his)
+        .map(|r| r.variant.as_str())
+        .collect();
+    let list = |v: &[&str]| {
+        if v.is_empty() {
             "none of the variants".to_string()
         } else {
-            holds.join("; ")
+            v.join("; ")
         }
+    };
+    s.push_str(&format!(
+        "\nHIS below passive on every peak holds for: {}.\n\nHIS + QNN (the paper's method) below \
+         the HIS on every peak holds for {} of {} variants: {}.\n",
+        list(&holds),
+        qnn_holds.len(),
+        rows.len(),
+        list(&qnn_holds)
     ));
     s
 }
@@ -475,6 +487,25 @@ mod tests {
         // the columns name the policies that fill them
         assert!(
             md.contains("driven by `p`") && md.contains("driven by `q`"),
+            "{md}"
+        );
+    }
+
+    #[test]
+    fn the_sensitivity_section_lists_where_each_claim_holds() {
+        let row = |variant: &str, his: bool, qnn: bool| SensitivityRow {
+            variant: variant.into(),
+            his_over_passive: vec![1.1; 5],
+            qnn_over_his: vec![0.9; 5],
+            road_his_over_passive: 1.5,
+            cavitation_frac: 0.0,
+            his_below_passive: his,
+            qnn_below_his: qnn,
+        };
+        let md = sensitivity_markdown(&[row("a", false, true), row("b", false, false)]);
+        assert!(md.contains("HIS below passive on every peak holds for: none of the variants."));
+        assert!(
+            md.contains("below the HIS on every peak holds for 1 of 2 variants: a."),
             "{md}"
         );
     }
