@@ -6,6 +6,7 @@
 //! bootstrap of [`crate::stats`]. The sourced values are in `docs/evaluation.md#robustness-grid`.
 use std::collections::BTreeMap;
 
+use hisrl_envs::controllers::Controller;
 use hisrl_envs::env::{
     env_config, is_vg15_at_40c, vg15_at, EnvConfig, HalfCarEnv, ObservationMode, ObservationNoise,
     RoadKind, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,
@@ -504,9 +505,15 @@ pub fn grid(
         ));
     }
 
-    // the controllers, each built once on the nominal env here to find those that cannot run
+    // the controllers, each built (designed) once on the nominal env: those that cannot run
+    // are skipped, the others run unchanged on every cell
     let mut names = vec![ControllerName::Uncontrolled];
     let mut labels = vec![UNCONTROLLED.to_string()];
+    let mut ctls = vec![controllers::build(
+        &ControllerName::Uncontrolled,
+        &nominal,
+        like.as_ref(),
+    )?];
     for c in &spec.controllers {
         if names.contains(c) {
             continue;
@@ -530,6 +537,7 @@ pub fn grid(
                 }
                 names.push(c.clone());
                 labels.push(label);
+                ctls.push(ctl);
             }
             Err(StudyError::Controller { name, reason }) => {
                 notes.push(format!("skipping {name}: {reason}"));
@@ -548,12 +556,11 @@ pub fn grid(
     let seeds: Vec<u64> = specs.iter().map(|s| s.road_seed).collect();
     let total = plans.len() * names.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    // one task per controller: designed once on the nominal env, then run unchanged on every
-    // cell (its state is reset at each episode)
+    // one task per controller, run unchanged on every cell (its state is reset at each
+    // episode)
     type CellRun = Result<(RoadRuns, Vec<String>), StudyError>;
-    let run = |c: &usize| -> Result<Vec<CellRun>, StudyError> {
-        let mut ctl = controllers::build(&names[*c], &nominal, like.as_ref())?;
-        let car = names[*c] == ControllerName::PassiveCar;
+    let run = |(c, mut ctl): (usize, Box<dyn Controller>)| -> Result<Vec<CellRun>, StudyError> {
+        let car = names[c] == ControllerName::PassiveCar;
         Ok(plans
             .iter()
             .map(|plan| {
@@ -566,14 +573,13 @@ pub fn grid(
             })
             .collect())
     };
-    let order: Vec<usize> = (0..names.len()).collect();
     let per_controller: Vec<Result<Vec<CellRun>, StudyError>> = match spec.threads {
         Some(t) => rayon::ThreadPoolBuilder::new()
             .num_threads(t)
             .build()
             .map_err(|source| StudyError::Threads { threads: t, source })?
-            .install(|| order.par_iter().map(run).collect()),
-        None => order.par_iter().map(run).collect(),
+            .install(|| ctls.into_par_iter().enumerate().map(run).collect()),
+        None => ctls.into_par_iter().enumerate().map(run).collect(),
     };
     // back to cell-major order: for each cell, every controller
     let mut columns = per_controller
