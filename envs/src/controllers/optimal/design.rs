@@ -364,19 +364,28 @@ impl DesignModel {
         outputs_noise.row_mut(8).copy_from(&ow);
         let noise = &spread * &sampled.noise * spread.transpose();
         let actuator = Actuator::of(env);
-        let (a, b, noise, outputs, m) = match actuator {
-            Some(act) => act.augment(&a, &b, &noise, &outputs, fmax),
-            None => (a, b, noise, outputs, m),
+        let mut model = Augmented {
+            a,
+            b,
+            noise,
+            outputs,
         };
-        let chatter = chatter.then_some(m);
-        let (a, b, noise, outputs, m) = match chatter {
-            Some(_) => {
-                let fs = 1.0 / cfg.episode.control_dt;
-                let hp = HighPass::new(CHATTER_HZ.min(0.4 * fs), fs).state_space();
-                augment_chatter(&hp, &a, &b, &noise, &outputs)
-            }
-            None => (a, b, noise, outputs, m),
-        };
+        if let Some(act) = actuator {
+            model = act.augment(&model, fmax);
+        }
+        let chatter = chatter.then_some(model.a.nrows());
+        if chatter.is_some() {
+            let fs = 1.0 / cfg.episode.control_dt;
+            let hp = HighPass::new(CHATTER_HZ.min(0.4 * fs), fs).state_space();
+            model = augment_chatter(&hp, &model);
+        }
+        let Augmented {
+            a,
+            b,
+            noise,
+            outputs,
+        } = model;
+        let m = a.nrows();
         // balance by the open-loop rms of each state (unexcited states keep scale 1)
         let open = dlyap(&a, &noise)?;
         let bal = DVector::from_fn(m, |i, _| {
@@ -584,25 +593,17 @@ impl Actuator {
         }
     }
 
-    /// The model `(a, b, noise, outputs)` over `[ξ; F_{k−1}; (c_{k−1})]` and the command, from
+    /// `model` over `[ξ; F_{k−1}; (c_{k−1})]` and the command, from
     /// the one over `ξ` and the acting force: `F_k = E x_act + e c_k`, then every row's force
     /// columns `O_u` become `O_u E` on the actuator states and `O_u e` on the command, and the
     /// rate rows `(F_k − F_{k−1})/F_max` are added (`fmax` [N]).
-    #[allow(clippy::type_complexity)]
-    fn augment(
-        &self,
-        a: &DMatrix<f64>,
-        b: &DMatrix<f64>,
-        noise: &DMatrix<f64>,
-        outputs: &DMatrix<f64>,
-        fmax: f64,
-    ) -> (
-        DMatrix<f64>,
-        DMatrix<f64>,
-        DMatrix<f64>,
-        DMatrix<f64>,
-        usize,
-    ) {
+    fn augment(&self, model: &Augmented, fmax: f64) -> Augmented {
+        let Augmented {
+            a,
+            b,
+            noise,
+            outputs,
+        } = model;
         let m = a.nrows();
         let na = self.states();
         let mm = m + na;
@@ -648,27 +649,25 @@ impl Actuator {
                 out[(r, mm + k)] = e_c[(i, k)] / fmax;
             }
         }
-        (a2, b2, noise2, out, mm)
+        Augmented {
+            a: a2,
+            b: b2,
+            noise: noise2,
+            outputs: out,
+        }
     }
 }
 
-/// The model `(a, b, noise, outputs)` with the chatter filter `hp` on each strut's acting force
+/// `model` with the chatter filter `hp` on each strut's acting force
 /// appended: `z_{k+1} = A_h z_k + B_h y_k`, `F_hf,k = C_h z_k + D_h y_k` with `y_k = F_k/F_max`
 /// the force row over `[ξ_k; u_k]`, and the chatter rows filled.
-#[allow(clippy::type_complexity)]
-fn augment_chatter(
-    hp: &StateSpace,
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    noise: &DMatrix<f64>,
-    outputs: &DMatrix<f64>,
-) -> (
-    DMatrix<f64>,
-    DMatrix<f64>,
-    DMatrix<f64>,
-    DMatrix<f64>,
-    usize,
-) {
+fn augment_chatter(hp: &StateSpace, model: &Augmented) -> Augmented {
+    let Augmented {
+        a,
+        b,
+        noise,
+        outputs,
+    } = model;
     let m = a.nrows();
     let nz = hp.a.nrows();
     let mm = m + 2 * nz;
@@ -696,7 +695,26 @@ fn augment_chatter(
         out.view_mut((r, off), (1, nz)).copy_from(&hp.c);
         out.view_mut((r, mm), (1, 2)).copy_from(&(o_u * d));
     }
-    (a2, b2, noise2, out, mm)
+    Augmented {
+        a: a2,
+        b: b2,
+        noise: noise2,
+        outputs: out,
+    }
+}
+
+/// The discrete design model before balancing, as it grows by the actuator's and the chatter
+/// filter's states: `x_{k+1} = a x_k + b u_k + w` (`cov w = noise`), outputs
+/// `outputs · [x_k; u_k]` (`OUTPUTS` rows); its states are `a.nrows()`.
+struct Augmented {
+    /// State transition.
+    a: DMatrix<f64>,
+    /// Input matrix.
+    b: DMatrix<f64>,
+    /// Process noise covariance.
+    noise: DMatrix<f64>,
+    /// Output rows over `[x; u]`.
+    outputs: DMatrix<f64>,
 }
 
 /// The rms lateral acceleration [m/s²] the design models when the env's episodes carry driver
