@@ -129,11 +129,10 @@ fn optimal_controllers_need_active_forces_and_positive_penalties() {
     assert!(err.to_string().contains("travel"), "{err}");
 }
 
-#[test]
-fn with_a_lagged_late_actuator_the_design_predicts_the_plant_and_costs_comfort() {
-    // a 20 Hz lag, one step of latency and a force-rate weight: the design models the
-    // actuator's states (no rate limit: a saturation the linear design leaves out)
-    let mut env = make(
+/// The linear passive car with active forces through a 20 Hz lag acting one step late, under a
+/// force-rate weight of 0.2.
+fn lagged_late_env() -> HalfCarEnv {
+    make(
         "Passive-Active-v0",
         &[
             "physics=linear".into(),
@@ -142,7 +141,14 @@ fn with_a_lagged_late_actuator_the_design_predicts_the_plant_and_costs_comfort()
             "reward.w_rate=0.2".into(),
         ],
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn with_a_lagged_late_actuator_the_design_predicts_the_plant_and_costs_comfort() {
+    // a 20 Hz lag, one step of latency and a force-rate weight: the design models the
+    // actuator's states (no rate limit: a saturation the linear design leaves out)
+    let mut env = lagged_late_env();
     let design = DesignModel::new(&env).unwrap();
     let gain = design.gain(&PENALTIES).unwrap();
     let mut h2 = H2::from_design(&env, &design, gain.clone(), PENALTIES).unwrap();
@@ -183,16 +189,7 @@ fn comfort_and_chatter(env: &mut HalfCarEnv, c: &mut dyn Controller) -> (f64, f6
 
 #[test]
 fn a_chatter_penalty_lowers_the_force_above_20_hz_the_design_predicts_and_the_plant_shows() {
-    let mut env = make(
-        "Passive-Active-v0",
-        &[
-            "physics=linear".into(),
-            "action.lag=0.0079577".into(),
-            "action.latency_steps=1".into(),
-            "reward.w_rate=0.2".into(),
-        ],
-    )
-    .unwrap();
+    let mut env = lagged_late_env();
     // without the filter a chatter penalty is refused, not ignored
     let plain = DesignModel::new(&env).unwrap();
     let smooth = Penalties {
