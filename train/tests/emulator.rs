@@ -28,6 +28,15 @@ fn small() -> TrainConfig {
     .unwrap()
 }
 
+/// Scales of `d` entries already normalised (mean 0, std 1), one-step spread `delta`.
+fn unit_scales(d: usize, delta: f32) -> Scales {
+    Scales {
+        obs_mean: vec![0.0; d],
+        obs_std: vec![1.0; d],
+        delta_std: vec![delta; d],
+    }
+}
+
 fn trainer(dir: &std::path::Path) -> EmulatorTrainer {
     let paths = RunPaths {
         log_dir: dir.join("runs"),
@@ -96,11 +105,7 @@ fn the_objective_has_gradient_for_the_controller_and_none_for_the_frozen_emulato
     let controller = QuaternionMlpConfig::new(12, vec![8], 2)
         .with_seed(4)
         .init(&device);
-    let scales = Scales {
-        obs_mean: vec![0.0; 12],
-        obs_std: vec![1.0; 12],
-        delta_std: vec![0.1; 12],
-    };
+    let scales = unit_scales(12, 0.1);
     let weights = [1.0f32; 12];
     let obj = ControllerObjective {
         emulators: std::slice::from_ref(&emulator),
@@ -172,11 +177,7 @@ fn exogenous_entries_follow_the_recording_and_a_multi_step_fit_scores_every_step
     let emulator = QuaternionMlpConfig::new(8, vec![8], 4)
         .with_seed(5)
         .init(&device);
-    let scales = Scales {
-        obs_mean: vec![0.0; 4],
-        obs_std: vec![1.0; 4],
-        delta_std: vec![0.5; 4],
-    };
+    let scales = unit_scales(4, 0.5);
     // two samples, three recorded steps; entry 3 is exogenous
     let window: Vec<Vec<f32>> = (0..4)
         .map(|h| (0..8).map(|k| (h * 8 + k) as f32 * 0.1).collect())
@@ -314,11 +315,7 @@ fn the_comfort_term_charges_the_rate_of_change_of_an_entry_and_the_rate_term_the
     let controller = QuaternionMlpConfig::new(4, vec![4], 2)
         .with_seed(8)
         .init(&device);
-    let scales = Scales {
-        obs_mean: vec![0.0; 4],
-        obs_std: vec![1.0; 4],
-        delta_std: vec![0.1; 4],
-    };
+    let scales = unit_scales(4, 0.1);
     let obs: Vec<f32> = (0..2 * 4).map(|k| (k as f32 * 0.7).sin()).collect();
     let window = vec![obs.clone(); 3];
     let objective = |change_weights: &[f32], rate_penalty: f32| {
