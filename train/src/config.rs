@@ -601,26 +601,22 @@ fn validate_emulator_for(
     env: &hisrl_envs::env::HalfCarEnv,
 ) -> Result<(), ConfigError> {
     let obs_dim = hisrl_envs::env::Env::observation_space(env).dim();
-    let names = || env.observation_names().join(", ");
-    if e.cost_weights.len() != obs_dim {
-        return Err(ConfigError::Override {
-            entry: "emulator.cost_weights".into(),
-            reason: format!(
-                "{} weights for {obs_dim} observation entries ({})",
-                e.cost_weights.len(),
-                names()
-            ),
-        });
-    }
-    if !e.change_weights.is_empty() && e.change_weights.len() != obs_dim {
-        return Err(ConfigError::Override {
-            entry: "emulator.change_weights".into(),
-            reason: format!(
-                "{} weights for {obs_dim} observation entries ({}); empty for none",
-                e.change_weights.len(),
-                names()
-            ),
-        });
+    // (field, weights, what else is accepted)
+    for (field, weights, or) in [
+        ("emulator.cost_weights", &e.cost_weights, ""),
+        ("emulator.change_weights", &e.change_weights, "; empty for none"),
+    ] {
+        let optional_and_empty = !or.is_empty() && weights.is_empty();
+        if weights.len() != obs_dim && !optional_and_empty {
+            return Err(ConfigError::Override {
+                entry: field.into(),
+                reason: format!(
+                    "{} weights for {obs_dim} observation entries ({}){or}",
+                    weights.len(),
+                    env.observation_names().join(", ")
+                ),
+            });
+        }
     }
     if let Some(&bad) = e.exogenous.iter().find(|&&i| i >= obs_dim) {
         return Err(ConfigError::OutOfRange {
