@@ -7,7 +7,7 @@
 use hisrl_envs::controllers::{
     Controller, DesignError, DesignModel, EnvelopePoint, Penalties, Predicted, Skyhook, H2,
 };
-use hisrl_envs::env::ActionMode;
+use hisrl_envs::env::{ActionMode, EpisodeSpec, HalfCarEnv};
 use serde::Serialize;
 
 use crate::compare::{study_env, CompareReport, CompareSpec};
@@ -103,6 +103,45 @@ pub struct ParetoReport {
     pub controllers: Vec<ParetoPoint>,
 }
 
+/// A design failure of the sweep, as the `h2` controller's error.
+fn design_failed(e: DesignError) -> StudyError {
+    StudyError::Controller {
+        name: "h2".into(),
+        reason: e.to_string(),
+    }
+}
+
+/// `h2` designed on `design` at `penalties`: the probe whose estimator every point of a front
+/// reuses with its own gain.
+fn probe_at(
+    env: &HalfCarEnv,
+    design: &DesignModel,
+    penalties: Penalties,
+) -> Result<H2, StudyError> {
+    let gain = design.gain(&penalties).map_err(design_failed)?;
+    H2::from_design(env, design, gain, penalties).map_err(design_failed)
+}
+
+/// One `h2` point of a front: the gain for `penalties` on `design`, its prediction, and its runs
+/// on `specs` with `probe`'s estimator, labelled `label`.
+fn h2_point(
+    env: &mut HalfCarEnv,
+    design: &DesignModel,
+    probe: &H2,
+    penalties: Penalties,
+    specs: &[EpisodeSpec],
+    label: String,
+) -> Result<ParetoPoint, StudyError> {
+    let gain = design.gain(&penalties).map_err(design_failed)?;
+    let predicted = probe.predict_with(design, &gain).map_err(design_failed)?;
+    let mut h2 = probe.with_gain(gain, penalties);
+    let runs = run_roads(env, &mut h2, specs, false)?;
+    let mut p = ParetoPoint::from_runs(label, &runs);
+    p.penalties = Some(penalties);
+    p.predicted = Some(predicted);
+    Ok(p)
+}
+
 /// The Pareto study of `spec` beside its comparison `report` (`None` on a semi-active env:
 /// no force to design).
 pub fn pareto(
@@ -113,20 +152,10 @@ pub fn pareto(
     if env.config().action.mode != ActionMode::Active {
         return Ok(None);
     }
-    let failed = |e: DesignError| StudyError::Controller {
-        name: "h2".into(),
-        reason: e.to_string(),
-    };
     let (design, matched) = matched_design(&env, &ControllerName::H2)?;
-    let uncontrolled = design.predict(&design.zero_gain()).map_err(failed)?;
+    let uncontrolled = design.predict(&design.zero_gain()).map_err(design_failed)?;
     let specs = spec.roads.specs(env.config());
-    let probe = H2::from_design(
-        &env,
-        &design,
-        design.gain(&matched.penalties).map_err(failed)?,
-        matched.penalties,
-    )
-    .map_err(failed)?;
+    let probe = probe_at(&env, &design, matched.penalties)?;
     let mut fronts = Vec::new();
     for tf in TYRE_FACTORS {
         let tyre = matched.penalties.tyre * tf;
@@ -137,17 +166,10 @@ pub fn pareto(
                 tyre,
                 ..matched.penalties
             };
-            let gain = design.gain(&penalties).map_err(failed)?;
-            let predicted = probe.predict_with(&design, &gain).map_err(failed)?;
-            let mut h2 = probe.with_gain(gain, penalties);
-            let runs = run_roads(&mut env, &mut h2, &specs, false)?;
-            let mut p = ParetoPoint::from_runs(
-                format!("h2 ρ_s={:.0} ρ_t={:.3}", penalties.travel, penalties.tyre),
-                &runs,
-            );
-            p.penalties = Some(penalties);
-            p.predicted = Some(predicted);
-            points.push(p);
+            let label = format!("h2 ρ_s={:.0} ρ_t={:.3}", penalties.travel, penalties.tyre);
+            points.push(h2_point(
+                &mut env, &design, &probe, penalties, &specs, label,
+            )?);
         }
         fronts.push(Front {
             name: format!("h2, tyre penalty {tyre:.3}"),
@@ -167,30 +189,23 @@ pub fn pareto(
         points,
     });
     // the matched penalties on the model with the chatter filter: the same cost rows, plus ρ_hf
-    let chatter_design = DesignModel::with_chatter(&env).map_err(failed)?;
-    let chatter_probe = H2::from_design(
-        &env,
-        &chatter_design,
-        chatter_design.gain(&matched.penalties).map_err(failed)?,
-        matched.penalties,
-    )
-    .map_err(failed)?;
+    let chatter_design = DesignModel::with_chatter(&env).map_err(design_failed)?;
+    let chatter_probe = probe_at(&env, &chatter_design, matched.penalties)?;
     let mut points = Vec::new();
     for chatter in CHATTER_PENALTIES {
         let penalties = Penalties {
             chatter,
             ..matched.penalties
         };
-        let gain = chatter_design.gain(&penalties).map_err(failed)?;
-        let predicted = chatter_probe
-            .predict_with(&chatter_design, &gain)
-            .map_err(failed)?;
-        let mut h2 = chatter_probe.with_gain(gain, penalties);
-        let runs = run_roads(&mut env, &mut h2, &specs, false)?;
-        let mut p = ParetoPoint::from_runs(format!("h2 ρ_hf={chatter:.0e}"), &runs);
-        p.penalties = Some(penalties);
-        p.predicted = Some(predicted);
-        points.push(p);
+        let label = format!("h2 ρ_hf={chatter:.0e}");
+        points.push(h2_point(
+            &mut env,
+            &chatter_design,
+            &chatter_probe,
+            penalties,
+            &specs,
+            label,
+        )?);
     }
     fronts.push(Front {
         name: "h2, chatter penalty swept".into(),

@@ -604,7 +604,11 @@ fn validate_emulator_for(
     // (field, weights, what else is accepted)
     for (field, weights, or) in [
         ("emulator.cost_weights", &e.cost_weights, ""),
-        ("emulator.change_weights", &e.change_weights, "; empty for none"),
+        (
+            "emulator.change_weights",
+            &e.change_weights,
+            "; empty for none",
+        ),
     ] {
         let optional_and_empty = !or.is_empty() && weights.is_empty();
         if weights.len() != obs_dim && !optional_and_empty {
