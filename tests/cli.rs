@@ -658,10 +658,14 @@ fn bench_all_has_a_row_per_registered_env_with_its_integrator_work() {
         for key in [
             "env_nonlinear_steps_per_s",
             "env_nonlinear_substeps_per_step",
-            "env_linear_steps_per_s",
         ] {
             assert!(r[key].as_f64().unwrap() > 0.0, "{key} of {}", r["env"]);
         }
+        // the full car has no linear mode: its linear figure is null
+        let full_car = r["env"].as_str().unwrap().starts_with("FullCar");
+        let linear = r["env_linear_steps_per_s"].as_f64();
+        assert_eq!(linear.is_none(), full_car, "{r}");
+        assert!(linear.is_none_or(|l| l > 0.0), "{r}");
         // error control rejects a few trial steps, never most of them
         let (sub, rejected) = (
             r["env_nonlinear_substeps_per_step"].as_f64().unwrap(),
@@ -674,7 +678,7 @@ fn bench_all_has_a_row_per_registered_env_with_its_integrator_work() {
             r["env"].as_str().unwrap(),
             r["env_nonlinear_integrator"].as_str().unwrap(),
         );
-        if id.starts_with("HisClassic") {
+        if id.starts_with("HisClassic") || id == "FullCar-HisClassic-Active-v0" {
             assert_eq!(method, "exponential", "{r}");
         } else if id.starts_with("HisPaper") {
             assert!(method == "rk4" && sub >= 10.0, "{r}");

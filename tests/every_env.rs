@@ -7,13 +7,18 @@ use std::process::{Command, Output};
 use hisrl::envs::env::{env_ids, make, Env};
 use hisrl::envs::policy::{initial_layers, InitScheme, PolicyFile};
 
-/// `hisrl args…` run in `cwd`; panics with its stderr when it fails.
-fn hisrl_in(cwd: &Path, args: &[&str]) -> Output {
-    let o = Command::new(env!("CARGO_BIN_EXE_hisrl"))
+/// `hisrl args…` run in `cwd`, whatever its exit.
+fn hisrl_run(cwd: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hisrl"))
         .args(args)
         .current_dir(cwd)
         .output()
-        .expect("the hisrl binary runs");
+        .expect("the hisrl binary runs")
+}
+
+/// `hisrl args…` run in `cwd`; panics with its stderr when it fails.
+fn hisrl_in(cwd: &Path, args: &[&str]) -> Output {
+    let o = hisrl_run(cwd, args);
     assert!(
         o.status.success(),
         "hisrl {}: {}",
@@ -83,7 +88,6 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             "--json",
         ];
         hisrl_in(dir, &e);
-        simulate_in(dir, &format!("policy:{p}"), &out("simulate"));
         let g = [
             "grid",
             "--policy",
@@ -100,7 +104,34 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             &out("grid"),
             "--json",
         ];
-        hisrl_in(dir, &g);
+        let simulate = [
+            "simulate",
+            "--scenario",
+            "bump-right",
+            "--duration",
+            "0.5",
+            "--controller",
+            &format!("policy:{p}"),
+            "--out",
+            &out("simulate"),
+            "--json",
+        ];
+        if id.starts_with("FullCar") {
+            // the half car's studies refuse a full car by name, as bad input
+            for args in [&simulate[..], &g[..]] {
+                let o = hisrl_run(dir, args);
+                let err = String::from_utf8_lossy(&o.stderr);
+                assert_eq!(o.status.code(), Some(2), "hisrl {}: {err}", args[0]);
+                assert!(
+                    err.contains("runs the full car"),
+                    "hisrl {}: {err}",
+                    args[0]
+                );
+            }
+        } else {
+            simulate_in(dir, &format!("policy:{p}"), &out("simulate"));
+            hisrl_in(dir, &g);
+        }
         hisrl_in(dir, &["bench", "--env", id, "--seconds", "0.01", "--json"]);
         hisrl_in(dir, &["soak", "--env", id, "--steps", "50", "--json"]);
     }

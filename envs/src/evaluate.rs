@@ -10,7 +10,8 @@ use crate::scenario::TrajectoryRow;
 pub struct EpisodeRecord {
     /// Return, length, metrics.
     pub summary: EpisodeSummary,
-    /// Every control step from t = 0, when recording.
+    /// Every control step from t = 0, when recording (the half car's rows: none on a full
+    /// car).
     pub rows: Vec<TrajectoryRow>,
     /// Why it terminated early, if it did.
     pub reason: Option<&'static str>,
@@ -96,14 +97,15 @@ pub fn held_out_specs(cfg: &EnvConfig, episodes: usize, seed: u64) -> Vec<Episod
         .collect()
 }
 
-fn row(env: &HalfCarEnv) -> TrajectoryRow {
-    let sim = env.simulator();
+/// The half car's row now (`None` on a full car, whose signals have their own shape).
+fn row(env: &HalfCarEnv) -> Option<TrajectoryRow> {
+    let sim = env.simulator()?;
     let x = sim.state();
-    TrajectoryRow {
+    Some(TrajectoryRow {
         t: sim.time(),
         heave: [x[0], x[1], x[2], x[3]],
         signals: sim.signals().clone(),
-    }
+    })
 }
 
 /// Runs `controller` on `env` over the episode `spec` to its end; `record` keeps every step.
@@ -118,19 +120,16 @@ pub fn run_episode(
     env.reset_to(spec, &mut obs)?;
     controller.reset();
     let mut rows = Vec::new();
-    let contents = |env: &HalfCarEnv| {
-        let sim = env.simulator();
-        sim.model().circuit_contents(sim.state())
-    };
+    let contents = |env: &HalfCarEnv| env.plant().circuit_contents();
     let mut circuit_contents = (Vec::new(), Vec::new());
     if record {
-        rows.push(row(env));
+        rows.extend(row(env));
         circuit_contents.0 = contents(env);
     }
     loop {
         let (road, _) = env.road_now();
         let plant = PlantView {
-            state: env.simulator().state(),
+            state: env.plant().state(),
             road,
         };
         controller.act(&obs, &plant, &mut action);
@@ -141,7 +140,7 @@ pub fn run_episode(
                 source,
             })?;
         if record {
-            rows.push(row(env));
+            rows.extend(row(env));
         }
         if t.terminated || t.truncated {
             let summary = t.info.episode.unwrap_or_else(|| EpisodeSummary {

@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod controllers;
+pub mod corners;
 pub mod env;
 pub mod error;
 pub mod evaluate;

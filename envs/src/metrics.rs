@@ -7,6 +7,7 @@ use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 use serde::Serialize;
 
+use crate::corners::PerCorner;
 use crate::iso2631::{HighPass, Weighting, WeightingFilter};
 use crate::physics::Signals;
 
@@ -15,19 +16,25 @@ use crate::physics::Signals;
 pub struct MetricsAccumulator {
     wk: WeightingFilter,
     we: WeightingFilter,
-    static_load: [f64; 2],
+    /// The pitch's We filter (full car only).
+    we_pitch: Option<WeightingFilter>,
+    static_load: PerCorner<f64>,
     sum_acc_w2: f64,
     sum_roll_acc_w2: f64,
+    sum_pitch_acc_w2: f64,
     sum_acc_w4: f64,
     sum_tyre_dyn2: f64,
     n: usize,
     peak_body: f64,
+    /// Per side (left, right): the largest wheel heave of its corners.
     peak_wheel: [f64; 2],
     peak_acc: f64,
     sum_acc2: f64,
     peak_roll: f64,
     sum_roll2: f64,
+    peak_pitch: f64,
     max_travel: f64,
+    /// Per side (left, right): the sum of its corners' squared travels.
     sum_travel2: [f64; 2],
     contact_lost: usize,
     cavitated: usize,
@@ -43,7 +50,7 @@ pub struct MetricsAccumulator {
     /// Steps in one second.
     recent_len: usize,
     /// The actuator forces above [`CHATTER_HZ`], per strut.
-    force_hf: [HighPass; 2],
+    force_hf: Vec<HighPass>,
     sum_force_hf2: f64,
     /// The commanded actions, step-major (`action_width` entries a step).
     actions: Vec<f64>,
@@ -62,15 +69,18 @@ pub struct Metrics {
     pub rms_acc_w: f64,
     /// RMS of the We-weighted roll acceleration [rad/s²].
     pub rms_roll_acc_w: f64,
+    /// RMS of the We-weighted pitch acceleration [rad/s²] (full car; absent on the half car).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms_pitch_acc_w: Option<f64>,
     /// Vibration dose value of the Wk-weighted heave acceleration `(∫ a_w⁴ dt)^¼` [m/s^1.75].
     pub vdv_w: f64,
-    /// RMS over both tyres of the dynamic tyre load over the static load [–].
+    /// RMS over the tyres of the dynamic tyre load over the static load [–].
     pub rms_tyre_dyn: f64,
     /// Peak |body heave| from equilibrium [m].
     pub peak_body: f64,
-    /// Peak |left wheel heave| [m].
+    /// Peak |left wheel heave| [m] (full car: of both left wheels).
     pub peak_wheel_l: f64,
-    /// Peak |right wheel heave| [m].
+    /// Peak |right wheel heave| [m] (full car: of both right wheels).
     pub peak_wheel_r: f64,
     /// Peak |body heave acceleration| [m/s²].
     pub peak_acc: f64,
@@ -80,11 +90,14 @@ pub struct Metrics {
     pub peak_roll: f64,
     /// RMS roll [rad].
     pub rms_roll: f64,
+    /// Peak |pitch| [rad] (full car; absent on the half car).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_pitch: Option<f64>,
     /// Largest |strut travel| [m].
     pub max_travel: f64,
-    /// RMS left strut travel [m].
+    /// RMS left strut travel [m] (full car: over both left struts).
     pub rms_travel_l: f64,
-    /// RMS right strut travel [m].
+    /// RMS right strut travel [m] (full car: over both right struts).
     pub rms_travel_r: f64,
     /// Share of steps with a tyre off the road [–].
     pub contact_loss_frac: f64,
@@ -96,7 +109,7 @@ pub struct Metrics {
     pub min_pressure: Option<f64>,
     /// Actuator energy `∫ |P_actuator| dt` [J].
     pub energy_j: f64,
-    /// RMS over both struts of the actuator force above 20 Hz ([`CHATTER_HZ`], 2nd-order
+    /// RMS over the struts of the actuator force above 20 Hz ([`CHATTER_HZ`], 2nd-order
     /// Butterworth high-pass; at control rates below 50 Hz from 0.4 × the rate): chatter [N].
     pub rms_force_hf: f64,
     /// CAPS smoothness score of the commanded action (in [-1, 1]), mean over its entries
@@ -106,21 +119,25 @@ pub struct Metrics {
     pub steady_roll: f64,
     /// Peak |roll rate| [rad/s].
     pub peak_roll_rate: f64,
-    /// Peak load transfer ratio `|F_R − F_L| / (F_R + F_L)` of the tyre loads [–] (1 = a wheel
-    /// lifts off; `contact_loss_frac` says for how long).
+    /// Peak load transfer ratio `|F_R − F_L| / (F_R + F_L)` of the tyre loads [–], each side's
+    /// summed (1 = a side's wheels lift off; `contact_loss_frac` says for how long).
     pub peak_ltr: f64,
 }
 
 impl MetricsAccumulator {
     /// An empty accumulator for steps of `dt` [s] (the ISO filters run at 1/dt) on a car with
-    /// static tyre loads `static_load` [N].
-    pub fn new(dt: f64, static_load: [f64; 2]) -> Self {
+    /// static tyre loads `static_load` [N], one per corner (2: half car; 4: full car, whose
+    /// pitch is then weighted and summarised too).
+    pub fn new(dt: f64, static_load: &[f64]) -> Self {
+        let full_car = static_load.len() == 4;
         Self {
             wk: WeightingFilter::new(Weighting::Wk, 1.0 / dt),
             we: WeightingFilter::new(Weighting::We, 1.0 / dt),
-            static_load,
+            we_pitch: full_car.then(|| WeightingFilter::new(Weighting::We, 1.0 / dt)),
+            static_load: PerCorner::from_slice(static_load),
             sum_acc_w2: 0.0,
             sum_roll_acc_w2: 0.0,
+            sum_pitch_acc_w2: 0.0,
             sum_acc_w4: 0.0,
             sum_tyre_dyn2: 0.0,
             n: 0,
@@ -130,6 +147,7 @@ impl MetricsAccumulator {
             sum_acc2: 0.0,
             peak_roll: 0.0,
             sum_roll2: 0.0,
+            peak_pitch: 0.0,
             max_travel: 0.0,
             sum_travel2: [0.0; 2],
             contact_lost: 0,
@@ -143,7 +161,10 @@ impl MetricsAccumulator {
             peak_ltr: 0.0,
             recent_roll: Vec::new(),
             recent_len: (1.0 / dt).round().max(1.0) as usize,
-            force_hf: std::array::from_fn(|_| HighPass::new(CHATTER_HZ.min(0.4 / dt), 1.0 / dt)),
+            force_hf: static_load
+                .iter()
+                .map(|_| HighPass::new(CHATTER_HZ.min(0.4 / dt), 1.0 / dt))
+                .collect(),
             sum_force_hf2: 0.0,
             actions: Vec::new(),
             action_width: 0,
@@ -171,69 +192,85 @@ impl MetricsAccumulator {
         self.action_width = width;
     }
 
-    /// Adds the signals of one control step; `heave` holds `[x_s, θ, x_ul, x_ur]` at that
-    /// step. Returns this step's weighted accelerations `(a_w [m/s²], θ̈_w [rad/s²])`, the
-    /// signals the environment's reward uses.
-    pub fn push(&mut self, heave: [f64; 4], s: &Signals) -> (f64, f64) {
+    /// Adds the signals of one control step. Returns this step's weighted accelerations,
+    /// the signals the environment's reward uses.
+    pub fn push(&mut self, s: &RideSample) -> Weighted {
         self.n += 1;
-        let a_w = self.wk.process(s.acc_body);
+        let a_w = self.wk.process(s.acc_heave);
         let r_w = self.we.process(s.acc_roll);
+        let p_w = match (&mut self.we_pitch, s.acc_pitch) {
+            (Some(f), Some(acc)) => f.process(acc),
+            _ => 0.0,
+        };
         self.sum_acc_w2 += a_w * a_w;
         self.sum_acc_w4 += a_w.powi(4);
         self.sum_roll_acc_w2 += r_w * r_w;
-        for i in 0..2 {
-            let d = (s.tyre_load[i] - self.static_load[i]) / self.static_load[i];
+        self.sum_pitch_acc_w2 += p_w * p_w;
+        for (load, f0) in s.tyre_load.iter().zip(self.static_load.iter()) {
+            let d = (load - f0) / f0;
             self.sum_tyre_dyn2 += d * d;
         }
-        self.peak_body = self.peak_body.max(heave[0].abs());
-        self.peak_roll = self.peak_roll.max(heave[1].abs());
-        self.sum_roll2 += heave[1] * heave[1];
-        for i in 0..2 {
-            self.peak_wheel[i] = self.peak_wheel[i].max(heave[2 + i].abs());
-            self.max_travel = self.max_travel.max(s.travel[i].abs());
-            self.sum_travel2[i] += s.travel[i] * s.travel[i];
+        self.peak_body = self.peak_body.max(s.heave.abs());
+        self.peak_roll = self.peak_roll.max(s.roll.abs());
+        self.peak_pitch = self.peak_pitch.max(s.pitch.abs());
+        self.sum_roll2 += s.roll * s.roll;
+        for (i, (w, t)) in s.wheel.iter().zip(s.travel).enumerate() {
+            let side = i % 2;
+            self.peak_wheel[side] = self.peak_wheel[side].max(w.abs());
+            self.max_travel = self.max_travel.max(t.abs());
+            self.sum_travel2[side] += t * t;
         }
-        self.peak_acc = self.peak_acc.max(s.acc_body.abs());
-        self.sum_acc2 += s.acc_body * s.acc_body;
+        self.peak_acc = self.peak_acc.max(s.acc_heave.abs());
+        self.sum_acc2 += s.acc_heave * s.acc_heave;
         if s.tyre_load.iter().any(|&f| f <= 0.0) {
             self.contact_lost += 1;
         }
         if s.cavitated_nodes > 0 {
             self.cavitated += 1;
         }
-        for &p in &s.pressure {
+        for &p in s.pressure {
             self.has_pressure = true;
             self.peak_pressure = self.peak_pressure.max(p);
             self.min_pressure = self.min_pressure.min(p);
         }
         self.energy += s.actuator_power.abs() * self.dt;
-        for i in 0..2 {
-            let hf = self.force_hf[i].process(s.force[i]);
+        for (hp, &f) in self.force_hf.iter_mut().zip(s.force) {
+            let hf = hp.process(f);
             self.sum_force_hf2 += hf * hf;
         }
         self.peak_roll_rate = self.peak_roll_rate.max(s.roll_rate.abs());
-        let total = s.tyre_load[0] + s.tyre_load[1];
+        let (left, right) = side_sums(s.tyre_load);
+        let total = left + right;
         if total > 0.0 {
-            let ltr = (s.tyre_load[1] - s.tyre_load[0]).abs() / total;
+            let ltr = (right - left).abs() / total;
             self.peak_ltr = self.peak_ltr.max(ltr);
         }
         let cap = self.recent_len;
         if self.recent_roll.len() < cap {
-            self.recent_roll.push(heave[1]);
+            self.recent_roll.push(s.roll);
         } else {
-            self.recent_roll[(self.n - 1) % cap] = heave[1];
+            self.recent_roll[(self.n - 1) % cap] = s.roll;
         }
-        (a_w, r_w)
+        Weighted {
+            heave: a_w,
+            roll: r_w,
+            pitch: p_w,
+        }
     }
 
     /// The metrics so far (zeros before the first step).
     pub fn finish(&self) -> Metrics {
         let n = self.n.max(1) as f64;
+        let corners = self.static_load.len() as f64;
+        // struts per side: 1 on the half car, 2 on the full car
+        let per_side = 0.5 * corners;
+        let full_car = self.we_pitch.is_some();
         Metrics {
             rms_acc_w: (self.sum_acc_w2 / n).sqrt(),
             rms_roll_acc_w: (self.sum_roll_acc_w2 / n).sqrt(),
             vdv_w: (self.sum_acc_w4 * self.dt).powf(0.25),
-            rms_tyre_dyn: (self.sum_tyre_dyn2 / (2.0 * n)).sqrt(),
+            rms_pitch_acc_w: full_car.then(|| (self.sum_pitch_acc_w2 / n).sqrt()),
+            rms_tyre_dyn: (self.sum_tyre_dyn2 / (corners * n)).sqrt(),
             peak_body: self.peak_body,
             peak_wheel_l: self.peak_wheel[0],
             peak_wheel_r: self.peak_wheel[1],
@@ -241,15 +278,16 @@ impl MetricsAccumulator {
             rms_acc: (self.sum_acc2 / n).sqrt(),
             peak_roll: self.peak_roll,
             rms_roll: (self.sum_roll2 / n).sqrt(),
+            peak_pitch: full_car.then_some(self.peak_pitch),
             max_travel: self.max_travel,
-            rms_travel_l: (self.sum_travel2[0] / n).sqrt(),
-            rms_travel_r: (self.sum_travel2[1] / n).sqrt(),
+            rms_travel_l: (self.sum_travel2[0] / (per_side * n)).sqrt(),
+            rms_travel_r: (self.sum_travel2[1] / (per_side * n)).sqrt(),
             contact_loss_frac: self.contact_lost as f64 / n,
             cavitation_frac: self.cavitated as f64 / n,
             peak_pressure: self.has_pressure.then_some(self.peak_pressure),
             min_pressure: self.has_pressure.then_some(self.min_pressure),
             energy_j: self.energy,
-            rms_force_hf: (self.sum_force_hf2 / (2.0 * n)).sqrt(),
+            rms_force_hf: (self.sum_force_hf2 / (corners * n)).sqrt(),
             smoothness: self.smoothness(),
             steady_roll: if self.recent_roll.is_empty() {
                 0.0
@@ -280,6 +318,83 @@ impl MetricsAccumulator {
             .sum();
         total / width as f64
     }
+}
+
+/// One control step of a car as the metrics read it; per-corner slices in corner order (half
+/// car `[l, r]`, full car `[fl, fr, rl, rr]`: the left corners are the even indices).
+#[derive(Clone, Copy, Debug)]
+pub struct RideSample<'a> {
+    /// Body heave from equilibrium [m].
+    pub heave: f64,
+    /// Roll [rad].
+    pub roll: f64,
+    /// Pitch [rad] (0 on the half car).
+    pub pitch: f64,
+    /// Body heave acceleration [m/s²].
+    pub acc_heave: f64,
+    /// Roll acceleration [rad/s²].
+    pub acc_roll: f64,
+    /// Pitch acceleration [rad/s²] (`None` on the half car).
+    pub acc_pitch: Option<f64>,
+    /// Roll rate [rad/s].
+    pub roll_rate: f64,
+    /// Wheel heaves from equilibrium [m].
+    pub wheel: &'a [f64],
+    /// Strut travels [m].
+    pub travel: &'a [f64],
+    /// Tyre loads [N].
+    pub tyre_load: &'a [f64],
+    /// Active forces [N].
+    pub force: &'a [f64],
+    /// Node pressures [Pa absolute] (empty without hydraulics).
+    pub pressure: &'a [f64],
+    /// Nodes holding a cavity.
+    pub cavitated_nodes: usize,
+    /// Mechanical power the actuators deliver [W].
+    pub actuator_power: f64,
+}
+
+impl<'a> RideSample<'a> {
+    /// The half car's sample: its state's first four entries `[x_s, θ, x_ul, x_ur]` and its
+    /// signals.
+    pub fn half_car(x: &'a [f64], s: &'a Signals) -> Self {
+        Self {
+            heave: x[0],
+            roll: x[1],
+            pitch: 0.0,
+            acc_heave: s.acc_body,
+            acc_roll: s.acc_roll,
+            acc_pitch: None,
+            roll_rate: s.roll_rate,
+            wheel: &x[2..4],
+            travel: &s.travel,
+            tyre_load: &s.tyre_load,
+            force: &s.force,
+            pressure: &s.pressure,
+            cavitated_nodes: s.cavitated_nodes,
+            actuator_power: s.actuator_power,
+        }
+    }
+}
+
+/// One step's ISO 2631-1 weighted accelerations.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Weighted {
+    /// Wk-weighted heave [m/s²].
+    pub heave: f64,
+    /// We-weighted roll [rad/s²].
+    pub roll: f64,
+    /// We-weighted pitch [rad/s²] (0 on the half car).
+    pub pitch: f64,
+}
+
+/// The sums of the left (even) and right (odd) corners' values.
+fn side_sums(v: &[f64]) -> (f64, f64) {
+    let mut sums = [0.0; 2];
+    for (i, x) in v.iter().enumerate() {
+        sums[i % 2] += x;
+    }
+    (sums[0], sums[1])
 }
 
 /// The CAPS smoothness score of a signal `x` sampled at `sample_rate` [Hz] (Mysore et al.,
@@ -398,7 +513,7 @@ mod tests {
 
     #[test]
     fn the_accumulator_scores_the_mean_over_the_action_entries() {
-        let mut acc = MetricsAccumulator::new(1.0 / FS, [3000.0; 2]).with_action_capacity(800, 2);
+        let mut acc = MetricsAccumulator::new(1.0 / FS, &[3000.0; 2]).with_action_capacity(800, 2);
         let capacity = acc.actions.capacity();
         for t in 0..800 {
             let sine = (2.0 * std::f64::consts::PI * 5.0 * t as f64 / FS).sin();
@@ -408,7 +523,7 @@ mod tests {
         // 5 Hz and a constant: (5 + 0) / 2, exact bins
         let m = acc.finish();
         assert!((m.smoothness - 2.5).abs() < 1e-9, "{}", m.smoothness);
-        let none = MetricsAccumulator::new(1.0 / FS, [3000.0; 2]).finish();
+        let none = MetricsAccumulator::new(1.0 / FS, &[3000.0; 2]).finish();
         assert_eq!(none.smoothness, 0.0);
     }
 }

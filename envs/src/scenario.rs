@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ConfigError, SimError};
 use crate::manoeuvre::Manoeuvre;
-use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::metrics::{Metrics, MetricsAccumulator, RideSample};
 use crate::physics::{Inputs, Signals, Simulator};
 use crate::roads::{
     CombinedRoad, EventRoad, EventShape, Iso8608Config, Iso8608Road, RoadEvent, Track,
@@ -286,7 +286,7 @@ pub fn record(
     let dt = sim.settings().control_dt;
     let steps = (duration / dt).round() as usize;
     let mut inputs = Inputs::default();
-    let mut acc = MetricsAccumulator::new(dt, sim.model().config().vehicle.static_tyre_loads());
+    let mut acc = MetricsAccumulator::new(dt, &sim.model().config().vehicle.static_tyre_loads());
     let heave = |sim: &Simulator| {
         let x = sim.state();
         [x[0], x[1], x[2], x[3]]
@@ -302,7 +302,7 @@ pub fn record(
         inputs.lateral_acc = manoeuvre.map_or(0.0, |m| m.lateral_acc(sim.time()));
         let signals = sim.step(&inputs, road, speed)?.clone();
         let h = heave(sim);
-        acc.push(h, &signals);
+        acc.push(&RideSample::half_car(sim.state(), &signals));
         rows.push(TrajectoryRow {
             t: sim.time(),
             heave: h,

@@ -66,7 +66,7 @@ fn the_actuator_group_observes_the_acting_force_and_the_last_command() {
         "observation.actuator=true",
     ];
     let mut e = env(&set);
-    let names = observation_names(e.config());
+    let names = observation_names(e.config(), 2);
     let at = names
         .iter()
         .position(|n| n.starts_with("actuator:"))
@@ -77,13 +77,13 @@ fn the_actuator_group_observes_the_acting_force_and_the_last_command() {
     for a in [[0.5f32, -0.25], [0.1, 0.2], [-1.0, 1.0]] {
         let s = e.step(&a).unwrap();
         let fmax = 2000.0;
-        let f = s.info.force.map(|f| (f / fmax) as f32);
+        let f: Vec<f32> = s.info.force.iter().map(|f| (f / fmax) as f32).collect();
         assert_eq!(&s.obs[at..at + 2], f);
         assert_eq!(&s.obs[at + 2..], a);
     }
     // the group mirrors by its names: left and right swap, no sign changes
     let cfg = e.config();
-    let m = mirror_of(ID, &names, cfg.action.mode, [0.75, 0.75]).unwrap();
+    let m = mirror_of(ID, &names, cfg.action.mode, [0.75, 0.75], 2).unwrap();
     assert_eq!(m.observation.source[at..], [at + 1, at, at + 3, at + 2]);
     assert!(m.observation.sign[at..].iter().all(|s| *s == 1.0));
 }
@@ -145,7 +145,7 @@ const RANDOMIZED: [&str; 6] = [
 #[test]
 fn training_episodes_draw_their_plant_and_held_out_ones_run_the_nominal_one() {
     let mut e = env(&RANDOMIZED);
-    let nominal_mass = e.suspension().vehicle.body_mass;
+    let nominal_mass = e.suspension().unwrap().vehicle.body_mass;
     let mut masses = Vec::new();
     for seed in 0..6 {
         e.reset(Some(seed));
@@ -155,7 +155,7 @@ fn training_episodes_draw_their_plant_and_held_out_ones_run_the_nominal_one() {
         assert!((5.0..=30.0).contains(&ep.speed));
         let d = e.episode_draw();
         assert!(d.lag.is_some_and(|l| (0.004..=0.02).contains(&l)));
-        let mass = e.simulator().model().config().vehicle.body_mass;
+        let mass = e.simulator().unwrap().model().config().vehicle.body_mass;
         assert!((mass - nominal_mass - d.payload).abs() < 1e-9);
         masses.push(mass);
     }
@@ -172,7 +172,7 @@ fn training_episodes_draw_their_plant_and_held_out_ones_run_the_nominal_one() {
     let mut obs = vec![0.0; e.observation_space().dim()];
     e.reset_to(spec, &mut obs).unwrap();
     assert_eq!(
-        e.simulator().model().config().vehicle.body_mass,
+        e.simulator().unwrap().model().config().vehicle.body_mass,
         nominal_mass
     );
     assert_eq!(e.episode_draw().lag, None);

@@ -9,7 +9,7 @@ fn non_finite_and_wrong_length_actions_are_refused_and_change_nothing() {
     let mut env = make("HisPaper-Active-v0", &[]).unwrap();
     env.reset(Some(1));
     env.step(&[0.3, -0.2]).unwrap();
-    let state = env.simulator().state().to_vec();
+    let state = env.plant().state().to_vec();
     for bad in [
         [f32::NAN, 0.0],
         [0.0, f32::INFINITY],
@@ -27,7 +27,7 @@ fn non_finite_and_wrong_length_actions_are_refused_and_change_nothing() {
             expected: 2
         })
     );
-    assert_eq!(env.simulator().state(), &state[..]);
+    assert_eq!(env.plant().state(), &state[..]);
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The frozen quaternion policy: Hamilton-product layers, parameter count, file round trip,
 //! pinned environments, and bad files as errors (not panics).
 use hisrl_envs::controllers::{Controller, PlantView};
-use hisrl_envs::env::{make, HalfCarEnv};
+use hisrl_envs::env::{make, HalfCarEnv, PlantConfig};
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};
 
@@ -178,7 +178,10 @@ fn a_pinned_env_rebuilds_exactly_and_names_what_differs() {
     assert_eq!(pinned.first_difference(&pinned.clone()), None);
     // a change of the suspension's contents (same preset name) changes the hash and is named
     let mut stiffer = pinned.clone();
-    stiffer.suspension.vehicle.body_mass *= 1.1;
+    let PlantConfig::Half(s) = &mut stiffer.suspension else {
+        panic!("a half car's pinned env holds its suspension")
+    };
+    s.vehicle.body_mass *= 1.1;
     assert_ne!(stiffer.hash(), pinned.hash());
     let d = pinned.first_difference(&stiffer).unwrap();
     assert!(d.starts_with("suspension.vehicle.body_mass:"), "{d}");

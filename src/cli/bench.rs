@@ -65,9 +65,9 @@ fn single(env: &mut HalfCarEnv, seconds: f64) -> Stepping {
         for _ in 0..200 {
             match env.step_into(&action, &mut obs) {
                 Ok(t) => {
-                    let sim = env.simulator();
-                    substeps += sim.substeps() as u64;
-                    rejected += sim.rejected_substeps() as u64;
+                    let (a, r) = env.plant().last_substeps();
+                    substeps += a as u64;
+                    rejected += r as u64;
                     if t.terminated || t.truncated {
                         env.reset_into(None, &mut obs);
                     }
@@ -85,6 +85,17 @@ fn single(env: &mut HalfCarEnv, seconds: f64) -> Stepping {
         substeps: substeps as f64 / steps as f64,
         rejected: rejected as f64 / steps as f64,
     }
+}
+
+/// Steps per second of `env`'s id under linear physics, for about `seconds` (`None`: a full
+/// car, which has no linear mode).
+fn linear_figure(env: &HalfCarEnv, seconds: f64) -> Result<Option<f64>, CliError> {
+    if env.simulator().is_none() {
+        return Ok(None);
+    }
+    let id = &env.config().id;
+    let mut linear = make(id, &["physics=\"linear\"".into()])?;
+    Ok(Some(single(&mut linear, seconds).steps_per_s))
 }
 
 /// Steps the full car `name` on a class-C road (seed 0) at 15 m/s in 5 ms control steps, with
@@ -126,16 +137,16 @@ fn every_env(seconds: f64, json: bool) -> Result<(), CliError> {
     for id in env_ids() {
         eprintln!("  {id}…");
         let mut env = make(id, &[])?;
-        let integrator = env.simulator().integrator().name();
+        let integrator = env.plant().integrator();
         let nonlinear = single(&mut env, seconds);
-        let linear = single(&mut make(id, &["physics=\"linear\"".into()])?, seconds);
+        let linear = linear_figure(&env, seconds)?;
         rows.push(serde_json::json!({
             "env": id,
             "env_nonlinear_steps_per_s": nonlinear.steps_per_s,
             "env_nonlinear_integrator": integrator,
             "env_nonlinear_substeps_per_step": nonlinear.substeps,
             "env_nonlinear_rejected_per_step": nonlinear.rejected,
-            "env_linear_steps_per_s": linear.steps_per_s,
+            "env_linear_steps_per_s": linear,
         }));
     }
     let mut cars = Vec::new();
@@ -261,6 +272,10 @@ fn policy_figures(seconds: f64) -> (f64, f64) {
 /// actor.
 fn recipe_on(env: &HalfCarEnv) -> Vec<String> {
     let mut set = vec![format!("env.id={}", env.config().id)];
+    if env.simulator().is_none() {
+        // the default recipe's plant randomisation and noise are the half car's
+        set.push("env.set=[]".into());
+    }
     if env.mirror().is_err() {
         set.push("network.mirror=false".into());
     }
@@ -301,13 +316,9 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         return every_env(args.seconds, args.json);
     }
     let mut env = make(&args.env, &[])?;
-    let integrator = env.simulator().integrator().name();
+    let integrator = env.plant().integrator();
     let nonlinear = single(&mut env, args.seconds);
-    let linear = single(
-        &mut make(&args.env, &["physics=\"linear\"".into()])?,
-        args.seconds,
-    )
-    .steps_per_s;
+    let linear = linear_figure(&env, args.seconds)?;
     let vec1 = vector(&args.env, 1, args.seconds)?;
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
@@ -338,7 +349,12 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
             "  one env, nonlinear physics     {:>12.0} steps/s ({integrator}, {:.1} sub-steps + {:.1} rejected per step)",
             nonlinear.steps_per_s, nonlinear.substeps, nonlinear.rejected
         );
-        println!("  one env, linear physics        {linear:>12.0} steps/s");
+        match linear {
+            Some(linear) => println!("  one env, linear physics        {linear:>12.0} steps/s"),
+            None => {
+                println!("  one env, linear physics                   – (the full car has none)")
+            }
+        }
         println!("  VecEnv of 8, 1 thread          {vec1:>12.0} steps/s");
         println!(
             "  VecEnv of 8, {threads} threads        {vecn:>12.0} steps/s ({:.2}×)",

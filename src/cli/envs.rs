@@ -1,7 +1,7 @@
 //! `hisrl envs`: the registered environment ids, or one described: spaces, observation layout
 //! in quaternion groups, action meaning, reward terms.
 use clap::Args;
-use hisrl::envs::env::{env_config, env_ids, observation_names, ActionMode, Env, HalfCarEnv};
+use hisrl::envs::env::{env_config, env_ids, ActionMode, Env, HalfCarEnv};
 
 use super::output::to_json;
 use super::CliError;
@@ -42,15 +42,26 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
     };
     let cfg = env_config(&id, &[])?;
     let env = HalfCarEnv::new(cfg.clone())?;
-    let names = observation_names(&cfg);
+    let names = env.observation_names().to_vec();
     let actions: Vec<String> = match cfg.action.mode {
-        ActionMode::Active => vec![
-            format!(
-                "left strut force / {} N (+ pushes the body up)",
-                cfg.action.max_force
-            ),
-            format!("right strut force / {} N", cfg.action.max_force),
-        ],
+        ActionMode::Active => {
+            let corners: &[&str] = match env.corners() {
+                4 => &["front left", "front right", "rear left", "rear right"],
+                _ => &["left", "right"],
+            };
+            corners
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let up = if i == 0 {
+                        " (+ pushes the body up)"
+                    } else {
+                        ""
+                    };
+                    format!("{c} strut force / {} N{up}", cfg.action.max_force)
+                })
+                .collect()
+        }
         ActionMode::SemiActive => (0..env.action_space().dim())
             .map(|i| format!("valve {i} opening: -1 = minimum, +1 = fully open"))
             .collect(),

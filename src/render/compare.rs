@@ -156,7 +156,9 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         log_x: false,
         log_y: false,
     };
-    for (file, chart) in [
+    // the half car's recorded rows: a full car's report has its tables and bars alone
+    let recorded = r.bump_right.iter().any(|rec| !rec.rows.is_empty());
+    let time_charts = [
         (
             "bump_right_body.png",
             time_chart("body heave", "body heave x_s [mm]", &|r| 1e3 * r.heave[0]),
@@ -171,7 +173,8 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
                 1e3 * r.heave[3]
             }),
         ),
-    ] {
+    ];
+    for (file, chart) in time_charts.into_iter().filter(|_| recorded) {
         let path = out.join(file);
         line_chart(&path, &chart)?;
         written.push(path);
@@ -179,7 +182,9 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     // PSD of body acceleration on the first held-out road
     let mut series = Vec::new();
     for (l, runs) in labels.iter().zip(&r.runs) {
-        let Some(rec) = &runs.first else { continue };
+        let Some(rec) = runs.first.as_ref().filter(|rec| !rec.rows.is_empty()) else {
+            continue;
+        };
         let acc: Vec<f64> = rec.rows.iter().map(|r| r.signals.acc_body).collect();
         let dt = rec.rows.get(1).map_or(0.005, |r| r.t - rec.rows[0].t);
         let (freq, pxx) = hisrl_study::spectra::psd(&acc, dt);
@@ -193,21 +198,23 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         ));
     }
     let path = out.join("psd_body_acc.png");
-    line_chart(
-        &path,
-        &Chart {
-            title: format!(
-                "{id} — body heave acceleration PSD, held-out road {}",
-                r.roads.first_seed
-            ),
-            x_label: "frequency [Hz]".into(),
-            y_label: "PSD of ẍ_s [(m/s²)²/Hz]".into(),
-            series,
-            log_x: true,
-            log_y: true,
-        },
-    )?;
-    written.push(path);
+    if !series.is_empty() {
+        line_chart(
+            &path,
+            &Chart {
+                title: format!(
+                    "{id} — body heave acceleration PSD, held-out road {}",
+                    r.roads.first_seed
+                ),
+                x_label: "frequency [Hz]".into(),
+                y_label: "PSD of ẍ_s [(m/s²)²/Hz]".into(),
+                series,
+                log_x: true,
+                log_y: true,
+            },
+        )?;
+        written.push(path);
+    }
     // bars: mean relative to the reference per key metric
     let cats: Vec<String> = KEY_METRICS[..6].iter().map(|s| s.to_string()).collect();
     let reference = &r.controllers[&r.reference];

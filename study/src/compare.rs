@@ -171,9 +171,9 @@ pub fn ideal_plant(env: &HalfCarEnv) -> Result<Option<HalfCarEnv>, StudyError> {
     cfg.action.latency_steps = 0;
     cfg.observation.noise = None;
     cfg.randomize = None;
-    Ok(Some(HalfCarEnv::with_suspension(
+    Ok(Some(HalfCarEnv::with_plant(
         cfg,
-        env.suspension().clone(),
+        env.plant_config().clone(),
     )?))
 }
 
@@ -241,7 +241,12 @@ fn pinned_study_env(
 
 /// The controllers to run, with `uncontrolled` first and those that cannot run here dropped
 /// (with a note).
-fn runnable(spec: &CompareSpec, cfg: &EnvConfig, notes: &mut Vec<String>) -> Vec<ControllerName> {
+fn runnable(
+    spec: &CompareSpec,
+    cfg: &EnvConfig,
+    full_car: bool,
+    notes: &mut Vec<String>,
+) -> Vec<ControllerName> {
     let mut names = vec![ControllerName::Uncontrolled];
     for c in &spec.controllers {
         if names.contains(c) {
@@ -254,7 +259,18 @@ fn runnable(spec: &CompareSpec, cfg: &EnvConfig, notes: &mut Vec<String>) -> Vec
                 | ControllerName::H2Smooth
                 | ControllerName::Lqg
         );
-        if feedback && cfg.action.mode == ActionMode::SemiActive {
+        let half_car_only = feedback
+            || matches!(
+                c,
+                ControllerName::Skyhook | ControllerName::Groundhook | ControllerName::PassiveCar
+            );
+        if half_car_only && full_car {
+            notes.push(format!(
+                "skipping {}: built for the roll-plane half car, {} runs the full car",
+                c.label(),
+                cfg.id
+            ));
+        } else if feedback && cfg.action.mode == ActionMode::SemiActive {
             notes.push(format!(
                 "skipping {}: state feedback needs active forces, {} drives valves",
                 c.label(),
@@ -299,7 +315,15 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
     let mut notes: Vec<String> = spec.roads.warning().into_iter().collect();
     let (mut env, reference) = study_env(spec, &mut notes)?;
     let cfg = env.config().clone();
-    let names = runnable(spec, &cfg, &mut notes);
+    let full_car = env.simulator().is_none();
+    if full_car && spec.record {
+        notes.push(
+            "time traces and the acceleration PSD are recorded on the half car only: the full \
+             car's report has its tables"
+                .into(),
+        );
+    }
+    let names = runnable(spec, &cfg, full_car, &mut notes);
     // the passive car's env only where it runs
     let car_runs = names.contains(&ControllerName::PassiveCar);
     let mut car_env = car_runs.then(|| passive_car(&cfg)).transpose()?;
@@ -399,7 +423,7 @@ fn run_scenarios(
             .contains(&true)
             .then(|| passive_car(&scfg))
             .transpose()?;
-        let mut senv = HalfCarEnv::with_suspension(scfg, env.suspension().clone())?;
+        let mut senv = HalfCarEnv::with_plant(scfg, env.plant_config().clone())?;
         let episode = sc.spec(env.config(), spec.roads.first_seed());
         for ((c, label), &car) in ctls.iter_mut().zip(labels).zip(on_car) {
             let plant = match (&mut car_senv, car) {

@@ -149,8 +149,8 @@ pub fn build(
         ControllerName::Uncontrolled | ControllerName::PassiveCar => {
             Box::new(Uncontrolled::new(env))
         }
-        ControllerName::Skyhook => Box::new(Skyhook::new(env, SKYHOOK_GAIN)),
-        ControllerName::Groundhook => Box::new(Groundhook::new(env, GROUNDHOOK_GAIN)),
+        ControllerName::Skyhook => Box::new(Skyhook::new(env, SKYHOOK_GAIN)?),
+        ControllerName::Groundhook => Box::new(Groundhook::new(env, GROUNDHOOK_GAIN)?),
         ControllerName::Lqr => Box::new(Lqr::new(env).map_err(|e| StudyError::Controller {
             name: "lqr".into(),
             reason: e.to_string(),
@@ -201,7 +201,7 @@ pub fn matched_design(
         cfg.road.kind = RoadKind::Road;
         cfg.road.classes = vec![Iso8608Class::C];
     }
-    let mut plant = HalfCarEnv::with_suspension(cfg, env.suspension().clone())?;
+    let mut plant = HalfCarEnv::with_plant(cfg, env.plant_config().clone())?;
     let mut uncontrolled = Uncontrolled::new(env);
     let specs = roads.specs(plant.config());
     let runs = run_roads(&mut plant, &mut uncontrolled, &specs, false)?;

@@ -11,6 +11,9 @@ pub enum StudyError {
     /// An invalid env, override, controller name or road set (bad input).
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A controller or study of the half car asked of a full car.
+    #[error(transparent)]
+    HalfCarOnly(#[from] hisrl_envs::controllers::HalfCarOnly),
     /// A policy file that cannot be used (bad input).
     #[error(transparent)]
     Policy(#[from] PolicyError),

@@ -471,7 +471,7 @@ fn cell_env(
         cfg.action.mode = hisrl_envs::env::ActionMode::Active;
         presets::suspension(PASSIVE_CAR_PRESET)?
     } else {
-        nominal.suspension().clone()
+        half_car_suspension(nominal)?.clone()
     };
     let changed = plan
         .perturbation
@@ -479,6 +479,16 @@ fn cell_env(
         .map(|p| p.perturbation.apply(&mut cfg, &mut suspension))
         .unwrap_or_default();
     Ok((HalfCarEnv::with_suspension(cfg, suspension)?, changed))
+}
+
+/// The nominal env's half-car suspension (the grid's perturbations are the half car's).
+fn half_car_suspension(nominal: &HalfCarEnv) -> Result<&SuspensionConfig, StudyError> {
+    nominal.suspension().ok_or_else(|| {
+        StudyError::from(hisrl_envs::controllers::HalfCarOnly {
+            controller: "the robustness grid",
+            env: nominal.config().id.clone(),
+        })
+    })
 }
 
 /// The suspension preset of `passive-car`.
@@ -493,6 +503,7 @@ pub fn grid(
     check_axes(spec)?;
     let mut notes: Vec<String> = spec.roads.warning().into_iter().collect();
     let (nominal, like, env_overrides) = nominal_env(spec, &mut notes)?;
+    half_car_suspension(&nominal)?;
     let cfg = nominal.config().clone();
     if cfg.road.kind != RoadKind::Road {
         notes.push(format!(
@@ -650,7 +661,7 @@ pub fn grid(
                     "{} changes nothing on {}: {} (the cell equals nominal)",
                     p.name,
                     cfg.id,
-                    p.perturbation.why_not(nominal.suspension(), &cfg)
+                    p.perturbation.why_not(half_car_suspension(&nominal)?, &cfg)
                 ));
             }
             if names.contains(&ControllerName::PassiveCar) && cell.changed_passive_car.is_empty() {

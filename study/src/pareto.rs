@@ -149,7 +149,8 @@ pub fn pareto(
     report: &CompareReport,
 ) -> Result<Option<ParetoReport>, StudyError> {
     let (mut env, _) = study_env(spec, &mut Vec::new())?;
-    if env.config().action.mode != ActionMode::Active {
+    // the h2 envelope and skyhook are the half car's designs
+    if env.config().action.mode != ActionMode::Active || env.simulator().is_none() {
         return Ok(None);
     }
     let (design, matched) = matched_design(&env, &ControllerName::H2)?;
@@ -178,7 +179,7 @@ pub fn pareto(
     }
     let mut points = Vec::new();
     for gain in SKYHOOK_GAINS {
-        let mut sky = Skyhook::new(&env, gain);
+        let mut sky = Skyhook::new(&env, gain)?;
         let runs = run_roads(&mut env, &mut sky as &mut dyn Controller, &specs, false)?;
         let mut p = ParetoPoint::from_runs(format!("skyhook c={gain:.0}"), &runs);
         p.skyhook_gain = Some(gain);

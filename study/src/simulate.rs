@@ -2,9 +2,10 @@
 //! the environment and the episode runner every study uses (the uncontrolled suspension is the
 //! `uncontrolled` controller). A policy runs on its pinned env's observation, actions and
 //! control period, on the scenario's road and the asked-for suspension.
+use hisrl_envs::controllers::HalfCarOnly;
 use hisrl_envs::env::{
     env_config, ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
-    RewardConfig, RoadKind, RoadSpec,
+    PlantConfig, RewardConfig, RoadKind, RoadSpec,
 };
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::manoeuvre::{ManoeuvreKind, G};
@@ -143,7 +144,16 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
         ControllerName::Policy(p) => {
             let file = controllers::load_policy_file(p)?;
             match file.env {
-                Some(pinned) => Some((pinned.config, pinned.suspension)),
+                Some(pinned) => match pinned.suspension {
+                    PlantConfig::Half(s) => Some((pinned.config, s)),
+                    PlantConfig::Full(_) => {
+                        return Err(HalfCarOnly {
+                            controller: "simulate (the full car's scenarios: `hisrl full-car`)",
+                            env: pinned.config.id,
+                        }
+                        .into())
+                    }
+                },
                 None => {
                     notes.push(format!(
                         "warning: {} predates env pinning: running it on today's {}",

@@ -8,7 +8,7 @@
 //!   `c_sky` = 3 000 N·s/m, twice the passive damper of Table 1, a common starting point;
 //! - `groundhook`: `u_i = c_gnd ẋ_ui`, a damper between wheel and ground (reaction on the
 //!   body), `c_gnd` = 1 500 N·s/m, the passive damper.
-use super::{Controller, CornerVelocities, PlantView};
+use super::{Controller, CornerVelocities, HalfCarOnly, PlantView};
 use crate::env::{ActionMode, HalfCarEnv};
 
 /// The env's suspension alone (`uncontrolled`).
@@ -91,15 +91,15 @@ impl HookLaw {
 pub struct Skyhook(HookLaw);
 
 impl Skyhook {
-    /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000).
-    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Self {
-        Self(HookLaw {
+    /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000); half car only.
+    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Result<Self, HalfCarOnly> {
+        Ok(Self(HookLaw {
             hook: Hook::Sky,
             gain: c_sky,
             max_force: env.config().action.max_force,
             mode: env.config().action.mode,
-            velocities: CornerVelocities::new(env),
-        })
+            velocities: CornerVelocities::new(env, "skyhook")?,
+        }))
     }
 }
 
@@ -118,15 +118,15 @@ impl Controller for Skyhook {
 pub struct Groundhook(HookLaw);
 
 impl Groundhook {
-    /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500).
-    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Self {
-        Self(HookLaw {
+    /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500); half car only.
+    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Result<Self, HalfCarOnly> {
+        Ok(Self(HookLaw {
             hook: Hook::Ground,
             gain: c_gnd,
             max_force: env.config().action.max_force,
             mode: env.config().action.mode,
-            velocities: CornerVelocities::new(env),
-        })
+            velocities: CornerVelocities::new(env, "groundhook")?,
+        }))
     }
 }
 

@@ -12,7 +12,7 @@
 //! as a state).
 use nalgebra::{DMatrix, DVector};
 
-use super::{Controller, PlantView};
+use super::{half_car, Controller, HalfCarOnly, PlantView};
 use crate::env::{ActionMode, HalfCarEnv};
 use crate::linear_system::{lq_gain, spectral_radius, RiccatiError};
 
@@ -22,6 +22,9 @@ pub enum LqrError {
     /// Only active forces can be state feedback.
     #[error("lqr needs an active-force environment (action.mode = active)")]
     NotActive,
+    /// It is designed on the half car's linear model.
+    #[error(transparent)]
+    HalfCar(#[from] HalfCarOnly),
     /// The Riccati iteration did not converge.
     #[error("the Riccati iteration did not converge (residual {residual:e})")]
     NoConvergence {
@@ -56,8 +59,7 @@ impl Lqr {
         if cfg.action.mode != ActionMode::Active {
             return Err(LqrError::NotActive);
         }
-        let sim = env.simulator();
-        let model = sim.model();
+        let model = half_car(env, "lqr")?.model();
         let lin = model.linear_model();
         let lay = model.layout().clone();
         let n = lin.a.nrows();

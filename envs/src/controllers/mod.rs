@@ -13,6 +13,29 @@ mod lqr;
 mod optimal;
 
 use crate::env::{HalfCarEnv, ObservationMode};
+use crate::physics::Simulator;
+
+/// A controller or study built on the roll-plane half car, asked of an environment running the
+/// full car.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{controller} is built for the roll-plane half car; {env} runs the full car")]
+pub struct HalfCarOnly {
+    /// The controller or study.
+    pub controller: &'static str,
+    /// The environment id.
+    pub env: String,
+}
+
+/// The half car's simulator of `env`, or the error that `controller` needs one.
+pub(crate) fn half_car<'a>(
+    env: &'a HalfCarEnv,
+    controller: &'static str,
+) -> Result<&'a Simulator, HalfCarOnly> {
+    env.simulator().ok_or_else(|| HalfCarOnly {
+        controller,
+        env: env.config().id.clone(),
+    })
+}
 
 /// What a controller may read besides the observation: the true plant (oracles only).
 #[derive(Clone, Copy, Debug)]
@@ -46,12 +69,12 @@ pub(crate) struct CornerVelocities {
 }
 
 impl CornerVelocities {
-    pub fn new(env: &HalfCarEnv) -> Self {
-        let v = &env.simulator().model().config().vehicle;
-        Self {
+    pub fn new(env: &HalfCarEnv, controller: &'static str) -> Result<Self, HalfCarOnly> {
+        let v = &half_car(env, controller)?.model().config().vehicle;
+        Ok(Self {
             mode: env.config().observation.mode,
             half_track: [v.half_track_left, v.half_track_right],
-        }
+        })
     }
 
     /// `([ż_l, ż_r], [ẋ_ul, ẋ_ur])`.

@@ -1,12 +1,15 @@
-//! The half-car suspension-control environment (the passive car and every HIS layout).
+//! The suspension-control environment: the roll-plane half car (the passive car and every HIS
+//! layout) and the full car (`suspension = "full-car-…"`).
 //!
 //! # Description
-//! A roll-plane half car (passive or HIS suspension, `docs/physics.md`) drives over an ISO 8608
-//! road or the paper's bump at 200 Hz control; the agent adds strut forces (active) or sets
-//! valve openings (semi-active) to improve ride comfort without using up the suspension travel.
+//! A roll-plane half car or a 7-DOF full car (passive, anti-roll bars or HIS,
+//! `docs/physics.md`) drives over an ISO 8608 road or the paper's bump at 200 Hz control; the
+//! agent adds strut forces (active) or sets valve openings (semi-active) to improve ride
+//! comfort without using up the suspension travel.
 //!
 //! # Action space
-//! `[-1, 1]^n`: active, n = 2, force `u_i = a_i · max_force` on the body (+ up) at each strut;
+//! `[-1, 1]^n`: active, n = struts (2; the full car 4, `[fl, fr, rl, rr]`), force
+//! `u_i = a_i · max_force` on the body (+ up) at each strut;
 //! semi-active, n = valves, opening `o = o_min + (a + 1)/2 (1 − o_min)`. Values outside are
 //! clipped (`info.action_clipped`); NaN/inf or a wrong length is an error, state untouched.
 //!
@@ -24,6 +27,15 @@
 //! | then | preview: z_l, z_r at two distances ahead /0.1 [m], per pair | the same |
 //!
 //! Pressures are 0 for the passive car. `hisrl envs --describe ID` prints the layout.
+//!
+//! The full car (`sensors` only) has a body group of eight and one group per corner:
+//!
+//! | index | `sensors`, full car |
+//! |---|---|
+//! | 0–3 | z̈/10 [m/s²], θ̈/10, φ̈/10 [rad/s²], ż [m/s] |
+//! | 4–7 | θ̇, φ̇ [rad/s], θ/0.1, φ/0.1 [rad] |
+//! | 8–23 | per corner fl, fr, rl, rr: s/0.1 [m], ṡ [m/s], (p_lower − p₀), (p_upper − p₀) /1 MPa |
+//! | then | `lateral` (its travel difference: the left struts' mean minus the right's), `actuator` (four forces, four commands), preview (of the front axle's tracks), as above |
 //! With `observation.noise` the accelerations carry accelerometer noise and offset and the
 //! travels the ride-height sensors' resolution ([`super::ObservationNoise`]).
 //!
@@ -33,15 +45,17 @@
 //! control step. The reward's force and force-rate terms are on the acting force.
 //!
 //! # Rewards
-//! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_roll_angle θ² + w_travel Σ s_i² +
+//! `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² [+ w_roll (k_ry φ̈_w)²] + w_roll_angle θ² + w_travel Σ s_i² +
 //! w_tyre Σ (F_dyn,i/F_t0)² + w_force Σ (u_i/F_max)² + w_rate Σ (Δu_i/F_max)²)` with `a_w`, `θ̈_w` the ISO 2631 Wk / We weighted accelerations
-//! (`info.acc_w`, `info.roll_acc_w`); see [`super::RewardConfig`]. A terminating step (travel
+//! (`info.acc_w`, `info.roll_acc_w`); on the full car the We-weighted pitch acceleration
+//! `φ̈_w` (`info.pitch_acc_w`) joins the roll's with ISO 2631-1's `k_ry` ([`K_RY`]); sums run
+//! over the struts; see [`super::RewardConfig`]. A terminating step (travel
 //! limit, numerical failure) is also charged `max(cost, w_travel · limit²)` for every step left
 //! (`reward.charge_remaining`), so that ending early never pays.
 //!
 //! # Starting state
 //! Static equilibrium at x = 0 (random roads start level there), displaced by
-//! `episode.initial_noise` (2 mm by default) in body heave, roll and wheel heave. Per episode
+//! `episode.initial_noise` (2 mm by default) in body heave, roll (and pitch) and wheel heave. Per episode
 //! the road class, speed and road seed are drawn from the environment's ChaCha8 stream (road
 //! seeds with the top bit set, [`TRAINING_SEED_BIT`]: held-out evaluation seeds are below
 //! 2^63); the initial displacement follows from the road seed. With `[randomize]` a training
@@ -61,14 +75,15 @@ use rand_distr::{Distribution, StandardNormal};
 
 use super::config::{ActionMode, EnvConfig, ObservationMode, RoadKind};
 use super::pinned::PinnedEnv;
+use super::plant::{Plant, PlantConfig, K_RY};
 use super::randomize::EpisodeDraw;
 use super::spaces::BoxSpace;
 use super::{Env, EnvError, Info, Transition};
+use crate::corners::PerCorner;
 use crate::error::ConfigError;
 use crate::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::physics::{HalfCarModel, Inputs, Signals, Simulator, StepSettings, SuspensionConfig};
-use crate::presets;
+use crate::physics::{Simulator, SuspensionConfig};
 
 /// Set in every road seed an environment draws for itself (training): held-out evaluation
 /// seeds are below 2^63, so the two sets are disjoint by construction.
@@ -90,11 +105,12 @@ pub struct EpisodeSpec {
     pub road_seed: u64,
 }
 
-/// The environment.
+/// The environment (half car or full car, by its suspension preset).
 #[derive(Clone, Debug)]
 pub struct HalfCarEnv {
     cfg: EnvConfig,
-    sim: Simulator,
+    /// The car and the inputs it holds over the next step.
+    plant: Plant,
     obs_space: BoxSpace,
     act_space: BoxSpace,
     obs_names: Vec<String>,
@@ -105,24 +121,25 @@ pub struct HalfCarEnv {
     max_steps: usize,
     over: bool,
     metrics: MetricsAccumulator,
-    inputs: Inputs,
-    static_load: [f64; 2],
-    /// Node indices of the strut cylinders' chambers: [left lower, left upper, right lower,
-    /// right upper].
-    corner_nodes: Option<[usize; 4]>,
-    p0: [f64; 4],
+    /// Static tyre loads [N], per corner.
+    static_load: Vec<f64>,
+    /// Node indices of the strut cylinders' chambers, `[lower, upper]` per corner.
+    corner_nodes: Option<Vec<usize>>,
+    /// Their equilibrium pressures [Pa absolute].
+    p0: Vec<f64>,
     min_opening: Vec<f64>,
     episode_return: f64,
     /// The episode's driver manoeuvre, if any.
     manoeuvre: Option<Manoeuvre>,
-    /// The suspension it was built on.
-    suspension: SuspensionConfig,
+    /// The car it was built on.
+    plant_config: PlantConfig,
     /// The accelerometers' noise stream (`observation.noise`), reseeded from each road seed.
     noise_rng: ChaCha8Rng,
     /// This episode's constant accelerometer offsets `[heave, left, right]` [m/s²].
     accel_bias: [f64; 3],
-    /// The last command per strut [N] (with `action.latency_steps = 1`, the one acting next).
-    command: [f64; 2],
+    /// The last command per strut [N] (with `action.latency_steps = 1`, the one acting next);
+    /// the first `corners` entries are used.
+    command: [f64; 4],
     /// This episode's draws of `[randomize]` (the nominal point on held-out episodes).
     draw: EpisodeDraw,
     /// The simulator runs a randomised plant, not `suspension`.
@@ -134,29 +151,40 @@ pub struct HalfCarEnv {
 const SENSOR_NOISE_SALT: u64 = 0xacce_1e50_2015_0001;
 
 impl HalfCarEnv {
-    /// Builds the environment from its configuration (the suspension preset it names).
+    /// Builds the environment from its configuration (the suspension preset it names: a half
+    /// car, or a full car).
     pub fn new(cfg: EnvConfig) -> Result<Self, ConfigError> {
-        let suspension = presets::suspension(&cfg.suspension)?;
-        Self::with_suspension(cfg, suspension)
+        let plant = PlantConfig::load(&cfg.suspension)?;
+        Self::with_plant(cfg, plant)
     }
 
     /// Rebuilds a pinned environment exactly (its suspension contents, not today's preset).
     pub fn from_pinned(pinned: &PinnedEnv) -> Result<Self, ConfigError> {
-        Self::with_suspension(pinned.config.clone(), pinned.suspension.clone())
+        Self::with_plant(pinned.config.clone(), pinned.suspension.clone())
     }
 
-    /// Builds the environment of `cfg` on the given suspension (`cfg.suspension` then only
-    /// names it).
+    /// Builds the environment of `cfg` on the given half-car suspension (`cfg.suspension`
+    /// then only names it).
     pub fn with_suspension(
         cfg: EnvConfig,
         suspension: SuspensionConfig,
     ) -> Result<Self, ConfigError> {
+        Self::with_plant(cfg, PlantConfig::Half(suspension))
+    }
+
+    /// Builds the environment of `cfg` on the given car (`cfg.suspension` then only names
+    /// it).
+    pub fn with_plant(cfg: EnvConfig, plant_config: PlantConfig) -> Result<Self, ConfigError> {
         cfg.validate()?;
-        let model = HalfCarModel::new(&suspension)?;
+        if let PlantConfig::Full(_) = &plant_config {
+            check_full_car_options(&cfg)?;
+        }
+        let plant = Plant::new(&plant_config, cfg.physics, cfg.episode.control_dt)?;
+        let corners = plant.corners();
         let n_act = match cfg.action.mode {
-            ActionMode::Active => 2,
+            ActionMode::Active => corners,
             ActionMode::SemiActive => {
-                if model.n_valves() == 0 {
+                if plant.n_valves() == 0 {
                     return Err(ConfigError::OutOfRange {
                         field: "action.mode".into(),
                         value: 0.0,
@@ -164,19 +192,14 @@ impl HalfCarEnv {
                             "semi_active needs a suspension with valves (e.g. his-paper-valves)",
                     });
                 }
-                model.n_valves()
+                plant.n_valves()
             }
         };
-        let corner_nodes = model.strut_chamber_nodes();
-        let p0 = corner_nodes.map_or([0.0; 4], |n| n.map(|j| model.initial_pressure(j)));
-        let min_opening = model.valve_min_openings();
-        let settings = StepSettings {
-            control_dt: cfg.episode.control_dt,
-            ..StepSettings::default()
-        };
-        let sim = Simulator::new(model, cfg.physics, settings)?;
-        let obs_names = observation_names(&cfg);
-        let static_load = suspension.vehicle.static_tyre_loads();
+        let corner_nodes = plant.strut_chamber_nodes();
+        let p0 = initial_pressures(&plant, corner_nodes.as_deref());
+        let min_opening = plant.valve_min_openings();
+        let obs_names = observation_names(&cfg, corners);
+        let static_load = plant.static_tyre_loads();
         let max_steps = (cfg.episode.seconds / cfg.episode.control_dt).round() as usize;
         let mut env = Self {
             obs_space: BoxSpace::uniform(obs_names.len(), -OBS_BOUND, OBS_BOUND),
@@ -195,24 +218,19 @@ impl HalfCarEnv {
             steps: 0,
             max_steps,
             over: true,
-            metrics: MetricsAccumulator::new(cfg.episode.control_dt, static_load),
-            inputs: Inputs {
-                force: [0.0; 2],
-                valve_opening: vec![1.0; min_opening.len()],
-                lateral_acc: 0.0,
-            },
+            metrics: MetricsAccumulator::new(cfg.episode.control_dt, &static_load),
             static_load,
             corner_nodes,
             p0,
             min_opening,
             episode_return: 0.0,
             manoeuvre: None,
-            sim,
+            plant,
             cfg,
-            suspension,
+            plant_config,
             noise_rng: ChaCha8Rng::seed_from_u64(0),
             accel_bias: [0.0; 3],
-            command: [0.0; 2],
+            command: [0.0; 4],
             draw: EpisodeDraw::default(),
             plant_randomized: false,
         };
@@ -225,9 +243,14 @@ impl HalfCarEnv {
         &self.cfg
     }
 
-    /// The suspension it runs (its contents, whatever preset name the config gives).
-    pub fn suspension(&self) -> &SuspensionConfig {
-        &self.suspension
+    /// The car it runs (its contents, whatever preset name the config gives).
+    pub fn plant_config(&self) -> &PlantConfig {
+        &self.plant_config
+    }
+
+    /// The half car's suspension it runs, if it runs a half car.
+    pub fn suspension(&self) -> Option<&SuspensionConfig> {
+        self.plant_config.half_car()
     }
 
     /// This environment pinned (config and suspension contents), recording the overrides
@@ -235,7 +258,7 @@ impl HalfCarEnv {
     pub fn pinned(&self, overrides: &[String]) -> PinnedEnv {
         PinnedEnv {
             config: self.cfg.clone(),
-            suspension: self.suspension.clone(),
+            suspension: self.plant_config.clone(),
             overrides: overrides.to_vec(),
         }
     }
@@ -260,25 +283,36 @@ impl HalfCarEnv {
         cfg.episode.initial_noise = 0.0;
         cfg.observation.noise = None;
         cfg.randomize = None;
-        let mut env = Self::with_suspension(cfg, self.suspension().clone())?;
+        let mut env = Self::with_plant(cfg, self.plant_config.clone())?;
         Ok(env.reset(Some(0)).0)
     }
 
     /// The left–right mirror image of its observations and actions (see
     /// [`super::mirror_of`]); an error when it has none.
     pub fn mirror(&self) -> Result<super::Mirror, ConfigError> {
-        let v = &self.sim.model().config().vehicle;
         super::mirror_of(
             &self.cfg.id,
             &self.obs_names,
             self.cfg.action.mode,
-            [v.half_track_left, v.half_track_right],
+            self.plant.half_tracks(),
+            self.plant.corners(),
         )
     }
 
-    /// The simulator (true state for oracle controllers, model for LQR design).
-    pub fn simulator(&self) -> &Simulator {
-        &self.sim
+    /// The half car's simulator (true state for oracle controllers, model for LQR design);
+    /// `None` on a full car.
+    pub fn simulator(&self) -> Option<&Simulator> {
+        self.plant.half_car()
+    }
+
+    /// The car being stepped.
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// Struts: 2 (half car) or 4 (full car).
+    pub fn corners(&self) -> usize {
+        self.plant.corners()
     }
 
     /// The current episode's road.
@@ -293,7 +327,7 @@ impl HalfCarEnv {
 
     /// Road heights and rates under the wheels now `([x_gl, x_gr], [ẋ_gl, ẋ_gr])`.
     pub fn road_now(&mut self) -> ([f64; 2], [f64; 2]) {
-        let s = self.road.sample(self.sim.position());
+        let s = self.road.sample(self.plant.position());
         let v = self.episode.speed;
         (s.height, [s.slope[0] * v, s.slope[1] * v])
     }
@@ -430,18 +464,20 @@ impl HalfCarEnv {
         self.manoeuvre = self.episode_manoeuvre(&spec);
         self.episode = spec;
         self.randomize_plant(&spec)?;
-        self.sim.reset();
+        self.plant.reset();
         let sigma = self.cfg.episode.initial_noise;
         if sigma > 0.0 {
             let mut noise = ChaCha8Rng::seed_from_u64(spec.road_seed ^ 0x5eed_1a17_0000_0001);
-            let mut x = self.sim.state().to_vec();
-            let half_track = self.sim.model().config().vehicle.half_track_left;
-            for (k, scale) in [(0, 1.0), (1, 1.0 / half_track), (2, 1.0), (3, 1.0)] {
+            let mut x = self.plant.state().to_vec();
+            // body heave, roll (and pitch), then each wheel's heave
+            let mut scales = self.plant.body_scales();
+            scales.extend(std::iter::repeat_n(1.0, self.plant.corners()));
+            for (k, scale) in scales.into_iter().enumerate() {
                 let z: f64 = StandardNormal.sample(&mut noise);
                 x[k] = sigma * scale * z;
             }
             // finite by construction: a validated σ times a normal draw
-            self.sim
+            self.plant
                 .set_state(&x)
                 .unwrap_or_else(|e| unreachable!("initial noise state rejected: {e}"));
         }
@@ -452,11 +488,10 @@ impl HalfCarEnv {
                 *b = self.draw.noise_scale * n.accel_bias * z;
             }
         }
-        self.metrics = MetricsAccumulator::new(self.cfg.episode.control_dt, self.static_load)
+        self.metrics = MetricsAccumulator::new(self.cfg.episode.control_dt, &self.static_load)
             .with_action_capacity(self.max_steps, self.act_space.dim());
-        self.inputs.force = [0.0; 2];
-        self.command = [0.0; 2];
-        self.inputs.valve_opening.iter_mut().for_each(|o| *o = 1.0);
+        self.plant.clear_inputs();
+        self.command = [0.0; 4];
         self.steps = 0;
         self.over = false;
         self.episode_return = 0.0;
@@ -471,18 +506,14 @@ impl HalfCarEnv {
         self.draw = dr.map_or(EpisodeDraw::default(), |d| d.draw(spec.road_seed));
         let changes = dr.is_some_and(|d| d.changes_plant());
         if changes || self.plant_randomized {
-            let suspension = if changes {
-                self.draw.suspension(&self.suspension)
-            } else {
-                self.suspension.clone()
+            let config = match &self.plant_config {
+                // a full car's `[randomize]` leaves its plant alone (`check_full_car_options`)
+                PlantConfig::Half(s) if changes => PlantConfig::Half(self.draw.suspension(s)),
+                c => c.clone(),
             };
-            let settings = self.sim.settings().clone();
-            let model = HalfCarModel::new(&suspension)?;
-            self.p0 = self
-                .corner_nodes
-                .map_or([0.0; 4], |n| n.map(|j| model.initial_pressure(j)));
-            self.sim = Simulator::new(model, self.cfg.physics, settings)?;
-            self.static_load = suspension.vehicle.static_tyre_loads();
+            self.plant = Plant::new(&config, self.cfg.physics, self.cfg.episode.control_dt)?;
+            self.p0 = initial_pressures(&self.plant, self.corner_nodes.as_deref());
+            self.static_load = self.plant.static_tyre_loads();
             self.plant_randomized = changes;
         }
         Ok(())
@@ -502,7 +533,7 @@ impl HalfCarEnv {
 
     fn write_observation(&mut self, obs: &mut [f32]) {
         let Self {
-            sim,
+            plant,
             road,
             cfg,
             episode,
@@ -513,109 +544,129 @@ impl HalfCarEnv {
             accel_bias,
             draw,
             command,
-            inputs,
             ..
         } = self;
-        let x = sim.state();
-        let s = sim.signals();
-        let pos = sim.position();
+        let pos = plant.position();
         let v = episode.speed;
-        let nq = sim.model().layout().n_q;
-        let p = corner_pressures(*corner_nodes, p0, s);
+        let nq = plant.n_q();
+        let p = corner_pressures(corner_nodes.as_deref(), p0, plant.pressure());
         let mut k = 0;
         let mut put = |value: f64| {
             obs[k] = (value as f32).clamp(-OBS_BOUND, OBS_BOUND);
             k += 1;
         };
         // the travels as the ride-height sensors read them (`sensors` mode with noise)
-        let mut travel = s.travel;
-        match cfg.observation.mode {
-            ObservationMode::Sensors => {
-                let (mut acc_body, mut acc_roll) = (s.acc_body, s.acc_roll);
-                let mut travel_rate = s.travel_rate;
-                let mut roll_rate = x[nq + 1];
-                if let Some(n) = &cfg.observation.noise {
-                    let dt = cfg.episode.control_dt;
-                    // a heave accelerometer at the centre of gravity, and two at the half
-                    // tracks whose difference over the track is the roll acceleration
-                    let sigma = draw.noise_scale * n.accel_density * (0.5 / dt).sqrt();
-                    let v = &sim.model().config().vehicle;
-                    let track = v.half_track_left + v.half_track_right;
-                    let mut e = [0.0; 3];
-                    for (e, b) in e.iter_mut().zip(accel_bias.iter()) {
-                        let z: f64 = StandardNormal.sample(noise_rng);
-                        *e = b + sigma * z;
-                    }
-                    acc_body += e[0];
-                    acc_roll += (e[2] - e[1]) / track;
-                    // ride-height sensors: the travel rounded to their resolution, its rate
-                    // with the noise of a difference of two such readings over one step
-                    let q = draw.noise_scale * n.travel_resolution;
-                    if q > 0.0 {
-                        for i in 0..2 {
-                            let z: f64 = StandardNormal.sample(noise_rng);
-                            travel[i] = (travel[i] / q).round() * q;
-                            travel_rate[i] += q / (6f64.sqrt() * dt) * z;
-                        }
-                    }
-                    // the roll-rate gyro, white like the accelerometers
-                    if n.gyro_density > 0.0 {
-                        let z: f64 = StandardNormal.sample(noise_rng);
-                        roll_rate += draw.noise_scale * n.gyro_density * (0.5 / dt).sqrt() * z;
-                    }
-                }
-                for value in [acc_body / 10.0, acc_roll / 10.0, x[nq], roll_rate] {
+        let mut travel = PerCorner::<f64>::from_slice(plant.travel());
+        let x = plant.state();
+        match &*plant {
+            Plant::Full { sim, .. } => {
+                // sensors only (`check_full_car_options`): the body, then each corner
+                let s = sim.signals();
+                for value in [s.acc_heave / 10.0, s.acc_roll / 10.0, s.acc_pitch / 10.0] {
                     put(value);
                 }
-                for i in 0..2 {
-                    for value in [travel[i] / 0.1, travel_rate[i], p[2 * i], p[2 * i + 1]] {
+                for value in [x[nq], x[nq + 1], x[nq + 2], x[1] / 0.1, x[2] / 0.1] {
+                    put(value);
+                }
+                for i in 0..4 {
+                    for value in [travel[i] / 0.1, s.travel_rate[i], p[2 * i], p[2 * i + 1]] {
                         put(value);
                     }
                 }
             }
-            ObservationMode::FullState => {
-                for value in x.iter().take(4) {
-                    put(value / 0.1);
-                }
-                for value in &x[nq..nq + 4] {
-                    put(*value);
-                }
-                let r = road.sample(pos);
-                for value in [
-                    r.height[0] / 0.1,
-                    r.height[1] / 0.1,
-                    r.slope[0] * v,
-                    r.slope[1] * v,
-                ] {
-                    put(value);
-                }
-                for value in p {
-                    put(value);
+            Plant::Half { sim, .. } => {
+                let s = sim.signals();
+                match cfg.observation.mode {
+                    ObservationMode::Sensors => {
+                        let (mut acc_body, mut acc_roll) = (s.acc_body, s.acc_roll);
+                        let mut travel_rate = s.travel_rate;
+                        let mut roll_rate = x[nq + 1];
+                        if let Some(n) = &cfg.observation.noise {
+                            let dt = cfg.episode.control_dt;
+                            // a heave accelerometer at the centre of gravity, and two at the
+                            // half tracks whose difference over the track is the roll
+                            // acceleration
+                            let sigma = draw.noise_scale * n.accel_density * (0.5 / dt).sqrt();
+                            let v = &sim.model().config().vehicle;
+                            let track = v.half_track_left + v.half_track_right;
+                            let mut e = [0.0; 3];
+                            for (e, b) in e.iter_mut().zip(accel_bias.iter()) {
+                                let z: f64 = StandardNormal.sample(noise_rng);
+                                *e = b + sigma * z;
+                            }
+                            acc_body += e[0];
+                            acc_roll += (e[2] - e[1]) / track;
+                            // ride-height sensors: the travel rounded to their resolution, its
+                            // rate with the noise of a difference of two such readings over
+                            // one step
+                            let q = draw.noise_scale * n.travel_resolution;
+                            if q > 0.0 {
+                                for i in 0..2 {
+                                    let z: f64 = StandardNormal.sample(noise_rng);
+                                    travel[i] = (travel[i] / q).round() * q;
+                                    travel_rate[i] += q / (6f64.sqrt() * dt) * z;
+                                }
+                            }
+                            // the roll-rate gyro, white like the accelerometers
+                            if n.gyro_density > 0.0 {
+                                let z: f64 = StandardNormal.sample(noise_rng);
+                                roll_rate +=
+                                    draw.noise_scale * n.gyro_density * (0.5 / dt).sqrt() * z;
+                            }
+                        }
+                        for value in [acc_body / 10.0, acc_roll / 10.0, x[nq], roll_rate] {
+                            put(value);
+                        }
+                        for i in 0..2 {
+                            for value in [travel[i] / 0.1, travel_rate[i], p[2 * i], p[2 * i + 1]] {
+                                put(value);
+                            }
+                        }
+                    }
+                    ObservationMode::FullState => {
+                        for value in x.iter().take(4) {
+                            put(value / 0.1);
+                        }
+                        for value in &x[nq..nq + 4] {
+                            put(*value);
+                        }
+                        let r = road.sample(pos);
+                        for value in [
+                            r.height[0] / 0.1,
+                            r.height[1] / 0.1,
+                            r.slope[0] * v,
+                            r.slope[1] * v,
+                        ] {
+                            put(value);
+                        }
+                        for value in p.iter() {
+                            put(*value);
+                        }
+                    }
                 }
             }
         }
         if cfg.observation.lateral {
             let dt = cfg.episode.control_dt;
             let a_y = |t: f64| manoeuvre.map_or(0.0, |m| m.lateral_acc(t));
-            let t = sim.time();
+            let t = plant.time();
+            let (left, right) = side_means(&travel);
             for value in [
                 a_y(t) / 10.0,
                 (a_y(t) - a_y(t - dt)) / dt / 10.0,
                 x[1] / 0.1,
-                (travel[0] - travel[1]) / 0.2,
+                (left - right) / 0.2,
             ] {
                 put(value);
             }
         }
         if cfg.observation.actuator {
             let fmax = cfg.action.max_force;
-            for value in [
-                inputs.force[0] / fmax,
-                inputs.force[1] / fmax,
-                command[0] / fmax,
-                command[1] / fmax,
-            ] {
-                put(value);
+            for f in plant.acting_force() {
+                put(f / fmax);
+            }
+            for c in &command[..plant.corners()] {
+                put(c / fmax);
             }
         }
         for d in &cfg.observation.preview {
@@ -626,16 +677,26 @@ impl HalfCarEnv {
     }
 
     fn info(&self, action_clipped: bool, reason: Option<&'static str>) -> Info {
-        let s = self.sim.signals();
+        let plant = &self.plant;
+        let tyre_load = PerCorner::from_slice(plant.tyre_load());
+        let mut contact = PerCorner::zeros(tyre_load.len());
+        for (c, f) in contact.iter_mut().zip(tyre_load.iter()) {
+            *c = *f > 0.0;
+        }
         Info {
             acc_w: 0.0,
             roll_acc_w: 0.0,
-            travel: s.travel,
-            tyre_load: s.tyre_load,
-            contact: [s.tyre_load[0] > 0.0, s.tyre_load[1] > 0.0],
-            cavitated_nodes: s.cavitated_nodes,
-            corner_pressure: corner_pressures(self.corner_nodes, &self.p0, s),
-            force: s.force,
+            pitch_acc_w: 0.0,
+            travel: PerCorner::from_slice(plant.travel()),
+            tyre_load,
+            contact,
+            cavitated_nodes: plant.cavitated_nodes(),
+            corner_pressure: corner_pressures(
+                self.corner_nodes.as_deref(),
+                &self.p0,
+                plant.pressure(),
+            ),
+            force: PerCorner::from_slice(plant.force()),
             action_clipped,
             reason,
             episode: None,
@@ -648,17 +709,100 @@ impl HalfCarEnv {
     }
 }
 
-/// Strut-cylinder chamber pressures relative to equilibrium [MPa] (0 without HIS).
-fn corner_pressures(nodes: Option<[usize; 4]>, p0: &[f64; 4], s: &Signals) -> [f64; 4] {
+/// Strut-cylinder chamber pressures relative to equilibrium [MPa], `[lower, upper]` per
+/// corner (0 without HIS).
+fn corner_pressures(nodes: Option<&[usize]>, p0: &[f64], pressure: &[f64]) -> PerCorner<f64, 8> {
+    let mut out = PerCorner::zeros(p0.len());
+    if let Some(nodes) = nodes {
+        for ((o, &j), p0) in out.iter_mut().zip(nodes).zip(p0) {
+            *o = (pressure[j] - p0) * 1e-6;
+        }
+    }
+    out
+}
+
+/// The equilibrium pressures of the strut chambers `nodes` (zeros, two per corner, without).
+fn initial_pressures(plant: &Plant, nodes: Option<&[usize]>) -> Vec<f64> {
     match nodes {
-        Some(nodes) => std::array::from_fn(|i| (s.pressure[nodes[i]] - p0[i]) * 1e-6),
-        None => [0.0; 4],
+        Some(nodes) => nodes.iter().map(|&j| plant.initial_pressure(j)).collect(),
+        None => vec![0.0; 2 * plant.corners()],
     }
 }
 
-/// Observation entry names (with their scaling) for a configuration.
-pub fn observation_names(cfg: &EnvConfig) -> Vec<String> {
+/// The means of the left (even) and right (odd) corners' values.
+fn side_means(v: &[f64]) -> (f64, f64) {
+    let per_side = 0.5 * v.len() as f64;
+    let mean = |start: usize| v.iter().skip(start).step_by(2).sum::<f64>() / per_side;
+    (mean(0), mean(1))
+}
+
+/// What the full car's environment does not have yet, refused by name: the full-state
+/// observation, sensor noise and a randomised plant.
+fn check_full_car_options(cfg: &EnvConfig) -> Result<(), ConfigError> {
+    let refuse = |field: &str, accepted: &'static str| ConfigError::OutOfRange {
+        field: field.into(),
+        value: 0.0,
+        accepted,
+    };
+    if cfg.observation.mode != ObservationMode::Sensors {
+        return Err(refuse(
+            "observation.mode",
+            "sensors (the full car has no full_state observation)",
+        ));
+    }
+    if cfg.observation.noise.is_some() {
+        return Err(refuse(
+            "observation.noise",
+            "absent (the full car has no sensor-noise model yet)",
+        ));
+    }
+    if cfg.randomize.as_ref().is_some_and(|d| d.changes_plant()) {
+        return Err(refuse(
+            "randomize",
+            "speed, classes and lag only on the full car (no payload or fluid temperature)",
+        ));
+    }
+    Ok(())
+}
+
+/// The full car's corners as named in its observation entries, in corner order.
+const FULL_CAR_CORNERS: [&str; 4] = ["front left", "front right", "rear left", "rear right"];
+
+/// Observation entry names (with their scaling) for a configuration on a car of `corners`
+/// struts (2: half car, 4: full car).
+pub fn observation_names(cfg: &EnvConfig, corners: usize) -> Vec<String> {
+    let sides: &[&str] = if corners == 4 {
+        &FULL_CAR_CORNERS
+    } else {
+        &["left", "right"]
+    };
     let mut names: Vec<String> = match cfg.observation.mode {
+        ObservationMode::Sensors if corners == 4 => {
+            let mut names: Vec<String> = [
+                "body: heave acc /10 [m/s2]",
+                "body: roll acc /10 [rad/s2]",
+                "body: pitch acc /10 [rad/s2]",
+                "body: heave rate [m/s]",
+                "body: roll rate [rad/s]",
+                "body: pitch rate [rad/s]",
+                "body: roll /0.1 [rad]",
+                "body: pitch /0.1 [rad]",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+            for c in sides {
+                for what in [
+                    "travel /0.1 [m]",
+                    "travel rate [m/s]",
+                    "lower chamber dp [MPa]",
+                    "upper chamber dp [MPa]",
+                ] {
+                    names.push(format!("{c}: {what}"));
+                }
+            }
+            names
+        }
         ObservationMode::Sensors => [
             "body: heave acc /10 [m/s2]",
             "body: roll acc /10 [rad/s2]",
@@ -709,13 +853,10 @@ pub fn observation_names(cfg: &EnvConfig) -> Vec<String> {
         }
     }
     if cfg.observation.actuator {
-        for n in [
-            "actuator: left force /Fmax [-]",
-            "actuator: right force /Fmax [-]",
-            "actuator: left command /Fmax [-]",
-            "actuator: right command /Fmax [-]",
-        ] {
-            names.push(n.to_string());
+        for what in ["force", "command"] {
+            for c in sides {
+                names.push(format!("actuator: {c} {what} /Fmax [-]"));
+            }
         }
     }
     for d in &cfg.observation.preview {
@@ -763,7 +904,8 @@ impl Env for HalfCarEnv {
         let clipped = action.iter().any(|a| a.abs() > 1.0);
         let a = |i: usize| f64::from(action[i].clamp(-1.0, 1.0));
         let dt = self.cfg.episode.control_dt;
-        let previous_force = self.inputs.force;
+        let corners = self.plant.corners();
+        let previous_force = PerCorner::<f64>::from_slice(self.plant.acting_force());
         let lag = self.draw.lag.or(self.cfg.action.lag);
         // the share of the way to its target an actuator moves in one step
         let follow = lag.map_or(1.0, |tau| 1.0 - (-dt / tau).exp());
@@ -771,24 +913,25 @@ impl Env for HalfCarEnv {
         match self.cfg.action.mode {
             ActionMode::Active => {
                 let max_step = self.cfg.action.rate_limit.map(|r| r * dt);
-                for i in 0..2 {
+                let forces = self.plant.force_mut();
+                for (i, force) in forces.iter_mut().enumerate() {
                     let command = a(i) * self.cfg.action.max_force;
                     let target = if latency { self.command[i] } else { command };
                     self.command[i] = command;
-                    let f = self.inputs.force[i];
+                    let f = *force;
                     // exactly the target without a lag or rate limit
                     let moved = match lag {
                         Some(_) => f + (target - f) * follow,
                         None => target,
                     };
-                    self.inputs.force[i] = match max_step {
+                    *force = match max_step {
                         Some(m) => f + (moved - f).clamp(-m, m),
                         None => moved,
                     };
                 }
             }
             ActionMode::SemiActive => {
-                for (i, o) in self.inputs.valve_opening.iter_mut().enumerate() {
+                for (i, o) in self.plant.valve_opening_mut().iter_mut().enumerate() {
                     let lo = self.min_opening[i];
                     let target = lo + 0.5 * (a(i) + 1.0) * (1.0 - lo);
                     *o = match lag {
@@ -800,10 +943,11 @@ impl Env for HalfCarEnv {
         }
         self.steps += 1;
         let speed = self.episode.speed;
-        self.inputs.lateral_acc = self
+        let a_y = self
             .manoeuvre
-            .map_or(0.0, |m| m.lateral_acc(self.sim.time()));
-        if self.sim.step(&self.inputs, &mut self.road, speed).is_err() {
+            .map_or(0.0, |m| m.lateral_acc(self.plant.time()));
+        self.plant.set_lateral_acc(a_y);
+        if self.plant.step(&mut self.road, speed).is_err() {
             self.over = true;
             self.write_observation(obs);
             let reward = -self.remaining_charge(0.0);
@@ -817,26 +961,29 @@ impl Env for HalfCarEnv {
                 info,
             });
         }
-        let signals = self.sim.signals();
-        let x = self.sim.state();
         // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
-        let (acc_w, roll_w) = self.metrics.push([x[0], x[1], x[2], x[3]], signals);
+        let weighted = self.metrics.push(&self.plant.sample());
         self.metrics.push_action((0..n).map(a));
         let w = &self.cfg.reward;
-        let mut cost = w.w_acc * acc_w * acc_w
-            + w.w_roll * (w.k_rx * roll_w).powi(2)
-            + w.w_roll_angle * x[1] * x[1];
-        for i in 0..2 {
-            let tyre = (signals.tyre_load[i] - self.static_load[i]) / self.static_load[i];
-            let u = self.inputs.force[i] / self.cfg.action.max_force;
-            let du = (self.inputs.force[i] - previous_force[i]) / self.cfg.action.max_force;
-            cost += w.w_travel * signals.travel[i].powi(2) + w.w_tyre * tyre * tyre;
+        let roll = self.plant.state()[1];
+        let mut cost = w.w_acc * weighted.heave * weighted.heave
+            + w.w_roll * (w.k_rx * weighted.roll).powi(2)
+            + w.w_roll_angle * roll * roll;
+        if corners == 4 {
+            cost += w.w_roll * (K_RY * weighted.pitch).powi(2);
+        }
+        let (travel, tyre_load) = (self.plant.travel(), self.plant.tyre_load());
+        let force = self.plant.acting_force();
+        for i in 0..corners {
+            let tyre = (tyre_load[i] - self.static_load[i]) / self.static_load[i];
+            let u = force[i] / self.cfg.action.max_force;
+            let du = (force[i] - previous_force[i]) / self.cfg.action.max_force;
+            cost += w.w_travel * travel[i].powi(2) + w.w_tyre * tyre * tyre;
             if self.cfg.action.mode == ActionMode::Active {
                 cost += w.w_force * u * u + w.w_rate * du * du;
             }
         }
-        let terminated = signals
-            .travel
+        let terminated = travel
             .iter()
             .any(|s| s.abs() > self.cfg.episode.travel_limit);
         let reward = -w.scale * cost
@@ -850,8 +997,9 @@ impl Env for HalfCarEnv {
         self.over = terminated || truncated;
         self.write_observation(obs);
         let mut info = self.info(clipped, terminated.then_some("travel limit"));
-        info.acc_w = acc_w;
-        info.roll_acc_w = roll_w;
+        info.acc_w = weighted.heave;
+        info.roll_acc_w = weighted.roll;
+        info.pitch_acc_w = weighted.pitch;
         if self.over {
             info.episode = Some(self.summary());
         }

@@ -116,8 +116,9 @@ fn observation_mirror(names: &[String]) -> Result<SignedPermutation, String> {
     Ok(SignedPermutation { source, sign })
 }
 
-/// The mirror of an environment with observation entries `names`, actions of `mode` and
-/// half tracks `half_tracks` [m] (left, right); `env` names it in the error. Semi-active
+/// The mirror of an environment with observation entries `names`, actions of `mode`, half
+/// tracks `half_tracks` [m] (left, right) and `corners` struts (their forces in corner order,
+/// left at the even indices); `env` names it in the error. Semi-active
 /// valve openings have no mirror map (their valves' sides are the layout's), and a car whose
 /// half tracks differ has no mirror image.
 pub fn mirror_of(
@@ -125,6 +126,7 @@ pub fn mirror_of(
     names: &[String],
     mode: ActionMode,
     half_tracks: [f64; 2],
+    corners: usize,
 ) -> Result<Mirror, ConfigError> {
     let refuse = |reason: String| ConfigError::NoMirror {
         env: env.into(),
@@ -138,8 +140,8 @@ pub fn mirror_of(
     }
     let action = match mode {
         ActionMode::Active => SignedPermutation {
-            source: vec![1, 0],
-            sign: vec![1.0, 1.0],
+            source: (0..corners).map(|i| i ^ 1).collect(),
+            sign: vec![1.0; corners],
         },
         ActionMode::SemiActive => {
             return Err(refuse(
@@ -162,7 +164,14 @@ mod tests {
     fn mirror_for(id: &str, set: &[&str]) -> Mirror {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let cfg = env_config(id, &set).expect("env");
-        mirror_of(id, &observation_names(&cfg), cfg.action.mode, [1.0, 1.0]).expect("mirror")
+        mirror_of(
+            id,
+            &observation_names(&cfg, 2),
+            cfg.action.mode,
+            [1.0, 1.0],
+            2,
+        )
+        .expect("mirror")
     }
 
     #[test]
@@ -202,12 +211,12 @@ mod tests {
     #[test]
     fn an_asymmetric_car_or_valve_actions_have_no_mirror() {
         let names = vec!["body: heave acc /10 [m/s2]".to_string()];
-        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 0.9]).unwrap_err();
+        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 0.9], 2).unwrap_err();
         assert!(e.to_string().contains("half tracks"), "{e}");
-        let e = mirror_of("X", &names, ActionMode::SemiActive, [1.0, 1.0]).unwrap_err();
+        let e = mirror_of("X", &names, ActionMode::SemiActive, [1.0, 1.0], 2).unwrap_err();
         assert!(e.to_string().contains("semi-active"), "{e}");
         let names = vec!["left: travel".to_string()];
-        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 1.0]).unwrap_err();
+        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 1.0], 2).unwrap_err();
         assert!(e.to_string().contains("no mirror entry"), "{e}");
     }
 

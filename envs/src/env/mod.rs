@@ -9,6 +9,7 @@ pub use config::{
 pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
 pub use pinned::PinnedEnv;
+pub use plant::{Plant, PlantConfig, K_RY};
 pub use randomize::{
     is_vg15_at_40c, vg15_at, EpisodeDraw, Randomization, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,
     VG15_AT_40C,
@@ -23,12 +24,14 @@ mod config;
 mod half_car_env;
 mod mirror;
 mod pinned;
+mod plant;
 mod randomize;
 mod registry;
 mod spaces;
 mod vector;
 mod wrappers;
 
+use crate::corners::PerCorner;
 use crate::metrics::Metrics;
 
 /// The environment contract (Gymnasium's `Env`, allocation-free at its core).
@@ -102,18 +105,21 @@ pub struct Info {
     pub acc_w: f64,
     /// We-weighted roll acceleration [rad/s²].
     pub roll_acc_w: f64,
-    /// Strut travels [m].
-    pub travel: [f64; 2],
-    /// Tyre loads [N].
-    pub tyre_load: [f64; 2],
+    /// We-weighted pitch acceleration [rad/s²] (0 on the half car).
+    pub pitch_acc_w: f64,
+    /// Strut travels [m], per corner (half car `[l, r]`, full car `[fl, fr, rl, rr]`).
+    pub travel: PerCorner<f64>,
+    /// Tyre loads [N], per corner.
+    pub tyre_load: PerCorner<f64>,
     /// Whether each tyre touches the road.
-    pub contact: [bool; 2],
+    pub contact: PerCorner<bool>,
     /// Number of cavitated fluid nodes.
     pub cavitated_nodes: usize,
-    /// Strut-cylinder chamber pressures relative to equilibrium [MPa].
-    pub corner_pressure: [f64; 4],
-    /// Active forces applied [N].
-    pub force: [f64; 2],
+    /// Strut-cylinder chamber pressures relative to equilibrium [MPa], `[lower, upper]` per
+    /// corner.
+    pub corner_pressure: PerCorner<f64, 8>,
+    /// Active forces applied [N], per corner.
+    pub force: PerCorner<f64>,
     /// The action was outside `[-1, 1]` and was clipped.
     pub action_clipped: bool,
     /// Why the episode terminated, if it did.

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::EnvConfig;
-use crate::physics::SuspensionConfig;
+use super::plant::PlantConfig;
 
 /// A complete, rebuildable environment description.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -14,8 +14,8 @@ use crate::physics::SuspensionConfig;
 pub struct PinnedEnv {
     /// The resolved environment configuration.
     pub config: EnvConfig,
-    /// The suspension's contents at training time.
-    pub suspension: SuspensionConfig,
+    /// The suspension's contents at training time (a half car's, or a full car's).
+    pub suspension: PlantConfig,
     /// The `key=value` overrides on the registered id that gave `config` (a record only).
     #[serde(default)]
     pub overrides: Vec<String>,

@@ -35,6 +35,14 @@ const ENVS: &[(&str, &str)] = &[
         "Passive-Active-v0",
         include_str!("../../presets/envs/Passive-Active-v0.toml"),
     ),
+    (
+        "FullCar-Passive-Active-v0",
+        include_str!("../../presets/envs/FullCar-Passive-Active-v0.toml"),
+    ),
+    (
+        "FullCar-HisClassic-Active-v0",
+        include_str!("../../presets/envs/FullCar-HisClassic-Active-v0.toml"),
+    ),
 ];
 
 /// The registered ids.

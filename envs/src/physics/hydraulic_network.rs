@@ -704,6 +704,33 @@ fn check_valve(i: usize, v: &ValveConfig, inertance: bool) -> Result<(), ConfigE
 type CylindersAndChambers = (Vec<Cylinder>, Vec<(usize, usize, f64)>);
 
 impl HydraulicNetwork {
+    /// Chamber nodes of the strut cylinders, two per strut in strut order `[lower, upper]`,
+    /// if each of the `struts` struts carries a cylinder.
+    pub fn strut_chamber_nodes(&self, struts: usize) -> Option<Vec<usize>> {
+        let mut nodes = vec![None; 2 * struts];
+        for (c, cyl) in self.cylinders.iter().enumerate() {
+            if let Mount::Strut(corner) = cyl.mount {
+                for &(node, cc, area) in &self.chambers {
+                    if cc == c {
+                        nodes[2 * corner + usize::from(area < 0.0)] = Some(node);
+                    }
+                }
+            }
+        }
+        nodes.into_iter().collect()
+    }
+
+    /// Smallest opening of each drivable valve, in valve order [–].
+    pub fn valve_min_openings(&self) -> Vec<f64> {
+        let mut out = vec![1.0; self.n_valves];
+        for p in &self.pipes {
+            if let Some((i, v)) = &p.valve {
+                out[*i] = v.min_opening;
+            }
+        }
+        out
+    }
+
     /// Static net force on each cylinder's piston [N] at the initial pressures:
     /// `Σ dV/dd (p₀ − p_atm)`.
     pub fn static_cylinder_forces(&self) -> Vec<f64> {

@@ -219,18 +219,8 @@ impl HalfCarModel {
     /// Chamber nodes of the strut cylinders `[left lower, left upper, right lower, right
     /// upper]`, if both struts carry a cylinder.
     pub fn strut_chamber_nodes(&self) -> Option<[usize; 4]> {
-        let net = self.network.as_ref()?;
-        let mut nodes = [None; 4];
-        for (c, cyl) in net.cylinders.iter().enumerate() {
-            if let super::hydraulic_network::Mount::Strut(side) = cyl.mount {
-                for &(node, cc, area) in &net.chambers {
-                    if cc == c {
-                        nodes[2 * side + usize::from(area < 0.0)] = Some(node);
-                    }
-                }
-            }
-        }
-        Some([nodes[0]?, nodes[1]?, nodes[2]?, nodes[3]?])
+        let nodes = self.network.as_ref()?.strut_chamber_nodes(2)?;
+        Some([nodes[0], nodes[1], nodes[2], nodes[3]])
     }
 
     /// Initial (equilibrium) pressure of node `j` [Pa].
@@ -240,16 +230,9 @@ impl HalfCarModel {
 
     /// Smallest opening of each drivable valve, in valve order [–].
     pub fn valve_min_openings(&self) -> Vec<f64> {
-        let Some(net) = &self.network else {
-            return Vec::new();
-        };
-        let mut out = vec![1.0; net.n_valves];
-        for p in &net.pipes {
-            if let Some((i, v)) = &p.valve {
-                out[*i] = v.min_opening;
-            }
-        }
-        out
+        self.network
+            .as_ref()
+            .map_or(Vec::new(), |n| n.valve_min_openings())
     }
 
     /// Number of closed fluid circuits.

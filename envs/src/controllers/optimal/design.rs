@@ -68,6 +68,9 @@ pub enum DesignError {
     /// Only active forces can be state feedback.
     #[error("{0} needs an active-force environment (action.mode = active)")]
     NotActive(&'static str),
+    /// The design model is the half car's.
+    #[error(transparent)]
+    HalfCar(#[from] crate::controllers::HalfCarOnly),
     /// A Riccati or Lyapunov equation did not solve.
     #[error(transparent)]
     Riccati(#[from] RiccatiError),
@@ -249,13 +252,13 @@ impl DesignModel {
         if cfg.action.mode != ActionMode::Active {
             return Err(DesignError::NotActive("an optimal controller"));
         }
-        let model = env.simulator().model();
+        let model = crate::controllers::half_car(env, "an optimal controller")?.model();
         let lin = model.linear_model();
         let lay = model.layout().clone();
         let (n, nq) = (lin.a.nrows(), lay.n_q);
         let road = road_model(env);
         let nr = road.a.nrows();
-        let lateral = lateral_load(env);
+        let lateral = lateral_load(env, model.config().vehicle.gravity);
         let m0 = n + nr + usize::from(lateral.is_some());
         let (nk, ne) = (wk.a.nrows(), we.a.nrows());
         let m = m0 + nk + ne;
@@ -721,9 +724,8 @@ struct Augmented {
 /// manoeuvres, as a Gauss–Markov process `ȧ_y = −λ a_y + σ √(2λ) w`: the mean of the drawn
 /// peak `g` range (or the steady `lateral_g`) times √(share of episodes that turn) — a
 /// judgement of its size, not a model of a manoeuvre's shape. `None`: no lateral load.
-fn lateral_load(env: &HalfCarEnv) -> Option<f64> {
+fn lateral_load(env: &HalfCarEnv, g: f64) -> Option<f64> {
     let r = &env.config().road;
-    let g = env.simulator().model().config().vehicle.gravity;
     let sigma = match r.kind {
         RoadKind::Cornering | RoadKind::Fishhook => g * r.lateral_g,
         RoadKind::Road if r.manoeuvre_probability > 0.0 => {

@@ -54,7 +54,7 @@ impl H2 {
         penalties: Penalties,
     ) -> Result<Self, DesignError> {
         let (n, m) = (design.blocks.n, design.blocks.m);
-        let model = env.simulator().model();
+        let model = crate::controllers::half_car(env, "h2")?.model();
         let nq = model.layout().n_q;
         let scales = model.error_scales();
         let rows = 2 * nq + 2;
@@ -75,7 +75,7 @@ impl H2 {
             sigma,
         };
         Ok(Self {
-            feedback: Feedback::new(design, gain, &measurement, &model_error(env))?,
+            feedback: Feedback::new(design, gain, &measurement, &model_error(env)?)?,
             x_eq: model.equilibrium(),
             delta: DVector::zeros(n),
             n_q: nq,

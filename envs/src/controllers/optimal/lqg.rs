@@ -18,7 +18,7 @@ use nalgebra::DMatrix;
 
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
-use crate::controllers::{Controller, PlantView};
+use crate::controllers::{half_car, Controller, HalfCarOnly, PlantView};
 use crate::env::{HalfCarEnv, ObservationMode};
 
 /// Sensor noise of the observation entries, per sample.
@@ -108,9 +108,9 @@ impl Lqg {
         gain: DMatrix<f64>,
         noise: SensorNoise,
     ) -> Result<Self, DesignError> {
-        let (entries, measurement) = observation_model(env, design, noise);
+        let (entries, measurement) = observation_model(env, design, noise)?;
         Ok(Self {
-            feedback: Feedback::new(design, gain, &measurement, &model_error(env))?,
+            feedback: Feedback::new(design, gain, &measurement, &model_error(env)?)?,
             entries,
         })
     }
@@ -118,10 +118,10 @@ impl Lqg {
 
 /// The filters' process noise for the nonlinear plant's departure from the design model:
 /// [`MODEL_ERROR_ACC`] over one step on every plant velocity `(state, σ)`.
-pub(crate) fn model_error(env: &HalfCarEnv) -> Vec<(usize, f64)> {
-    let nq = env.simulator().model().layout().n_q;
+pub(crate) fn model_error(env: &HalfCarEnv) -> Result<Vec<(usize, f64)>, HalfCarOnly> {
+    let nq = half_car(env, "a Kalman filter")?.model().layout().n_q;
     let dt = env.config().episode.control_dt;
-    (nq..2 * nq).map(|i| (i, MODEL_ERROR_ACC * dt)).collect()
+    Ok((nq..2 * nq).map(|i| (i, MODEL_ERROR_ACC * dt)).collect())
 }
 
 /// The observation entries the filter reads and their measurement model: every entry of the
@@ -131,8 +131,8 @@ fn observation_model(
     env: &HalfCarEnv,
     design: &DesignModel,
     noise: SensorNoise,
-) -> (Vec<usize>, Measurement) {
-    let model = env.simulator().model();
+) -> Result<(Vec<usize>, Measurement), HalfCarOnly> {
+    let model = half_car(env, "lqg")?.model();
     let lin = model.linear_model();
     let nq = model.layout().n_q;
     let (n, nr, m) = (design.blocks.n, design.blocks.nr, design.blocks.m);
@@ -262,7 +262,7 @@ fn observation_model(
         d: DMatrix::from_fn(p, 2, |r, k| d_rows[r][k]),
         sigma,
     };
-    (entries, measurement)
+    Ok((entries, measurement))
 }
 
 impl Lqg {

@@ -228,6 +228,29 @@ impl FullCarModel {
         self.network.as_ref().map_or(0, |n| n.n_valves)
     }
 
+    /// Chamber nodes of the strut cylinders, `[lower, upper]` per corner in corner order, if
+    /// every strut carries a cylinder.
+    pub fn strut_chamber_nodes(&self) -> Option<Vec<usize>> {
+        self.network.as_ref()?.strut_chamber_nodes(4)
+    }
+
+    /// Initial (equilibrium) pressure of node `j` [Pa absolute].
+    pub fn initial_pressure(&self, j: usize) -> f64 {
+        self.network.as_ref().map_or(0.0, |n| n.nodes[j].p0)
+    }
+
+    /// Smallest opening of each drivable valve, in valve order [–].
+    pub fn valve_min_openings(&self) -> Vec<f64> {
+        self.network
+            .as_ref()
+            .map_or(Vec::new(), |n| n.valve_min_openings())
+    }
+
+    /// Static tyre loads [N], in corner order.
+    pub fn static_tyre_loads(&self) -> [f64; 4] {
+        self.static_tyre
+    }
+
     /// Human-readable names of the state entries, in state order.
     pub fn state_names(&self) -> Vec<String> {
         let mut q: Vec<String> = ["z", "theta", "phi"].map(String::from).to_vec();

@@ -167,6 +167,28 @@ impl FullCarSimulator {
         Ok(sim)
     }
 
+    /// Back to static equilibrium at time 0, position 0.
+    pub fn reset(&mut self) {
+        let x = self.model.equilibrium();
+        self.x.copy_from_slice(&x);
+        self.exp_level = 0;
+        self.t = 0.0;
+        self.position = 0.0;
+        self.taken = (0, 0);
+        let (inputs, road) = (FullInputs::default(), CornerRoad::default());
+        self.refresh_signals(&inputs, &road);
+    }
+
+    /// Simulation time [s].
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Distance travelled by the front axle [m].
+    pub fn position(&self) -> f64 {
+        self.position
+    }
+
     /// The model being stepped.
     pub fn model(&self) -> &FullCarModel {
         &self.model
