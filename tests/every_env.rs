@@ -166,9 +166,17 @@ fn shipped_checkpoints_and_configs_are_found_from_outside_the_checkout() {
                 &out,
             ],
         );
-        // `simulate` runs a policy on its pinned env's observation, whatever the suspension
+        // `simulate` runs a policy on its pinned env's observation, whatever the half car's
+        // suspension (a full car's policy is refused by name, as in the test above)
         let out = dir.join("simulate").join(run).display().to_string();
-        simulate_in(dir, &format!("policy:{shipped}/policy.json"), &out);
+        let policy = format!("policy:{shipped}/policy.json");
+        if run.contains("full-car") {
+            let args = ["simulate", "--controller", &policy, "--out", &out];
+            let o = hisrl_run(dir, &args);
+            assert_eq!(o.status.code(), Some(2), "{run}");
+        } else {
+            simulate_in(dir, &policy, &out);
+        }
     }
     let out = dir.join("paper").display().to_string();
     hisrl_in(dir, &["paper", "--out", &out, "--json"]);

@@ -4,6 +4,7 @@
 //! dicts batched the same way — so that it equals what `gymnasium.vector.SyncVectorEnv`
 //! builds from the single-env dicts. The end-of-episode summary goes under `episode_metrics`,
 //! leaving `episode` to Gymnasium's `RecordEpisodeStatistics` (and SB3's `Monitor`).
+use hisrl_envs::corners::PerCorner;
 use hisrl_envs::env::{EpisodeSummary, Info};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -31,6 +32,9 @@ pub fn single<'py>(py: Python<'py>, info: &Info) -> PyResult<Bound<'py, PyDict>>
     let d = PyDict::new(py);
     d.set_item("acc_w", info.acc_w)?;
     d.set_item("roll_acc_w", info.roll_acc_w)?;
+    if info.travel.len() == 4 {
+        d.set_item("pitch_acc_w", info.pitch_acc_w)?;
+    }
     d.set_item("travel", PyArray1::from_slice(py, &info.travel))?;
     d.set_item("tyre_load", PyArray1::from_slice(py, &info.tyre_load))?;
     d.set_item("contact", PyArray1::from_slice(py, &info.contact))?;
@@ -79,15 +83,24 @@ fn put<'py, T: numpy::Element + Copy>(
     d.set_item(format!("_{key}"), PyArray1::from_slice(py, mask))
 }
 
-/// Sets `key` to the `[n × W]` rows and `_key` to `mask`.
-fn put_rows<'py, T: numpy::Element + Copy, const W: usize>(
+/// Sets `key` to the `[n × W]` rows (`W` the widest: an absent environment's row is zeros) and
+/// `_key` to `mask`.
+fn put_rows<'py, T: numpy::Element + Copy + Default, const N: usize>(
     d: &Bound<'py, PyDict>,
     key: &str,
-    rows: Vec<[T; W]>,
+    rows: Vec<PerCorner<T, N>>,
     mask: &[bool],
 ) -> PyResult<()> {
     let py = d.py();
-    let rows: Vec<Vec<T>> = rows.into_iter().map(|r| r.to_vec()).collect();
+    let width = rows.iter().map(|r| r.len()).max().unwrap_or(0);
+    let rows: Vec<Vec<T>> = rows
+        .iter()
+        .map(|r| {
+            let mut row = r.to_vec();
+            row.resize(width, T::default());
+            row
+        })
+        .collect();
     let array = PyArray2::from_vec2(py, &rows).map_err(|e| {
         pyo3::exceptions::PyRuntimeError::new_err(format!("batched info `{key}`: {e}"))
     })?;
@@ -113,6 +126,11 @@ pub fn batched<'py>(
         column(infos, present, |i| i.roll_acc_w),
         present,
     )?;
+    // the full car's pitch, as its single-env dicts carry it
+    if infos.iter().any(|i| i.travel.len() == 4) {
+        let pitch = column(infos, present, |i| i.pitch_acc_w);
+        put(&d, "pitch_acc_w", pitch, present)?;
+    }
     put_rows(&d, "travel", column(infos, present, |i| i.travel), present)?;
     put_rows(
         &d,

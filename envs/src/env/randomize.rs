@@ -162,6 +162,14 @@ impl Randomization {
         range("lag", self.lag, 1e-4, 1.0, "1e-4 to 1 s")?;
         range("noise_scale", self.noise_scale, 0.0, 10.0, "0 to 10")?;
         if self.changes_plant() {
+            if crate::presets::is_full_car(&cfg.suspension) {
+                return Err(ConfigError::OutOfRange {
+                    field: "randomize".into(),
+                    value: 0.0,
+                    accepted: "speed, classes and lag only on the full car (no payload or \
+                               fluid temperature)",
+                });
+            }
             // the plant of every corner of the ranges builds (a payload can push a user
             // suspension past its limits): refused here, not at a reset
             let nominal = crate::presets::suspension(&cfg.suspension)?;
