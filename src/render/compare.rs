@@ -4,6 +4,9 @@ use std::path::{Path, PathBuf};
 
 use hisrl_envs::scenario::TrajectoryRow;
 use hisrl_study::compare::{CompareReport, KEY_METRICS};
+
+/// The full car's We-weighted pitch, reported after the key metrics where it exists.
+const PITCH_METRIC: &str = "rms_pitch_acc_w";
 use hisrl_study::controllers::PASSIVE_CAR;
 use hisrl_study::scenarios::SCENARIOS;
 use hisrl_study::stats::Stat;
@@ -51,7 +54,13 @@ pub fn markdown(r: &CompareReport) -> String {
         labels.join(" | "),
         "---|".repeat(labels.len())
     );
-    for key in KEY_METRICS {
+    // the full car's pitch beside them, where it was measured
+    let pitch = r.controllers[&r.reference].contains_key(PITCH_METRIC);
+    let keys = KEY_METRICS
+        .iter()
+        .copied()
+        .chain(pitch.then_some(PITCH_METRIC));
+    for key in keys {
         s += &format!("| `{key}` |");
         for l in labels {
             let Some(st) = r.controllers[l].get(key) else {

@@ -17,6 +17,18 @@ use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
 use crate::controllers::{self, ControllerName};
 use crate::StudyError;
 
+/// The refusal of a full car (`what` names it): `simulate` runs the half car.
+fn refuse_full_car(suspension: &str, what: &str) -> Result<(), StudyError> {
+    if !presets::is_full_car(suspension) {
+        return Ok(());
+    }
+    Err(HalfCarOnly {
+        controller: "simulate (the full car's scenarios: `hisrl full-car`)",
+        env: what.to_string(),
+    }
+    .into())
+}
+
 /// What to simulate.
 #[derive(Clone, Debug)]
 pub struct SimulateSpec {
@@ -161,6 +173,7 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
                         file.env_id
                     ));
                     let cfg = env_config(&file.env_id, &[])?;
+                    refuse_full_car(&cfg.suspension, &cfg.id)?;
                     let suspension = presets::suspension(&cfg.suspension)?;
                     Some((cfg, suspension))
                 }
@@ -169,7 +182,10 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
         _ => None,
     };
     let suspension = match (&spec.suspension, &base) {
-        (Some(name), _) => presets::suspension(name)?,
+        (Some(name), _) => {
+            refuse_full_car(name, name)?;
+            presets::suspension(name)?
+        }
         (None, Some((_, s))) => s.clone(),
         (None, None) => presets::suspension(DEFAULT_SUSPENSION)?,
     };

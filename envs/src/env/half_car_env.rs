@@ -185,11 +185,9 @@ impl HalfCarEnv {
             ActionMode::Active => corners,
             ActionMode::SemiActive => {
                 if plant.n_valves() == 0 {
-                    return Err(ConfigError::OutOfRange {
-                        field: "action.mode".into(),
-                        value: 0.0,
-                        accepted:
-                            "semi_active needs a suspension with valves (e.g. his-paper-valves)",
+                    return Err(ConfigError::Needs {
+                        field: "action.mode = \"semi_active\"".into(),
+                        needs: "a suspension with valves (e.g. the half car's his-paper-valves)",
                     });
                 }
                 plant.n_valves()
@@ -739,28 +737,24 @@ fn side_means(v: &[f64]) -> (f64, f64) {
 /// What the full car's environment does not have yet, refused by name: the full-state
 /// observation, sensor noise and a randomised plant.
 fn check_full_car_options(cfg: &EnvConfig) -> Result<(), ConfigError> {
-    let refuse = |field: &str, accepted: &'static str| ConfigError::OutOfRange {
+    let refuse = |field: &str, needs: &'static str| ConfigError::Needs {
         field: field.into(),
-        value: 0.0,
-        accepted,
+        needs,
     };
     if cfg.observation.mode != ObservationMode::Sensors {
         return Err(refuse(
-            "observation.mode",
-            "sensors (the full car has no full_state observation)",
+            "observation.mode = \"full_state\"",
+            "the half car (the full car has the sensors observation only)",
         ));
     }
     if cfg.observation.noise.is_some() {
         return Err(refuse(
             "observation.noise",
-            "absent (the full car has no sensor-noise model yet)",
+            "the half car (the full car has no sensor-noise model yet)",
         ));
     }
     if cfg.randomize.as_ref().is_some_and(|d| d.changes_plant()) {
-        return Err(refuse(
-            "randomize",
-            "speed, classes and lag only on the full car (no payload or fluid temperature)",
-        ));
+        return Err(super::randomize::full_car_plant_randomization());
     }
     Ok(())
 }

@@ -101,10 +101,9 @@ impl Plant {
             }
             PlantConfig::Full(f) => {
                 if physics != PhysicsMode::Nonlinear {
-                    return Err(ConfigError::OutOfRange {
-                        field: "physics".into(),
-                        value: 0.0,
-                        accepted: "nonlinear (the full car has no linear or switching mode)",
+                    return Err(ConfigError::Needs {
+                        field: "physics = \"linear\"".into(),
+                        needs: "the half car (the full car is stepped nonlinear only)",
                     });
                 }
                 let model = FullCarModel::new(f)?;

@@ -11,6 +11,14 @@ use crate::error::ConfigError;
 use crate::physics::{FluidConfig, SuspensionConfig};
 use crate::roads::Iso8608Class;
 
+/// The refusal of a payload or oil-temperature range on a full car.
+pub(crate) fn full_car_plant_randomization() -> ConfigError {
+    ConfigError::Needs {
+        field: "randomize.payload / randomize.fluid_temperature".into(),
+        needs: "the half car (the full car randomises speed, classes and lag only)",
+    }
+}
+
 /// Added sprung mass of two passengers on this roll plane [kg]: 68 kg and 7 kg of luggage each
 /// (ISO 2416:1992 §3.1–3.2), 150 kg, half of it on this axle's plane (a judgement: the plane is
 /// one axle of a 1.4–1.5 t car; 45–110 kg by the axle split).
@@ -163,12 +171,7 @@ impl Randomization {
         range("noise_scale", self.noise_scale, 0.0, 10.0, "0 to 10")?;
         if self.changes_plant() {
             if crate::presets::is_full_car(&cfg.suspension) {
-                return Err(ConfigError::OutOfRange {
-                    field: "randomize".into(),
-                    value: 0.0,
-                    accepted: "speed, classes and lag only on the full car (no payload or \
-                               fluid temperature)",
-                });
+                return Err(full_car_plant_randomization());
             }
             // the plant of every corner of the ranges builds (a payload can push a user
             // suspension past its limits): refused here, not at a reset
@@ -188,7 +191,7 @@ impl Randomization {
     }
 
     /// Whether it changes the suspension (payload or fluid), so the plant is rebuilt per
-    /// episode.
+    /// episode (the half car only: [`full_car_plant_randomization`]).
     pub fn changes_plant(&self) -> bool {
         self.payload.is_some() || self.fluid_temperature.is_some()
     }

@@ -223,10 +223,13 @@ impl FullCarSimulator {
         &self.signals
     }
 
-    /// Replaces the state; the length must match and every entry be finite.
+    /// Replaces the state; the length must match and every entry be finite. Its signals are
+    /// refreshed as after [`FullCarSimulator::reset`]: no force, on a level road.
     pub fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
         check_state(x, self.x.len())?;
         self.x.copy_from_slice(x);
+        let (inputs, road) = (FullInputs::default(), CornerRoad::default());
+        self.refresh_signals(&inputs, &road);
         Ok(())
     }
 
