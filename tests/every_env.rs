@@ -117,21 +117,16 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             "--json",
         ];
         if id.starts_with("FullCar") {
-            // the half car's studies refuse a full car by name, as bad input
-            for args in [&simulate[..], &g[..]] {
-                let o = hisrl_run(dir, args);
-                let err = String::from_utf8_lossy(&o.stderr);
-                assert_eq!(o.status.code(), Some(2), "hisrl {}: {err}", args[0]);
-                assert!(
-                    err.contains("runs the full car"),
-                    "hisrl {}: {err}",
-                    args[0]
-                );
-            }
+            // simulate is the half car's: it refuses a full car by name, as bad input
+            let o = hisrl_run(dir, &simulate);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "hisrl simulate: {err}");
+            assert!(err.contains("runs the full car"), "hisrl simulate: {err}");
         } else {
             simulate_in(dir, &format!("policy:{p}"), &out("simulate"));
-            hisrl_in(dir, &g);
         }
+        // on a full car the grid skips lqr with a note
+        hisrl_in(dir, &g);
         hisrl_in(dir, &["bench", "--env", id, "--seconds", "0.01", "--json"]);
         hisrl_in(dir, &["soak", "--env", id, "--steps", "50", "--json"]);
     }

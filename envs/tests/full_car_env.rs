@@ -151,3 +151,41 @@ fn what_the_full_car_does_not_have_yet_is_refused_by_name() {
     // speed randomisation is accepted
     make(HIS, &set(&["randomize.speed=[10.0, 20.0]"])).unwrap();
 }
+
+#[test]
+fn skyhook_damps_each_body_corner_of_the_full_car() {
+    use hisrl_envs::controllers::{Controller, PlantView, Skyhook};
+    let mut env = make(HIS, &set(&["observation.lateral=true"])).unwrap();
+    let (mut obs, _) = env.reset(Some(2));
+    for _ in 0..50 {
+        obs = env.step(&[0.3, -0.2, 0.1, -0.4]).unwrap().obs;
+    }
+    let c_sky = 3000.0;
+    let mut sky = Skyhook::new(&env, c_sky);
+    let plant = env.plant();
+    let x = plant.state();
+    let nq = plant.n_q();
+    let view = PlantView {
+        state: x,
+        road: [0.0; 2],
+    };
+    let mut action = [0.0f32; 4];
+    sky.act(&obs, &view, &mut action);
+    let positions = plant
+        .full_car()
+        .unwrap()
+        .model()
+        .vehicle()
+        .corner_positions();
+    for (i, (px, py)) in positions.iter().enumerate() {
+        // the corner's heave rate from the true state: ż + y θ̇ + x φ̇
+        let rate = x[nq] + py * x[nq + 1] + px * x[nq + 2];
+        let want = (-c_sky * rate / 2000.0).clamp(-1.0, 1.0);
+        // the observation holds the rates in f32: 1e-6 of O(0.1) m/s, times c/F = 1.5
+        assert!(
+            (f64::from(action[i]) - want).abs() < 1e-5,
+            "{i}: {action:?} vs {want}"
+        );
+    }
+    assert!(action.iter().any(|a| a.abs() > 0.01), "{action:?}");
+}

@@ -259,11 +259,7 @@ fn runnable(
                 | ControllerName::H2Smooth
                 | ControllerName::Lqg
         );
-        let half_car_only = feedback
-            || matches!(
-                c,
-                ControllerName::Skyhook | ControllerName::Groundhook | ControllerName::PassiveCar
-            );
+        let half_car_only = feedback || *c == ControllerName::PassiveCar;
         if half_car_only && full_car {
             notes.push(format!(
                 "skipping {}: built for the roll-plane half car, {} runs the full car",

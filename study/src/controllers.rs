@@ -149,8 +149,8 @@ pub fn build(
         ControllerName::Uncontrolled | ControllerName::PassiveCar => {
             Box::new(Uncontrolled::new(env))
         }
-        ControllerName::Skyhook => Box::new(Skyhook::new(env, SKYHOOK_GAIN)?),
-        ControllerName::Groundhook => Box::new(Groundhook::new(env, GROUNDHOOK_GAIN)?),
+        ControllerName::Skyhook => Box::new(Skyhook::new(env, SKYHOOK_GAIN)),
+        ControllerName::Groundhook => Box::new(Groundhook::new(env, GROUNDHOOK_GAIN)),
         ControllerName::Lqr => Box::new(Lqr::new(env).map_err(|e| StudyError::Controller {
             name: "lqr".into(),
             reason: e.to_string(),

@@ -9,9 +9,8 @@ use std::collections::BTreeMap;
 use hisrl_envs::controllers::Controller;
 use hisrl_envs::env::{
     env_config, is_vg15_at_40c, vg15_at, EnvConfig, HalfCarEnv, ObservationMode, ObservationNoise,
-    RoadKind, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,
+    PlantConfig, RoadKind, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,
 };
-use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::PolicyFile;
 use hisrl_envs::presets;
 use hisrl_envs::roads::Iso8608Class;
@@ -181,9 +180,12 @@ pub fn perturbations_named(list: &str) -> Result<Vec<NamedPerturbation>, ConfigE
 }
 
 impl Perturbation {
-    /// Applies it to an env config and its suspension; returns the fields it changed
-    /// (`field: old → new`), empty when it changes nothing here.
-    pub fn apply(&self, cfg: &mut EnvConfig, suspension: &mut SuspensionConfig) -> Vec<String> {
+    /// Applies it to an env config and its car; returns the fields it changed
+    /// (`field: old → new`), empty when it changes nothing here. On the full car the payload is
+    /// both axles' planes' (twice the half car's mass and roll inertia, at the centre of
+    /// gravity: its pitch inertia and axle loads unchanged, a judgement for occupants seated
+    /// near it), and there is no sensor noise to replace.
+    pub fn apply(&self, cfg: &mut EnvConfig, plant: &mut PlantConfig) -> Vec<String> {
         let mut changed = Vec::new();
         let mut set = |field: &str, slot: &mut f64, value: f64| {
             if *slot != value {
@@ -191,18 +193,23 @@ impl Perturbation {
                 *slot = value;
             }
         };
+        let full_car = matches!(plant, PlantConfig::Full(_));
         match self {
             Self::Payload {
                 added_mass,
                 added_roll_inertia,
             } => {
-                let v = &mut suspension.vehicle;
+                let (mass, inertia) = match plant {
+                    PlantConfig::Half(s) => (&mut s.vehicle.body_mass, &mut s.vehicle.roll_inertia),
+                    PlantConfig::Full(f) => (&mut f.vehicle.body_mass, &mut f.vehicle.roll_inertia),
+                };
+                let planes = if full_car { 2.0 } else { 1.0 };
                 let (m, i) = (
-                    v.body_mass + added_mass,
-                    v.roll_inertia + added_roll_inertia,
+                    *mass + planes * added_mass,
+                    *inertia + planes * added_roll_inertia,
                 );
-                set("vehicle.body_mass", &mut v.body_mass, m);
-                set("vehicle.roll_inertia", &mut v.roll_inertia, i);
+                set("vehicle.body_mass", mass, m);
+                set("vehicle.roll_inertia", inertia, i);
             }
             Self::Fluid {
                 kinematic_viscosity,
@@ -210,7 +217,11 @@ impl Perturbation {
                 density,
                 ..
             } => {
-                if let Some(f) = suspension.hydraulics.as_mut().map(|h| &mut h.fluid) {
+                let hydraulics = match plant {
+                    PlantConfig::Half(s) => s.hydraulics.as_mut(),
+                    PlantConfig::Full(f) => f.hydraulics.as_mut(),
+                };
+                if let Some(f) = hydraulics.map(|h| &mut h.fluid) {
                     if is_vg15_at_40c(f) {
                         set(
                             "hydraulics.fluid.kinematic_viscosity",
@@ -234,7 +245,7 @@ impl Perturbation {
                 }
             }
             Self::SensorNoise(n) => {
-                if cfg.observation.mode == ObservationMode::Sensors {
+                if cfg.observation.mode == ObservationMode::Sensors && !full_car {
                     changed.push(format!(
                         "observation.noise: accel_density {}, accel_bias {}",
                         n.accel_density, n.accel_bias
@@ -250,17 +261,27 @@ impl Perturbation {
         changed
     }
 
-    /// Why it changes nothing on `suspension` / `cfg`, for the notes.
-    fn why_not(&self, suspension: &SuspensionConfig, cfg: &EnvConfig) -> String {
+    /// Why it changes nothing on `plant` / `cfg`, for the notes.
+    fn why_not(&self, plant: &PlantConfig, cfg: &EnvConfig) -> String {
+        let hydraulics = match plant {
+            PlantConfig::Half(s) => s.hydraulics.is_some(),
+            PlantConfig::Full(f) => f.hydraulics.is_some(),
+        };
         match self {
-            Self::Fluid { .. } if suspension.hydraulics.is_none() => {
-                format!("the {} suspension has no HIS fluid", suspension.name)
+            Self::Fluid { .. } if !hydraulics => {
+                format!("the {} suspension has no HIS fluid", plant.name())
             }
             Self::Fluid { .. } => format!(
                 "the temperature values are for the ISO VG 15 mineral oil of his-classic; the \
                  {} fluid is another (its temperature data are not sourced)",
-                suspension.name
+                plant.name()
             ),
+            Self::SensorNoise(_) if matches!(plant, PlantConfig::Full(_)) => {
+                format!(
+                    "{} runs the full car, which has no sensor-noise model yet",
+                    cfg.id
+                )
+            }
             Self::SensorNoise(_) => format!(
                 "{} observes {:?}, which has no accelerometer entries",
                 cfg.id, cfg.observation.mode
@@ -466,29 +487,19 @@ fn cell_env(
     cfg.road.kind = RoadKind::Road;
     cfg.road.classes = vec![plan.class];
     cfg.road.speed = [plan.speed, plan.speed];
-    let mut suspension = if passive_car {
+    let mut plant = if passive_car {
         cfg.suspension = PASSIVE_CAR_PRESET.into();
         cfg.action.mode = hisrl_envs::env::ActionMode::Active;
-        presets::suspension(PASSIVE_CAR_PRESET)?
+        PlantConfig::Half(presets::suspension(PASSIVE_CAR_PRESET)?)
     } else {
-        half_car_suspension(nominal)?.clone()
+        nominal.plant_config().clone()
     };
     let changed = plan
         .perturbation
         .as_ref()
-        .map(|p| p.perturbation.apply(&mut cfg, &mut suspension))
+        .map(|p| p.perturbation.apply(&mut cfg, &mut plant))
         .unwrap_or_default();
-    Ok((HalfCarEnv::with_suspension(cfg, suspension)?, changed))
-}
-
-/// The nominal env's half-car suspension (the grid's perturbations are the half car's).
-fn half_car_suspension(nominal: &HalfCarEnv) -> Result<&SuspensionConfig, StudyError> {
-    nominal.suspension().ok_or_else(|| {
-        StudyError::from(hisrl_envs::controllers::HalfCarOnly {
-            controller: "the robustness grid",
-            env: nominal.config().id.clone(),
-        })
-    })
+    Ok((HalfCarEnv::with_plant(cfg, plant)?, changed))
 }
 
 /// The suspension preset of `passive-car`.
@@ -503,7 +514,7 @@ pub fn grid(
     check_axes(spec)?;
     let mut notes: Vec<String> = spec.roads.warning().into_iter().collect();
     let (nominal, like, env_overrides) = nominal_env(spec, &mut notes)?;
-    half_car_suspension(&nominal)?;
+    let full_car = nominal.simulator().is_none();
     let cfg = nominal.config().clone();
     if cfg.road.kind != RoadKind::Road {
         notes.push(format!(
@@ -536,6 +547,13 @@ pub fn grid(
             ));
             continue;
         }
+        if *c == ControllerName::PassiveCar && full_car {
+            notes.push(format!(
+                "skipping {PASSIVE_CAR}: the half car of Table 1; {} runs the full car",
+                cfg.id
+            ));
+            continue;
+        }
         match controllers::build(c, &nominal, like.as_ref()) {
             Ok(ctl) => {
                 let label = if ctl.is_oracle() {
@@ -552,6 +570,9 @@ pub fn grid(
             }
             Err(StudyError::Controller { name, reason }) => {
                 notes.push(format!("skipping {name}: {reason}"));
+            }
+            Err(StudyError::HalfCarOnly(e)) => {
+                notes.push(format!("skipping {}: {e}", c.label()));
             }
             Err(e) => return Err(e),
         }
@@ -661,7 +682,7 @@ pub fn grid(
                     "{} changes nothing on {}: {} (the cell equals nominal)",
                     p.name,
                     cfg.id,
-                    p.perturbation.why_not(half_car_suspension(&nominal)?, &cfg)
+                    p.perturbation.why_not(nominal.plant_config(), &cfg)
                 ));
             }
             if names.contains(&ControllerName::PassiveCar) && cell.changed_passive_car.is_empty() {

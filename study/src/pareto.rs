@@ -179,7 +179,7 @@ pub fn pareto(
     }
     let mut points = Vec::new();
     for gain in SKYHOOK_GAINS {
-        let mut sky = Skyhook::new(&env, gain)?;
+        let mut sky = Skyhook::new(&env, gain);
         let runs = run_roads(&mut env, &mut sky as &mut dyn Controller, &specs, false)?;
         let mut p = ParetoPoint::from_runs(format!("skyhook c={gain:.0}"), &runs);
         p.skyhook_gain = Some(gain);

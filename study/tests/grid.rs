@@ -183,3 +183,37 @@ fn bad_input_is_refused_by_name() {
         "{m}"
     );
 }
+
+#[test]
+fn the_full_cars_grid_loads_both_axles_and_skips_the_half_cars_references() {
+    let r = run(&small(
+        "FullCar-HisClassic-Active-v0",
+        "uncontrolled,skyhook,lqr,passive-car",
+        "payload,noise",
+    ))
+    .unwrap();
+    // lqr and the passive car are the half car's: skipped with a note, skyhook runs
+    assert_eq!(r.order, ["uncontrolled", "skyhook"]);
+    for skipped in ["lqr", "passive-car"] {
+        assert!(
+            r.notes
+                .iter()
+                .any(|n| n.starts_with(&format!("skipping {skipped}"))),
+            "{:?}",
+            r.notes
+        );
+    }
+    // the payload of both axles' planes: 2 × 75 kg and 2 × 9.3 kg·m² on 1150 kg, 330.5 kg·m²
+    let payload = r.perturbed("payload +2 passengers").unwrap();
+    assert_eq!(
+        payload.changed,
+        [
+            "vehicle.body_mass: 1150 → 1300",
+            "vehicle.roll_inertia: 330.5 → 349.1"
+        ]
+    );
+    // no noise model on the full car: the cell is nominal, and a note says why
+    let noise = r.perturbed("sensor noise").unwrap();
+    assert!(noise.changed.is_empty());
+    assert!(r.notes.iter().any(|n| n.contains("no sensor-noise model")));
+}

@@ -8,7 +8,11 @@
 //!   `c_sky` = 3 000 N·s/m, twice the passive damper of Table 1, a common starting point;
 //! - `groundhook`: `u_i = c_gnd ẋ_ui`, a damper between wheel and ground (reaction on the
 //!   body), `c_gnd` = 1 500 N·s/m, the passive damper.
-use super::{Controller, CornerVelocities, HalfCarOnly, PlantView};
+//!
+//! On the full car both act at each of the four struts, the corner's velocity
+//! `ż_i = ż + y_i θ̇ + x_i φ̇` read from the body's rates (the same gains: the full car's
+//! dampers, 1 400 / 1 600 N·s/m, are the half car's within 7 %).
+use super::{Controller, CornerVelocities, PlantView};
 use crate::env::{ActionMode, HalfCarEnv};
 
 /// The env's suspension alone (`uncontrolled`).
@@ -60,7 +64,7 @@ impl HookLaw {
         let (body, wheel) = self.velocities.read(obs);
         match self.mode {
             ActionMode::Active => {
-                for i in 0..2 {
+                for i in 0..body.len() {
                     let u = match self.hook {
                         Hook::Sky => -self.gain * body[i],
                         Hook::Ground => self.gain * wheel[i],
@@ -71,7 +75,7 @@ impl HookLaw {
             ActionMode::SemiActive => {
                 // damping force on the body is −c (ż − ẋ_u): wanted when it opposes the hooked
                 // velocity
-                let demand: f64 = (0..2)
+                let demand: f64 = (0..body.len())
                     .map(|i| {
                         let rel = body[i] - wheel[i];
                         match self.hook {
@@ -91,15 +95,15 @@ impl HookLaw {
 pub struct Skyhook(HookLaw);
 
 impl Skyhook {
-    /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000); half car only.
-    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Result<Self, HalfCarOnly> {
-        Ok(Self(HookLaw {
+    /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000), at every strut.
+    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Self {
+        Self(HookLaw {
             hook: Hook::Sky,
             gain: c_sky,
             max_force: env.config().action.max_force,
             mode: env.config().action.mode,
-            velocities: CornerVelocities::new(env, "skyhook")?,
-        }))
+            velocities: CornerVelocities::new(env),
+        })
     }
 }
 
@@ -118,15 +122,15 @@ impl Controller for Skyhook {
 pub struct Groundhook(HookLaw);
 
 impl Groundhook {
-    /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500); half car only.
-    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Result<Self, HalfCarOnly> {
-        Ok(Self(HookLaw {
+    /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500), at every strut.
+    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Self {
+        Self(HookLaw {
             hook: Hook::Ground,
             gain: c_gnd,
             max_force: env.config().action.max_force,
             mode: env.config().action.mode,
-            velocities: CornerVelocities::new(env, "groundhook")?,
-        }))
+            velocities: CornerVelocities::new(env),
+        })
     }
 }
 

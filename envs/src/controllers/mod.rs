@@ -12,6 +12,7 @@ mod baselines;
 mod lqr;
 mod optimal;
 
+use crate::corners::PerCorner;
 use crate::env::{HalfCarEnv, ObservationMode};
 use crate::physics::Simulator;
 
@@ -61,32 +62,60 @@ pub trait Controller: Send {
 }
 
 /// Body-corner and wheel absolute vertical velocities `(ż_i, ẋ_ui)` [m/s] from an
-/// observation of `env`'s layout.
+/// observation of `env`'s layout, per corner.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct CornerVelocities {
-    mode: ObservationMode,
-    half_track: [f64; 2],
+pub(crate) enum CornerVelocities {
+    /// The half car: its observation mode and half tracks `[left, right]` [m].
+    Half {
+        mode: ObservationMode,
+        half_track: [f64; 2],
+    },
+    /// The full car (sensors observation): corner positions `(x_i, y_i)` [m] from the centre
+    /// of gravity, x forward, y right.
+    Full { positions: [(f64, f64); 4] },
 }
 
 impl CornerVelocities {
-    pub fn new(env: &HalfCarEnv, controller: &'static str) -> Result<Self, HalfCarOnly> {
-        let v = &half_car(env, controller)?.model().config().vehicle;
-        Ok(Self {
+    pub fn new(env: &HalfCarEnv) -> Self {
+        if let Some(full) = env.plant().full_car() {
+            return Self::Full {
+                positions: full.model().vehicle().corner_positions(),
+            };
+        }
+        let [ll, lr] = env.plant().half_tracks();
+        Self::Half {
             mode: env.config().observation.mode,
-            half_track: [v.half_track_left, v.half_track_right],
-        })
+            half_track: [ll, lr],
+        }
     }
 
-    /// `([ż_l, ż_r], [ẋ_ul, ẋ_ur])`.
-    pub fn read(&self, obs: &[f32]) -> ([f64; 2], [f64; 2]) {
+    /// `(body, wheel)`: half car `[l, r]`, full car `[fl, fr, rl, rr]`.
+    pub fn read(&self, obs: &[f32]) -> (PerCorner<f64>, PerCorner<f64>) {
         let o = |i: usize| f64::from(obs[i]);
-        let [ll, lr] = self.half_track;
-        match self.mode {
-            ObservationMode::Sensors => {
-                let body = [o(2) - ll * o(3), o(2) + lr * o(3)];
-                (body, [body[0] + o(5), body[1] + o(9)])
+        match *self {
+            Self::Half { mode, half_track } => {
+                let [ll, lr] = half_track;
+                let (body, wheel) = match mode {
+                    ObservationMode::Sensors => {
+                        let body = [o(2) - ll * o(3), o(2) + lr * o(3)];
+                        (body, [body[0] + o(5), body[1] + o(9)])
+                    }
+                    ObservationMode::FullState => {
+                        ([o(4) - ll * o(5), o(4) + lr * o(5)], [o(6), o(7)])
+                    }
+                };
+                (PerCorner::from_slice(&body), PerCorner::from_slice(&wheel))
             }
-            ObservationMode::FullState => ([o(4) - ll * o(5), o(4) + lr * o(5)], [o(6), o(7)]),
+            Self::Full { positions } => {
+                // ż_i = ż + y_i θ̇ + x_i φ̇ (roll + right side up, pitch + nose up); the wheel's
+                // is the corner's plus the strut's compression rate
+                let (mut body, mut wheel) = (PerCorner::zeros(4), PerCorner::zeros(4));
+                for (i, (x, y)) in positions.iter().enumerate() {
+                    body[i] = o(3) + y * o(4) + x * o(5);
+                    wheel[i] = body[i] + o(8 + 4 * i + 1);
+                }
+                (body, wheel)
+            }
         }
     }
 }
