@@ -64,3 +64,26 @@ fn difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<
         _ => Some(format!("{}: {a} vs {b}", at.trim_start_matches('.'))),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::make;
+
+    #[test]
+    fn both_cars_read_back_and_a_bad_field_is_named() {
+        for id in ["HisClassic-Active-v0", "FullCar-HisClassic-Active-v0"] {
+            let pinned = make(id, &[]).unwrap().pinned(&[]);
+            let json = serde_json::to_string(&pinned).unwrap();
+            let back: PinnedEnv = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, pinned, "{id}");
+            // a field the car does not have is that car's own error, naming it
+            let mut value = serde_json::to_value(&pinned).unwrap();
+            value["suspension"]["vehicle"]["wheel_count"] = 4.into();
+            let e = serde_json::from_value::<PinnedEnv>(value)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("unknown field `wheel_count`"), "{id}: {e}");
+        }
+    }
+}

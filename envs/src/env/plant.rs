@@ -1,7 +1,7 @@
 //! The car an environment drives: the roll-plane half car or the full car, behind one interface
 //! of corner-indexed signals (corner order: half car `[l, r]`, full car `[fl, fr, rl, rr]`; the
 //! left corners are the even indices), and the pinned description of either.
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::error::{ConfigError, SimError};
 use crate::metrics::RideSample;
@@ -17,14 +17,29 @@ use crate::roads::Road;
 pub const K_RY: f64 = 0.40;
 
 /// What a pinned environment runs on: a half car's suspension or a full car, by contents.
-/// Serialised as the car's own table (untagged), so a half car's pinned file reads as before.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Serialised as the car's own table (untagged), so a half car's pinned file reads as before;
+/// read back as a full car when the table has a `front` or `rear` axle (as
+/// [`presets::is_full_car`] tells a `.toml` file), so a bad field is the car's own error.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum PlantConfig {
     /// The roll-plane half car.
     Half(SuspensionConfig),
     /// The 7-DOF full car.
     Full(FullCarConfig),
+}
+
+impl<'de> Deserialize<'de> for PlantConfig {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let table = serde_json::Value::deserialize(d)?;
+        let full = table.get("front").is_some() || table.get("rear").is_some();
+        let car = if full {
+            serde_json::from_value(table).map(Self::Full)
+        } else {
+            serde_json::from_value(table).map(Self::Half)
+        };
+        car.map_err(serde::de::Error::custom)
+    }
 }
 
 impl PlantConfig {
