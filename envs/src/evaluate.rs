@@ -127,7 +127,7 @@ pub fn run_episode(
         circuit_contents.0 = contents(env);
     }
     loop {
-        let (road, _) = env.road_now();
+        let road = env.road_heights();
         let plant = PlantView {
             state: env.plant().state(),
             road,

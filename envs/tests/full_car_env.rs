@@ -167,7 +167,7 @@ fn skyhook_damps_each_body_corner_of_the_full_car() {
     let nq = plant.n_q();
     let view = PlantView {
         state: x,
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let mut action = [0.0f32; 4];
     sky.act(&obs, &view, &mut action);
@@ -188,4 +188,30 @@ fn skyhook_damps_each_body_corner_of_the_full_car() {
         );
     }
     assert!(action.iter().any(|a| a.abs() > 0.01), "{action:?}");
+}
+
+#[test]
+fn the_full_cars_lqr_is_stable_and_rides_better_than_the_uncontrolled_his() {
+    use hisrl_envs::controllers::{Lqr, Uncontrolled};
+    use hisrl_envs::evaluate::run_episode;
+    let mut env = make(HIS, &set(&["episode.seconds=4.0"])).unwrap();
+    let mut lqr = Lqr::new(&env).unwrap();
+    let mut none = Uncontrolled::new(&env);
+    // two validation roads
+    let mut ratio = Vec::new();
+    for seed in [2_000_000_000, 2_000_000_001] {
+        let spec = EpisodeSpec {
+            class: Iso8608Class::C,
+            speed: 15.0,
+            road_seed: seed,
+        };
+        let with = run_episode(&mut env, &mut lqr, spec, false).unwrap();
+        let without = run_episode(&mut env, &mut none, spec, false).unwrap();
+        assert!(with.reason.is_none(), "{:?}", with.reason);
+        ratio.push(with.summary.metrics.rms_acc_w / without.summary.metrics.rms_acc_w);
+    }
+    // measured −25 to −30 % on 20 test roads: a working design is well below 1
+    assert!(ratio.iter().all(|r| *r < 0.9), "{ratio:?}");
+    // the passive full car has its own design too
+    Lqr::new(&make("FullCar-Passive-Active-v0", &[]).unwrap()).unwrap();
 }

@@ -262,7 +262,7 @@ fn max_differences(policy: &mut QnnPolicy, onnx: &OnnxPolicy, obs: &[Vec<f32>]) 
     assert_eq!(action.shape, [obs.len(), a]);
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let (mut d_action, mut d_force) = (0.0f32, 0.0f32);
     let mut expected = vec![0.0f32; a];
@@ -326,7 +326,7 @@ fn random_policies_of_other_layouts_act_as_the_frozen_policy() {
                 o,
                 &PlantView {
                     state: &[],
-                    road: [0.0; 2],
+                    road: hisrl_envs::corners::PerCorner::default(),
                 },
                 &mut a,
             );

@@ -108,7 +108,7 @@ fn a_policy_file_round_trips_and_drives_an_environment() {
         &[0.3; 12],
         &PlantView {
             state: &[],
-            road: [0.0; 2],
+            road: hisrl_envs::corners::PerCorner::default(),
         },
         &mut action,
     );
@@ -244,7 +244,7 @@ fn a_mirror_symmetric_policy_gives_the_mirrored_car_the_mirrored_action() {
     let mut p = QnnPolicy::from_file(f.clone(), "mirrored");
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let obs: Vec<f32> = (0..16).map(|i| (i as f32 * 0.77).cos() * 0.6).collect();
     let mut mirrored = vec![0.0; 16];
@@ -308,7 +308,7 @@ fn a_policy_with_a_rest_observation_applies_no_force_at_rest_and_acts_elsewhere(
     let mut p = QnnPolicy::from_file(f, "rest");
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let mut a = [1.0f32; 2];
     p.act(&rest, &plant, &mut a);

@@ -93,7 +93,7 @@ impl NativePolicy {
         let mut out = vec![0.0f32; rows * a];
         let plant = PlantView {
             state: &[],
-            road: [0.0; 2],
+            road: hisrl_envs::corners::PerCorner::default(),
         };
         for (o, act) in obs.chunks(d).zip(out.chunks_mut(a)) {
             self.policy.act(o, &plant, act);

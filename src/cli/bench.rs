@@ -246,7 +246,7 @@ fn policy_figures(seconds: f64) -> (f64, f64) {
     let mut action = [0.0f32; 4];
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl::envs::corners::PerCorner::default(),
     };
     let time = |f: &mut dyn FnMut()| {
         let start = Instant::now();

@@ -259,7 +259,14 @@ fn runnable(
                 | ControllerName::H2Smooth
                 | ControllerName::Lqg
         );
-        let half_car_only = feedback || *c == ControllerName::PassiveCar;
+        // the full car has its own lqr; the ISO-weighted designs are the half car's
+        let half_car_only = matches!(
+            c,
+            ControllerName::H2
+                | ControllerName::H2Smooth
+                | ControllerName::Lqg
+                | ControllerName::PassiveCar
+        );
         if half_car_only && full_car {
             notes.push(format!(
                 "skipping {}: built for the roll-plane half car, {} runs the full car",

@@ -188,13 +188,14 @@ fn bad_input_is_refused_by_name() {
 fn the_full_cars_grid_loads_both_axles_and_skips_the_half_cars_references() {
     let r = run(&small(
         "FullCar-HisClassic-Active-v0",
-        "uncontrolled,skyhook,lqr,passive-car",
+        "uncontrolled,skyhook,lqr,h2,passive-car",
         "payload,noise",
     ))
     .unwrap();
-    // lqr and the passive car are the half car's: skipped with a note, skyhook runs
-    assert_eq!(r.order, ["uncontrolled", "skyhook"]);
-    for skipped in ["lqr", "passive-car"] {
+    // h2 and the passive car are the half car's: skipped with a note; skyhook and the full
+    // car's own lqr run
+    assert_eq!(r.order, ["uncontrolled", "skyhook", "lqr (oracle)"]);
+    for skipped in ["h2", "passive-car"] {
         assert!(
             r.notes
                 .iter()

@@ -17,7 +17,7 @@ fn qnn(c: &mut Criterion) {
     let mut action = [0.0f32; 4];
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     c.bench_function("frozen_policy_action_16_64_64_4", |b| {
         b.iter(|| frozen.act(std::hint::black_box(&obs), &plant, &mut action))

@@ -307,7 +307,7 @@ fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>, rest: Op
     let mut actor = QnnPolicy::from_file(file, "actor");
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let b = 16;
     let mut mb = Minibatch {

@@ -172,7 +172,7 @@ fn burn_and_frozen_forward_agree_to_1e_5_on_random_inputs() {
                 &x[n * obs..(n + 1) * obs],
                 &PlantView {
                     state: &[],
-                    road: [0.0; 2],
+                    road: hisrl_envs::corners::PerCorner::default(),
                 },
                 &mut action,
             );

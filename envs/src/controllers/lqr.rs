@@ -10,6 +10,9 @@
 //! w_tyre Σ (k_t (x_gi − x_ui)/F_t0)² + w_force Σ (u_i/F_max)²` — the reward without its ISO
 //! weighting filters, tyre damping and force-rate term (that one would need the previous force
 //! as a state).
+//!
+//! On the full car (`lqr_full_car.rs`) the same design on its 7-DOF linear model: four road
+//! heights, four forces, and the pitch acceleration beside the roll's, weighted by `k_ry`.
 use nalgebra::{DMatrix, DVector};
 
 use super::{half_car, Controller, HalfCarOnly, PlantView};
@@ -25,6 +28,9 @@ pub enum LqrError {
     /// It is designed on the half car's linear model.
     #[error(transparent)]
     HalfCar(#[from] HalfCarOnly),
+    /// The full car's linear model could not be built.
+    #[error("the linear model: {0}")]
+    Model(String),
     /// The Riccati iteration did not converge.
     #[error("the Riccati iteration did not converge (residual {residual:e})")]
     NoConvergence {
@@ -42,15 +48,16 @@ pub enum LqrError {
 /// The saturated state-feedback law `u = −K ξ`.
 #[derive(Clone, Debug)]
 pub struct Lqr {
-    /// Gain on the scaled design state, `2 × (n + 2)`.
-    gain: DMatrix<f64>,
-    scale: Vec<f64>,
-    x_eq: Vec<f64>,
-    max_force: f64,
-    xi: DVector<f64>,
+    /// Gain on the scaled design state, `struts × (n + road heights)`.
+    pub(super) gain: DMatrix<f64>,
+    pub(super) scale: Vec<f64>,
+    pub(super) x_eq: Vec<f64>,
+    pub(super) max_force: f64,
+    pub(super) xi: DVector<f64>,
 }
 
-const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
+/// Decay rate of the design model's road heights and circuit contents ε [rad/s].
+pub(super) const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
 
 impl Lqr {
     /// Designs the LQR for `env` (its suspension, reward weights and control interval).
@@ -58,6 +65,9 @@ impl Lqr {
         let cfg = env.config();
         if cfg.action.mode != ActionMode::Active {
             return Err(LqrError::NotActive);
+        }
+        if let Some(full) = env.plant().full_car() {
+            return Self::full_car(env, full.model());
         }
         let model = half_car(env, "lqr")?.model();
         let lin = model.linear_model();
@@ -86,16 +96,8 @@ impl Lqr {
         let mut scale = model.error_scales();
         scale.extend([1e-2, 1e-2]);
         let t = DVector::from_vec(scale.clone());
-        let f = DMatrix::from_fn(m, m, |r, c| f[(r, c)] * t[c] / t[r]);
-        let g = DMatrix::from_fn(m, 2, |r, c| g[(r, c)] / t[r]);
-        // zero-order hold over dt
-        let dt = cfg.episode.control_dt;
-        let mut aug = DMatrix::<f64>::zeros(m + 2, m + 2);
-        aug.view_mut((0, 0), (m, m)).copy_from(&f);
-        aug.view_mut((0, m), (m, 2)).copy_from(&g);
-        let e = (aug * dt).exp();
-        let a = e.view((0, 0), (m, m)).into_owned();
-        let b = e.view((0, m), (m, 2)).into_owned();
+        let (f, g) = scaled(&f, &g, &t);
+        let (a, b) = hold(&f, &g, cfg.episode.control_dt);
         // cost outputs y = C ξ̃ + D u with weights W
         let w = &cfg.reward;
         let vehicle = &model.config().vehicle;
@@ -127,19 +129,8 @@ impl Lqr {
             c[(4 + i, n + i)] = kt / f0[i] * t[n + i];
             c[(4 + i, 2 + i)] = -kt / f0[i] * t[2 + i];
         }
-        let wm = DMatrix::from_diagonal(&DVector::from_vec(weights));
-        let q = c.transpose() * &wm * &c;
-        let r = d.transpose() * &wm * &d
-            + DMatrix::<f64>::identity(2, 2) * (w.w_force.max(1e-6) / (fmax * fmax));
-        let nn = c.transpose() * &wm * &d;
-        let gain =
-            lq_gain(&a, &b, &q, &r, &nn).map_err(|RiccatiError::NoConvergence { residual }| {
-                LqrError::NoConvergence { residual }
-            })?;
-        let radius = spectral_radius(&(&a - &b * &gain));
-        if radius >= 1.0 {
-            return Err(LqrError::Unstable { radius });
-        }
+        let force_weight = w.w_force.max(1e-6) / (fmax * fmax);
+        let gain = stabilising_gain(&a, &b, &c, &d, weights, force_weight)?;
         Ok(Self {
             gain,
             scale,
@@ -148,6 +139,56 @@ impl Lqr {
             xi: DVector::zeros(m),
         })
     }
+}
+
+/// `F` and `G` of the design state `ξ = T ξ̃` scaled by `t` for conditioning.
+pub(super) fn scaled(
+    f: &DMatrix<f64>,
+    g: &DMatrix<f64>,
+    t: &DVector<f64>,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (m, k) = (f.nrows(), g.ncols());
+    (
+        DMatrix::from_fn(m, m, |r, c| f[(r, c)] * t[c] / t[r]),
+        DMatrix::from_fn(m, k, |r, c| g[(r, c)] / t[r]),
+    )
+}
+
+/// The zero-order hold of `ξ̇ = F ξ + G u` over `dt` [s]: `(A, B)`.
+pub(super) fn hold(f: &DMatrix<f64>, g: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (m, k) = (f.nrows(), g.ncols());
+    let mut aug = DMatrix::<f64>::zeros(m + k, m + k);
+    aug.view_mut((0, 0), (m, m)).copy_from(f);
+    aug.view_mut((0, m), (m, k)).copy_from(g);
+    let e = (aug * dt).exp();
+    (
+        e.view((0, 0), (m, m)).into_owned(),
+        e.view((0, m), (m, k)).into_owned(),
+    )
+}
+
+/// The LQ gain of `(A, B)` for the cost outputs `y = C ξ + D u` weighted by `weights` and
+/// `force_weight` on each force squared [1/N²], checked stable.
+pub(super) fn stabilising_gain(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    weights: Vec<f64>,
+    force_weight: f64,
+) -> Result<DMatrix<f64>, LqrError> {
+    let k = b.ncols();
+    let wm = DMatrix::from_diagonal(&DVector::from_vec(weights));
+    let q = c.transpose() * &wm * c;
+    let r = d.transpose() * &wm * d + DMatrix::<f64>::identity(k, k) * force_weight;
+    let nn = c.transpose() * &wm * d;
+    let gain = lq_gain(a, b, &q, &r, &nn)
+        .map_err(|RiccatiError::NoConvergence { residual }| LqrError::NoConvergence { residual })?;
+    let radius = spectral_radius(&(a - b * &gain));
+    if radius >= 1.0 {
+        return Err(LqrError::Unstable { radius });
+    }
+    Ok(gain)
 }
 
 impl Controller for Lqr {
@@ -160,11 +201,12 @@ impl Controller for Lqr {
         for i in 0..n {
             self.xi[i] = (plant.state[i] - self.x_eq[i]) / self.scale[i];
         }
-        self.xi[n] = plant.road[0] / self.scale[n];
-        self.xi[n + 1] = plant.road[1] / self.scale[n + 1];
+        for (k, h) in plant.road.iter().enumerate() {
+            self.xi[n + k] = h / self.scale[n + k];
+        }
         let u = -(&self.gain * &self.xi);
-        for i in 0..2 {
-            action[i] = (u[i] / self.max_force).clamp(-1.0, 1.0) as f32;
+        for (a, u) in action.iter_mut().zip(u.iter()) {
+            *a = (u / self.max_force).clamp(-1.0, 1.0) as f32;
         }
     }
     fn is_oracle(&self) -> bool {

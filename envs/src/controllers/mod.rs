@@ -10,6 +10,7 @@ pub use optimal::{
 
 mod baselines;
 mod lqr;
+mod lqr_full_car;
 mod optimal;
 
 use crate::corners::PerCorner;
@@ -43,8 +44,9 @@ pub(crate) fn half_car<'a>(
 pub struct PlantView<'a> {
     /// The simulator state (layout of `HalfCarModel::layout`).
     pub state: &'a [f64],
-    /// Road heights under the wheels [m].
-    pub road: [f64; 2],
+    /// Road heights under the wheels [m], per corner (half car `[l, r]`, full car
+    /// `[fl, fr, rl, rr]`).
+    pub road: PerCorner<f64>,
 }
 
 /// A controller: observation (and, for oracles, the plant) in, action in `[-1, 1]^n` out.

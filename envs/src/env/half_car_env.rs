@@ -330,6 +330,15 @@ impl HalfCarEnv {
         (s.height, [s.slope[0] * v, s.slope[1] * v])
     }
 
+    /// Road heights under the wheels now [m], per corner (the full car's rear wheels on the
+    /// front's tracks a wheelbase behind).
+    pub fn road_heights(&mut self) -> PerCorner<f64> {
+        match &self.plant {
+            Plant::Half { .. } => PerCorner::from_slice(&self.road_now().0),
+            Plant::Full { sim, .. } => PerCorner::from_slice(&sim.signals().road),
+        }
+    }
+
     /// Draws the next episode's road from the environment's stream.
     fn draw_episode(&mut self) -> EpisodeSpec {
         let r = &self.cfg.road;

@@ -720,6 +720,15 @@ impl HydraulicNetwork {
         nodes.into_iter().collect()
     }
 
+    /// Node indices of each closed circuit.
+    pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
+        let mut out = vec![Vec::new(); self.n_circuits];
+        for (j, n) in self.nodes.iter().enumerate() {
+            out[n.circuit].push(j);
+        }
+        out
+    }
+
     /// Smallest opening of each drivable valve, in valve order [–].
     pub fn valve_min_openings(&self) -> Vec<f64> {
         let mut out = vec![1.0; self.n_valves];

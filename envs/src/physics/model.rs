@@ -283,14 +283,9 @@ impl HalfCarModel {
 
     /// Node indices of each closed circuit.
     pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
-        let Some(net) = &self.network else {
-            return Vec::new();
-        };
-        let mut out = vec![Vec::new(); net.n_circuits];
-        for (j, n) in net.nodes.iter().enumerate() {
-            out[n.circuit].push(j);
-        }
-        out
+        self.network
+            .as_ref()
+            .map_or(Vec::new(), |n| n.circuit_nodes())
     }
 
     /// Total fluid content of each closed circuit [m³].

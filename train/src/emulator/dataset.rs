@@ -136,7 +136,7 @@ pub fn collect(
         .collect();
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     let mut eps = vec![0.0f32; n * a];
     let mut actions = vec![0.0f32; n * a];

@@ -43,7 +43,7 @@ impl GaussianActor {
     pub fn sample(&mut self, obs: &[f32], rng: &mut ChaCha8Rng, action: &mut [f32]) -> f32 {
         let plant = PlantView {
             state: &[],
-            road: [0.0; 2],
+            road: hisrl_envs::corners::PerCorner::default(),
         };
         self.actor.act(obs, &plant, &mut self.mu);
         self.noise.sample(&self.mu, rng, action)

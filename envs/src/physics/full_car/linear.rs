@@ -27,6 +27,8 @@ pub struct FullLinearModel {
     pub a: DMatrix<f64>,
     /// Road input matrix `B_road` [n × 8] (corner heights [m], then their rates [m/s]).
     pub b_road: DMatrix<f64>,
+    /// Actuator input matrix `B_u` [n × 4] (strut forces [N], corner order).
+    pub b_u: DMatrix<f64>,
 }
 
 /// The four patterns of the wheels relative to the body (corner order fl, fr, rl, rr): the
@@ -85,7 +87,19 @@ impl FullCarModel {
                 b_road[(i, c)] = (fp[i] - fm[i]) / (2.0 * h);
             }
         }
-        FullLinearModel { a, b_road }
+        // the forces enter linearly: a 1 N difference is exact
+        let mut b_u = DMatrix::zeros(n, 4);
+        for c in 0..4 {
+            let (mut up, mut um) = (inputs.clone(), inputs.clone());
+            up.force[c] += 1.0;
+            um.force[c] -= 1.0;
+            column(&x0, &up, &road0, &mut fp);
+            column(&x0, &um, &road0, &mut fm);
+            for i in 0..n {
+                b_u[(i, c)] = (fp[i] - fm[i]) / 2.0;
+            }
+        }
+        FullLinearModel { a, b_road, b_u }
     }
 
     /// Spectral-radius bound of the Jacobian [1/s] for the integrator's sub-step: the

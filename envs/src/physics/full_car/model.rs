@@ -234,6 +234,13 @@ impl FullCarModel {
         self.network.as_ref()?.strut_chamber_nodes(4)
     }
 
+    /// Node indices of each closed circuit (empty without hydraulics).
+    pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
+        self.network
+            .as_ref()
+            .map_or(Vec::new(), |n| n.circuit_nodes())
+    }
+
     /// Initial (equilibrium) pressure of node `j` [Pa absolute].
     pub fn initial_pressure(&self, j: usize) -> f64 {
         self.network.as_ref().map_or(0.0, |n| n.nodes[j].p0)
