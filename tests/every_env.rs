@@ -28,9 +28,10 @@ fn hisrl_in(cwd: &Path, args: &[&str]) -> Output {
     o
 }
 
-/// `simulate` of the right-wheel bump for half a second under `controller`, into `out`.
-fn simulate_in(cwd: &Path, controller: &str, out: &str) -> Output {
-    let s = [
+/// The arguments of `simulate` of the right-wheel bump for half a second under `controller`,
+/// into `out`.
+fn simulate_args<'a>(controller: &'a str, out: &'a str) -> [&'a str; 10] {
+    [
         "simulate",
         "--scenario",
         "bump-right",
@@ -41,8 +42,12 @@ fn simulate_in(cwd: &Path, controller: &str, out: &str) -> Output {
         "--out",
         out,
         "--json",
-    ];
-    hisrl_in(cwd, &s)
+    ]
+}
+
+/// `simulate_args` run in `cwd`; panics when it fails.
+fn simulate_in(cwd: &Path, controller: &str, out: &str) -> Output {
+    hisrl_in(cwd, &simulate_args(controller, out))
 }
 
 /// An untrained policy pinned to env `id` (64 → 64 hidden), written to `path`.
@@ -104,18 +109,8 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             &out("grid"),
             "--json",
         ];
-        let simulate = [
-            "simulate",
-            "--scenario",
-            "bump-right",
-            "--duration",
-            "0.5",
-            "--controller",
-            &format!("policy:{p}"),
-            "--out",
-            &out("simulate"),
-            "--json",
-        ];
+        let (policy, simulated) = (format!("policy:{p}"), out("simulate"));
+        let simulate = simulate_args(&policy, &simulated);
         if id.starts_with("FullCar") {
             // simulate is the half car's: it refuses a full car by name, as bad input
             let o = hisrl_run(dir, &simulate);
@@ -123,9 +118,9 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
             assert_eq!(o.status.code(), Some(2), "hisrl simulate: {err}");
             assert!(err.contains("runs the full car"), "hisrl simulate: {err}");
         } else {
-            simulate_in(dir, &format!("policy:{p}"), &out("simulate"));
+            hisrl_in(dir, &simulate);
         }
-        // on a full car the grid skips lqr with a note
+        // on a full car the grid runs the full car's own lqr
         hisrl_in(dir, &g);
         hisrl_in(dir, &["bench", "--env", id, "--seconds", "0.01", "--json"]);
         hisrl_in(dir, &["soak", "--env", id, "--steps", "50", "--json"]);

@@ -57,7 +57,7 @@ pub struct Lqr {
 }
 
 /// Decay rate of the design model's road heights and circuit contents ε [rad/s].
-pub(super) const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
+const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
 
 impl Lqr {
     /// Designs the LQR for `env` (its suspension, reward weights and control interval).
@@ -75,23 +75,13 @@ impl Lqr {
         let n = lin.a.nrows();
         let m = n + 2;
         let nq = lay.n_q;
-        // continuous design model ξ̇ = F ξ + G u
-        let mut f = DMatrix::<f64>::zeros(m, m);
-        f.view_mut((0, 0), (n, n)).copy_from(&lin.a);
-        f.view_mut((0, n), (n, 2))
-            .copy_from(&lin.b_road.columns(0, 2));
-        f[(n, n)] = -ROAD_DECAY;
-        f[(n + 1, n + 1)] = -ROAD_DECAY;
-        for circuit in model.circuit_nodes() {
-            let k = circuit.len() as f64;
-            for &i in &circuit {
-                for &j in &circuit {
-                    f[(lay.content() + i, lay.content() + j)] -= ROAD_DECAY / k;
-                }
-            }
-        }
-        let mut g = DMatrix::<f64>::zeros(m, 2);
-        g.view_mut((0, 0), (n, 2)).copy_from(&lin.b_u);
+        let (f, g) = design_model(
+            &lin.a,
+            &lin.b_road.columns(0, 2).into_owned(),
+            &lin.b_u,
+            &model.circuit_nodes(),
+            lay.content(),
+        );
         // scaling ξ = T ξ̃ for conditioning: the model's natural state scales, road 1 cm
         let mut scale = model.error_scales();
         scale.extend([1e-2, 1e-2]);
@@ -139,6 +129,37 @@ impl Lqr {
             xi: DVector::zeros(m),
         })
     }
+}
+
+/// The continuous design model `ξ̇ = F ξ + G u` of `ξ = [δx; road heights]`: the linear model
+/// `(a, b_u)` with the road heights entering through `b_heights` and decaying at ε, and each
+/// closed circuit's total content (its nodes' contents from `content`) leaking at ε.
+pub(super) fn design_model(
+    a: &DMatrix<f64>,
+    b_heights: &DMatrix<f64>,
+    b_u: &DMatrix<f64>,
+    circuits: &[Vec<usize>],
+    content: usize,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (n, roads, inputs) = (a.nrows(), b_heights.ncols(), b_u.ncols());
+    let m = n + roads;
+    let mut f = DMatrix::<f64>::zeros(m, m);
+    f.view_mut((0, 0), (n, n)).copy_from(a);
+    f.view_mut((0, n), (n, roads)).copy_from(b_heights);
+    for k in 0..roads {
+        f[(n + k, n + k)] = -ROAD_DECAY;
+    }
+    for circuit in circuits {
+        let k = circuit.len() as f64;
+        for &i in circuit {
+            for &j in circuit {
+                f[(content + i, content + j)] -= ROAD_DECAY / k;
+            }
+        }
+    }
+    let mut g = DMatrix::<f64>::zeros(m, inputs);
+    g.view_mut((0, 0), (n, inputs)).copy_from(b_u);
+    (f, g)
 }
 
 /// `F` and `G` of the design state `ξ = T ξ̃` scaled by `t` for conditioning.

@@ -14,7 +14,7 @@
 //! without its ISO weighting filters, tyre damping and force-rate term, as on the half car.
 use nalgebra::{DMatrix, DVector};
 
-use super::lqr::{hold, scaled, stabilising_gain, Lqr, LqrError, ROAD_DECAY};
+use super::lqr::{design_model, hold, scaled, stabilising_gain, Lqr, LqrError};
 use crate::env::{HalfCarEnv, K_RY};
 use crate::physics::full_car::FullCarModel;
 
@@ -29,24 +29,13 @@ impl Lqr {
         let n = lin.a.nrows();
         let m = n + 4;
         let nq = lay.n_q;
-        // continuous design model ξ̇ = F ξ + G u
-        let mut f = DMatrix::<f64>::zeros(m, m);
-        f.view_mut((0, 0), (n, n)).copy_from(&lin.a);
-        f.view_mut((0, n), (n, 4))
-            .copy_from(&lin.b_road.columns(0, 4));
-        for k in 0..4 {
-            f[(n + k, n + k)] = -ROAD_DECAY;
-        }
-        for circuit in model.circuit_nodes() {
-            let k = circuit.len() as f64;
-            for &i in &circuit {
-                for &j in &circuit {
-                    f[(lay.content() + i, lay.content() + j)] -= ROAD_DECAY / k;
-                }
-            }
-        }
-        let mut g = DMatrix::<f64>::zeros(m, 4);
-        g.view_mut((0, 0), (n, 4)).copy_from(&lin.b_u);
+        let (f, g) = design_model(
+            &lin.a,
+            &lin.b_road.columns(0, 4).into_owned(),
+            &lin.b_u,
+            &model.circuit_nodes(),
+            lay.content(),
+        );
         // scaling for conditioning: the model's state scales, road 1 cm
         let mut scale = model.state_scales();
         scale.extend([1e-2; 4]);
