@@ -215,3 +215,58 @@ fn the_full_cars_lqr_is_stable_and_rides_better_than_the_uncontrolled_his() {
     // the passive full car has its own design too
     Lqr::new(&make("FullCar-Passive-Active-v0", &[]).unwrap()).unwrap();
 }
+
+#[test]
+fn groundhook_reads_each_wheel_and_the_oracles_see_the_road_under_every_wheel() {
+    use hisrl_envs::controllers::{Controller, Groundhook, PlantView};
+    use hisrl_envs::roads::{Iso8608Config, Iso8608Road, Road};
+    let spec = EpisodeSpec {
+        class: Iso8608Class::C,
+        speed: 15.0,
+        road_seed: 5,
+    };
+    let mut env = make(HIS, &[]).unwrap();
+    let mut obs = vec![0.0; 24];
+    env.reset_to(spec, &mut obs).unwrap();
+    // 1 s in: the rear wheels are on the road too
+    for _ in 0..200 {
+        obs = env.step(&[0.2, -0.1, 0.3, -0.2]).unwrap().obs;
+    }
+    let c_gnd = 1500.0;
+    let mut ground = Groundhook::new(&env, c_gnd);
+    let road = env.road_heights();
+    let plant = env.plant();
+    let (x, nq) = (plant.state(), plant.n_q());
+    let mut action = [0.0f32; 4];
+    let view = PlantView {
+        state: x,
+        road,
+    };
+    ground.act(&obs, &view, &mut action);
+    for (i, a) in action.iter().enumerate() {
+        // the wheel's heave rate, x_u of corner i
+        let want = (c_gnd * x[nq + 3 + i] / 2000.0).clamp(-1.0, 1.0);
+        // f32 observation of O(0.1) m/s rates, times c/F = 0.75
+        assert!(
+            (f64::from(*a) - want).abs() < 1e-5,
+            "{i}: {action:?} vs {want}"
+        );
+    }
+    // the road under the front wheels at the car's position, the rear ones a wheelbase back
+    let mut sample = Iso8608Road::new(Iso8608Config {
+        class: Iso8608Class::C,
+        seed: spec.road_seed,
+        ..Iso8608Config::default()
+    })
+    .unwrap();
+    let full = plant.full_car().unwrap();
+    let (pos, wheelbase) = (full.position(), full.model().vehicle().wheelbase());
+    let (front, rear) = (sample.sample(pos), sample.sample(pos - wheelbase));
+    let want = [
+        front.height[0],
+        front.height[1],
+        rear.height[0],
+        rear.height[1],
+    ];
+    assert_eq!(road, want);
+}

@@ -183,8 +183,8 @@ impl Perturbation {
     /// Applies it to an env config and its car; returns the fields it changed
     /// (`field: old → new`), empty when it changes nothing here. On the full car the payload is
     /// both axles' planes' (twice the half car's mass and roll inertia, at the centre of
-    /// gravity: its pitch inertia and axle loads unchanged, a judgement for occupants seated
-    /// near it), and there is no sensor noise to replace.
+    /// gravity: the pitch inertia and the front/rear split of the load unchanged, a judgement
+    /// for occupants seated near it), and there is no sensor noise to replace.
     pub fn apply(&self, cfg: &mut EnvConfig, plant: &mut PlantConfig) -> Vec<String> {
         let mut changed = Vec::new();
         let mut set = |field: &str, slot: &mut f64, value: f64| {
@@ -515,6 +515,16 @@ pub fn grid(
     let mut notes: Vec<String> = spec.roads.warning().into_iter().collect();
     let (nominal, like, env_overrides) = nominal_env(spec, &mut notes)?;
     let full_car = nominal.simulator().is_none();
+    let payload = |p: &NamedPerturbation| matches!(p.perturbation, Perturbation::Payload { .. });
+    if full_car && spec.perturbations.iter().any(payload) {
+        notes.push(format!(
+            "payload on the full car {}: both axles' planes, {} kg and twice the half car's roll \
+             inertia at the centre of gravity (the pitch inertia and the front/rear split \
+             unchanged: a judgement); its source's \"half on this plane\" is the half car's",
+            nominal.config().id,
+            2.0 * PAYLOAD_MASS
+        ));
+    }
     let cfg = nominal.config().clone();
     if cfg.road.kind != RoadKind::Road {
         notes.push(format!(

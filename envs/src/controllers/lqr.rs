@@ -222,7 +222,9 @@ impl Controller for Lqr {
         for i in 0..n {
             self.xi[i] = (plant.state[i] - self.x_eq[i]) / self.scale[i];
         }
-        for (k, h) in plant.road.iter().enumerate() {
+        // a road height not given is taken as level (never a stale value)
+        for k in 0..self.xi.len() - n {
+            let h = plant.road.get(k).copied().unwrap_or(0.0);
             self.xi[n + k] = h / self.scale[n + k];
         }
         let u = -(&self.gain * &self.xi);

@@ -45,7 +45,8 @@ pub struct PlantView<'a> {
     /// The simulator state (layout of `HalfCarModel::layout`).
     pub state: &'a [f64],
     /// Road heights under the wheels [m], per corner (half car `[l, r]`, full car
-    /// `[fl, fr, rl, rr]`).
+    /// `[fl, fr, rl, rr]`); empty when not given (learned controllers do not read it; an
+    /// oracle then takes the road as level).
     pub road: PerCorner<f64>,
 }
 
