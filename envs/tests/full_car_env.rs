@@ -238,10 +238,7 @@ fn groundhook_reads_each_wheel_and_the_oracles_see_the_road_under_every_wheel() 
     let plant = env.plant();
     let (x, nq) = (plant.state(), plant.n_q());
     let mut action = [0.0f32; 4];
-    let view = PlantView {
-        state: x,
-        road,
-    };
+    let view = PlantView { state: x, road };
     ground.act(&obs, &view, &mut action);
     for (i, a) in action.iter().enumerate() {
         // the wheel's heave rate, x_u of corner i

@@ -30,9 +30,14 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
         if args.json {
             println!("{}", to_json(&serde_json::json!({ "envs": list }), "envs")?);
         } else {
+            let width = list
+                .iter()
+                .map(|e| e["id"].as_str().map_or(0, str::len))
+                .max()
+                .unwrap_or(0);
             for e in &list {
                 println!(
-                    "{:<24} {}",
+                    "{:<width$} {}",
                     e["id"].as_str().unwrap_or(""),
                     e["description"].as_str().unwrap_or("")
                 );
@@ -67,8 +72,14 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
             .collect(),
     };
     let w = &cfg.reward;
+    // the full car's pitch joins the roll under w_roll, with ISO 2631-1's k_ry
+    let pitch = if env.corners() == 4 {
+        format!(" + {} ({} pitch_acc_w)^2", w.w_roll, hisrl::envs::env::K_RY)
+    } else {
+        String::new()
+    };
     let reward = format!(
-        "r = -{} * ({} a_w^2 + {} ({} roll_acc_w)^2 + {} sum s_i^2 + {} sum (F_dyn/F_t0)^2 + {} sum (u/F_max)^2 + {} theta^2 + {} sum ((u_t - u_t-1)/F_max)^2){}",
+        "r = -{} * ({} a_w^2 + {} ({} roll_acc_w)^2{pitch} + {} sum s_i^2 + {} sum (F_dyn/F_t0)^2 + {} sum (u/F_max)^2 + {} theta^2 + {} sum ((u_t - u_t-1)/F_max)^2){}",
         w.scale,
         w.w_acc,
         w.w_roll,
