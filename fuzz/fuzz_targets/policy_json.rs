@@ -18,7 +18,7 @@ fuzz_target!(|data: &[u8]| {
     let mut action = vec![0.0f32; a];
     let plant = PlantView {
         state: &[],
-        road: [0.0; 2],
+        road: hisrl_envs::corners::PerCorner::default(),
     };
     policy.act(&obs, &plant, &mut action);
     assert!(action.iter().all(|v| v.is_finite() && v.abs() <= 1.0));
