@@ -111,14 +111,13 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
         ];
         let (policy, simulated) = (format!("policy:{p}"), out("simulate"));
         let simulate = simulate_args(&policy, &simulated);
+        hisrl_in(dir, &simulate);
         if id.starts_with("FullCar") {
-            // simulate is the half car's: it refuses a full car by name, as bad input
-            let o = hisrl_run(dir, &simulate);
-            let err = String::from_utf8_lossy(&o.stderr);
-            assert_eq!(o.status.code(), Some(2), "hisrl simulate: {err}");
-            assert!(err.contains("runs the full car"), "hisrl simulate: {err}");
-        } else {
-            hisrl_in(dir, &simulate);
+            // the full car's own files: its corners in the CSV, roll and pitch in one chart
+            let run = Path::new(&simulated);
+            let csv = std::fs::read_to_string(run.join("trajectory.csv")).unwrap();
+            assert!(csv.starts_with("t,z,roll,pitch,wheel_fl"), "{id}");
+            assert!(run.join("roll_pitch.png").is_file(), "{id}");
         }
         // on a full car the grid runs the full car's own lqr
         hisrl_in(dir, &g);
@@ -156,17 +155,9 @@ fn shipped_checkpoints_and_configs_are_found_from_outside_the_checkout() {
                 &out,
             ],
         );
-        // `simulate` runs a policy on its pinned env's observation, whatever the half car's
-        // suspension (a full car's policy is refused by name, as in the test above)
+        // `simulate` runs a policy on its pinned env's observation, whatever the suspension
         let out = dir.join("simulate").join(run).display().to_string();
-        let policy = format!("policy:{shipped}/policy.json");
-        if run.contains("full-car") {
-            let args = ["simulate", "--controller", &policy, "--out", &out];
-            let o = hisrl_run(dir, &args);
-            assert_eq!(o.status.code(), Some(2), "{run}");
-        } else {
-            simulate_in(dir, &policy, &out);
-        }
+        simulate_in(dir, &format!("policy:{shipped}/policy.json"), &out);
     }
     let out = dir.join("paper").display().to_string();
     hisrl_in(dir, &["paper", "--out", &out, "--json"]);

@@ -3,20 +3,48 @@
 use crate::controllers::{Controller, PlantView};
 use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HalfCarEnv};
 use crate::error::ConfigError;
+use crate::physics::full_car::FullSignals;
 use crate::scenario::TrajectoryRow;
+
+/// One recorded control step of the full car.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FullCarRow {
+    /// Time [s].
+    pub t: f64,
+    /// `[z, θ, φ, x_fl, x_fr, x_rl, x_rr]` [m, rad, rad, m …] from equilibrium.
+    pub q: [f64; 7],
+    /// The step's signals.
+    pub signals: FullSignals,
+}
 
 /// A finished episode.
 #[derive(Clone, Debug)]
 pub struct EpisodeRecord {
     /// Return, length, metrics.
     pub summary: EpisodeSummary,
-    /// Every control step from t = 0, when recording (the half car's rows: none on a full
-    /// car).
+    /// Every control step from t = 0, when recording a half car.
     pub rows: Vec<TrajectoryRow>,
+    /// Every control step from t = 0, when recording a full car.
+    pub full_rows: Vec<FullCarRow>,
     /// Why it terminated early, if it did.
     pub reason: Option<&'static str>,
     /// Fluid content per closed circuit at the start and the end [m³], when recording.
     pub circuit_contents: (Vec<f64>, Vec<f64>),
+}
+
+impl EpisodeRecord {
+    /// Per recorded step of either car: `[t [s], body heave [m], roll [rad], the right (full
+    /// car: front right) wheel's heave [m], body heave acceleration [m/s²]]`.
+    pub fn body_trace(&self) -> Vec<[f64; 5]> {
+        if self.full_rows.is_empty() {
+            let half =
+                |r: &TrajectoryRow| [r.t, r.heave[0], r.heave[1], r.heave[3], r.signals.acc_body];
+            self.rows.iter().map(half).collect()
+        } else {
+            let full = |r: &FullCarRow| [r.t, r.q[0], r.q[1], r.q[4], r.signals.acc_heave];
+            self.full_rows.iter().map(full).collect()
+        }
+    }
 }
 
 /// Why an episode could not be run.
@@ -97,15 +125,23 @@ pub fn held_out_specs(cfg: &EnvConfig, episodes: usize, seed: u64) -> Vec<Episod
         .collect()
 }
 
-/// The half car's row now (`None` on a full car, whose signals have their own shape).
-fn row(env: &HalfCarEnv) -> Option<TrajectoryRow> {
-    let sim = env.simulator()?;
-    let x = sim.state();
-    Some(TrajectoryRow {
-        t: sim.time(),
-        heave: [x[0], x[1], x[2], x[3]],
-        signals: sim.signals().clone(),
-    })
+/// The row of the car now into `rows` (a half car) or `full_rows` (a full car).
+fn record_row(env: &HalfCarEnv, rows: &mut Vec<TrajectoryRow>, full_rows: &mut Vec<FullCarRow>) {
+    if let Some(sim) = env.simulator() {
+        let x = sim.state();
+        rows.push(TrajectoryRow {
+            t: sim.time(),
+            heave: [x[0], x[1], x[2], x[3]],
+            signals: sim.signals().clone(),
+        });
+    } else if let Some(sim) = env.plant().full_car() {
+        let x = sim.state();
+        full_rows.push(FullCarRow {
+            t: sim.time(),
+            q: std::array::from_fn(|k| x[k]),
+            signals: sim.signals().clone(),
+        });
+    }
 }
 
 /// Runs `controller` on `env` over the episode `spec` to its end; `record` keeps every step.
@@ -119,11 +155,11 @@ pub fn run_episode(
     let mut action = vec![0.0; env.action_space().dim()];
     env.reset_to(spec, &mut obs)?;
     controller.reset();
-    let mut rows = Vec::new();
+    let (mut rows, mut full_rows) = (Vec::new(), Vec::new());
     let contents = |env: &HalfCarEnv| env.plant().circuit_contents();
     let mut circuit_contents = (Vec::new(), Vec::new());
     if record {
-        rows.extend(row(env));
+        record_row(env, &mut rows, &mut full_rows);
         circuit_contents.0 = contents(env);
     }
     loop {
@@ -140,7 +176,7 @@ pub fn run_episode(
                 source,
             })?;
         if record {
-            rows.extend(row(env));
+            record_row(env, &mut rows, &mut full_rows);
         }
         if t.terminated || t.truncated {
             let summary = t.info.episode.unwrap_or_else(|| EpisodeSummary {
@@ -154,6 +190,7 @@ pub fn run_episode(
             return Ok(EpisodeRecord {
                 summary,
                 rows,
+                full_rows,
                 reason: t.info.reason,
                 circuit_contents,
             });

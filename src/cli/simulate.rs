@@ -1,8 +1,10 @@
-//! `hisrl simulate`: one run of a suspension over a bump scenario or an ISO 8608 random road,
-//! written as `trajectory.csv`, `summary.json` and PNG plots.
+//! `hisrl simulate`: one run of a suspension (half car or full car) over a bump scenario, an
+//! ISO 8608 random road or a manoeuvre, written as `trajectory.csv`, `summary.json` and PNG
+//! plots.
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use hisrl::envs::env::PlantConfig;
 use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode};
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
@@ -52,7 +54,8 @@ enum PhysicsArg {
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Suspension preset (passive, his-paper, his-paper-precharged, his-paper-valves,
-    /// his-classic) or a .toml file; default: a policy's own (pinned), else his-paper.
+    /// his-classic; the full cars full-car-passive, full-car-arb, full-car-his) or a .toml
+    /// file; default: a policy's own (pinned), else his-paper.
     #[arg(long)]
     suspension: Option<String>,
     /// Road scenario.
@@ -159,22 +162,51 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     for note in &run.notes {
         eprintln!("{note}");
     }
-    let (traj, cfg) = (run.trajectory, run.suspension);
-    let node_names: Vec<String> = HalfCarModel::new(&cfg)?
-        .node_names()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-
-    let out = args
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("out/simulate/{}-{}", cfg.name, scenario.name())));
+    let (traj, plant) = (run.trajectory, run.plant);
+    let out = args.out.unwrap_or_else(|| {
+        PathBuf::from(format!("out/simulate/{}-{}", plant.name(), scenario.name()))
+    });
     create_dir(&out)?;
     let mut written = Written::default();
-    written.push(write_trajectory(&out, &traj, &node_names)?);
+    let title = |what: &str| format!("{} — {} — {what}", plant.name(), scenario.name());
+    let charts = match &plant {
+        PlantConfig::Half(cfg) => {
+            let node_names: Vec<String> = HalfCarModel::new(cfg)?
+                .node_names()
+                .iter()
+                .map(|s| s.to_string())
+                .collect();
+            written.push(write_trajectory(&out, &traj, &node_names)?);
+            let floor = cfg
+                .hydraulics
+                .as_ref()
+                .map(|h| h.fluid.air_release_pressure);
+            render::simulate::charts(
+                &traj,
+                &node_names,
+                cfg.strut.travel_limit,
+                cfg.vehicle.static_tyre_loads(),
+                floor,
+                &title,
+            )
+        }
+        PlantConfig::Full(car) => {
+            let path = out.join("trajectory.csv");
+            let mut w = csv_writer(&path)?;
+            render::simulate::write_full_car_trajectory(&mut w, &run.full_rows)
+                .map_err(csv_error(&path))?;
+            w.flush().map_err(|source| CliError::Io {
+                path: path.clone(),
+                source,
+            })?;
+            written.push(path);
+            let f0 = car.vehicle.static_tyre_loads();
+            render::simulate::full_car_charts(&run.full_rows, &f0, &title)
+        }
+    };
 
     let mut summary = serde_json::Map::new();
-    summary.insert("suspension".into(), cfg.name.clone().into());
+    summary.insert("suspension".into(), plant.name().into());
     summary.insert("scenario".into(), scenario.name().into());
     summary.insert("controller".into(), args.controller.clone().into());
     summary.insert("physics".into(), mode_name.into());
@@ -204,15 +236,6 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     write_json(&summary_path, &summary, "summary")?;
     written.push(summary_path);
 
-    let travel_limit = cfg.strut.travel_limit;
-    let static_load = cfg.vehicle.static_tyre_loads();
-    let floor = cfg
-        .hydraulics
-        .as_ref()
-        .map(|h| h.fluid.air_release_pressure);
-    let title = |what: &str| format!("{} — {} — {what}", cfg.name, scenario.name());
-    let charts =
-        render::simulate::charts(&traj, &node_names, travel_limit, static_load, floor, &title);
     for (file, chart) in charts {
         let path = out.join(file);
         line_chart(&path, &chart)?;
@@ -225,7 +248,7 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
         let m = &traj.metrics;
         println!(
             "{} over {} at {} m/s ({mode_name} physics, {} s):",
-            cfg.name,
+            plant.name(),
             scenario.name(),
             scenario.speed(),
             scenario.duration()
@@ -234,6 +257,9 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             "  peak body heave  {:8.4} m     peak roll   {:8.5} rad",
             m.peak_body, m.peak_roll
         );
+        if let Some(pitch) = m.peak_pitch {
+            println!("  peak pitch       {pitch:8.5} rad");
+        }
         println!(
             "  peak wheel l / r {:8.4} / {:.4} m   max travel {:.4} m",
             m.peak_wheel_l, m.peak_wheel_r, m.max_travel

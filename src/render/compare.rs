@@ -2,7 +2,6 @@
 //! PSD on the first road, and bars of the key metrics relative to the uncontrolled suspension.
 use std::path::{Path, PathBuf};
 
-use hisrl_envs::scenario::TrajectoryRow;
 use hisrl_study::compare::{CompareReport, KEY_METRICS};
 
 /// The full car's We-weighted pitch, reported after the key metrics where it exists.
@@ -148,41 +147,43 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let mut written = Vec::new();
     let id = &r.env;
     let labels = &r.order;
-    let time_chart = |what: &str, y: &str, f: &dyn Fn(&TrajectoryRow) -> f64| Chart {
+    // per step: t, body heave, roll, the right (front right) wheel, heave acceleration
+    let traces: Vec<Vec<[f64; 5]>> = r.bump_right.iter().map(|rec| rec.body_trace()).collect();
+    let full_car = r.bump_right.iter().any(|rec| !rec.full_rows.is_empty());
+    let time_chart = |what: &str, y: &str, f: &dyn Fn(&[f64; 5]) -> f64| Chart {
         title: format!("{id} — bump-right — {what}"),
         x_label: "time [s]".into(),
         y_label: y.into(),
         series: labels
             .iter()
-            .zip(&r.bump_right)
-            .map(|(l, rec)| {
-                Series::solid(
-                    l.clone(),
-                    rec.rows.iter().map(|row| (row.t, f(row))).collect(),
-                )
+            .zip(&traces)
+            .map(|(l, trace)| {
+                Series::solid(l.clone(), trace.iter().map(|s| (s[0], f(s))).collect())
             })
             .collect(),
         log_x: false,
         log_y: false,
     };
-    // the half car's recorded rows: a full car's report has its tables and bars alone
-    let recorded = r.bump_right.iter().any(|rec| !rec.rows.is_empty());
+    let (wheel, wheel_axis) = if full_car {
+        ("front right wheel", "front right wheel heave x_fr [mm]")
+    } else {
+        ("right wheel", "right wheel heave x_ur [mm]")
+    };
     let time_charts = [
         (
             "bump_right_body.png",
-            time_chart("body heave", "body heave x_s [mm]", &|r| 1e3 * r.heave[0]),
+            time_chart("body heave", "body heave x_s [mm]", &|s| 1e3 * s[1]),
         ),
         (
             "bump_right_roll.png",
-            time_chart("roll", "roll θ [deg]", &|r| r.heave[1].to_degrees()),
+            time_chart("roll", "roll θ [deg]", &|s| s[2].to_degrees()),
         ),
         (
             "bump_right_wheel.png",
-            time_chart("right wheel", "right wheel heave x_ur [mm]", &|r| {
-                1e3 * r.heave[3]
-            }),
+            time_chart(wheel, wheel_axis, &|s| 1e3 * s[3]),
         ),
     ];
+    let recorded = traces.iter().any(|t| !t.is_empty());
     for (file, chart) in time_charts.into_iter().filter(|_| recorded) {
         let path = out.join(file);
         line_chart(&path, &chart)?;
@@ -191,11 +192,14 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
     // PSD of body acceleration on the first held-out road
     let mut series = Vec::new();
     for (l, runs) in labels.iter().zip(&r.runs) {
-        let Some(rec) = runs.first.as_ref().filter(|rec| !rec.rows.is_empty()) else {
+        let Some(trace) = runs.first.as_ref().map(|rec| rec.body_trace()) else {
             continue;
         };
-        let acc: Vec<f64> = rec.rows.iter().map(|r| r.signals.acc_body).collect();
-        let dt = rec.rows.get(1).map_or(0.005, |r| r.t - rec.rows[0].t);
+        if trace.is_empty() {
+            continue;
+        }
+        let acc: Vec<f64> = trace.iter().map(|s| s[4]).collect();
+        let dt = trace.get(1).map_or(0.005, |s| s[0] - trace[0][0]);
         let (freq, pxx) = hisrl_study::spectra::psd(&acc, dt);
         series.push(Series::solid(
             l.clone(),

@@ -1,4 +1,6 @@
-//! The files of `hisrl simulate`: `trajectory.csv` and the PNG charts of one run.
+//! The files of `hisrl simulate`: `trajectory.csv` and the PNG charts of one run, of the half
+//! car or the full car.
+use hisrl_envs::evaluate::FullCarRow;
 use hisrl_envs::scenario::{Trajectory, TrajectoryRow};
 
 use crate::plot::{Chart, Series};
@@ -160,4 +162,108 @@ pub fn charts(
         ));
     }
     out
+}
+
+/// The full car's corners in column and legend order.
+const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// Writes the full car's `trajectory.csv` to `w`: one row per control step, SI units — time,
+/// body heave, roll and pitch, then per corner (fl, fr, rl, rr) wheel heave, road height,
+/// strut travel, tyre load and active force, the body heave acceleration, and each node's
+/// pressure [Pa absolute].
+pub fn write_full_car_trajectory<W: std::io::Write>(
+    w: &mut csv::Writer<W>,
+    rows: &[FullCarRow],
+) -> Result<(), csv::Error> {
+    let mut header: Vec<String> = ["t", "z", "roll", "pitch"].map(String::from).to_vec();
+    for what in ["wheel", "road", "travel", "tyre_load", "force"] {
+        header.extend(CORNERS.map(|c| format!("{what}_{c}")));
+    }
+    header.push("acc_heave".into());
+    let nodes = rows.first().map_or(0, |r| r.signals.pressure.len());
+    header.extend((0..nodes).map(|j| format!("p_node{j}")));
+    w.write_record(&header)?;
+    for r in rows {
+        let s = &r.signals;
+        let mut row = vec![r.t, r.q[0], r.q[1], r.q[2]];
+        row.extend(&r.q[3..7]);
+        row.extend(s.road);
+        row.extend(s.travel);
+        row.extend(s.tyre_load);
+        row.extend(s.force);
+        row.push(s.acc_heave);
+        row.extend(&s.pressure);
+        w.write_record(row.iter().map(|v| v.to_string()))?;
+    }
+    Ok(())
+}
+
+/// The PNG charts of one full-car run: body heave, roll and pitch, the wheels, the travels and
+/// each tyre's load over its static load `f0` [N].
+pub fn full_car_charts(
+    rows: &[FullCarRow],
+    f0: &[f64; 4],
+    title: &dyn Fn(&str) -> String,
+) -> Vec<(&'static str, Chart)> {
+    let series = |f: &dyn Fn(&FullCarRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.t, f(r))).collect()
+    };
+    let chart = |what: &str, y: &str, series: Vec<Series>| Chart {
+        title: title(what),
+        x_label: "time [s]".into(),
+        y_label: y.into(),
+        series,
+        log_x: false,
+        log_y: false,
+    };
+    let per_corner = |f: &dyn Fn(&FullCarRow, usize) -> f64| -> Vec<Series> {
+        (0..4)
+            .map(|i| Series::solid(CORNERS[i], series(&|r| f(r, i))))
+            .collect()
+    };
+    vec![
+        (
+            "body_heave.png",
+            chart(
+                "body heave",
+                "body heave z from equilibrium [mm]",
+                vec![Series::solid("z", series(&|r| 1e3 * r.q[0]))],
+            ),
+        ),
+        (
+            "roll_pitch.png",
+            chart(
+                "body roll and pitch",
+                "roll θ (+ right side up), pitch φ (+ nose up) [deg]",
+                vec![
+                    Series::solid("roll θ", series(&|r| r.q[1].to_degrees())),
+                    Series::solid("pitch φ", series(&|r| r.q[2].to_degrees())),
+                ],
+            ),
+        ),
+        (
+            "wheels.png",
+            chart(
+                "wheel heave",
+                "wheel heave from equilibrium [mm]",
+                per_corner(&|r, i| 1e3 * r.q[3 + i]),
+            ),
+        ),
+        (
+            "travel.png",
+            chart(
+                "strut travel",
+                "strut compression s [mm]",
+                per_corner(&|r, i| 1e3 * r.signals.travel[i]),
+            ),
+        ),
+        (
+            "tyre_load.png",
+            chart(
+                "tyre loads",
+                "tyre load / static load [-] (0: off the road)",
+                per_corner(&|r, i| r.signals.tyre_load[i] / f0[i]),
+            ),
+        ),
+    ]
 }

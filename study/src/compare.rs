@@ -297,7 +297,7 @@ fn high_band_ratios(labels: &[String], runs: &[RoadRuns], dt: f64) -> BTreeMap<S
     let acc = |r: &RoadRuns| -> Option<Vec<f64>> {
         r.first
             .as_ref()
-            .map(|rec| rec.rows.iter().map(|row| row.signals.acc_body).collect())
+            .map(|rec| rec.body_trace().iter().map(|s| s[4]).collect())
     };
     let Some(reference) = runs.first().and_then(acc) else {
         return BTreeMap::new();
@@ -319,13 +319,6 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
     let (mut env, reference) = study_env(spec, &mut notes)?;
     let cfg = env.config().clone();
     let full_car = env.simulator().is_none();
-    if full_car && spec.record {
-        notes.push(
-            "time traces and the acceleration PSD are recorded on the half car only: the full \
-             car's report has its tables"
-                .into(),
-        );
-    }
     let names = runnable(spec, &cfg, full_car, &mut notes);
     // the passive car's env only where it runs
     let car_runs = names.contains(&ControllerName::PassiveCar);

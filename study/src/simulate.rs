@@ -2,32 +2,18 @@
 //! the environment and the episode runner every study uses (the uncontrolled suspension is the
 //! `uncontrolled` controller). A policy runs on its pinned env's observation, actions and
 //! control period, on the scenario's road and the asked-for suspension.
-use hisrl_envs::controllers::HalfCarOnly;
 use hisrl_envs::env::{
     env_config, ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
     PlantConfig, RewardConfig, RoadKind, RoadSpec,
 };
-use hisrl_envs::evaluate::run_episode;
+use hisrl_envs::evaluate::{run_episode, FullCarRow};
 use hisrl_envs::manoeuvre::{ManoeuvreKind, G};
-use hisrl_envs::physics::{PhysicsMode, SuspensionConfig};
-use hisrl_envs::presets;
+use hisrl_envs::physics::PhysicsMode;
 use hisrl_envs::roads::{Coherence, Iso8608Class};
 use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
 
 use crate::controllers::{self, ControllerName};
 use crate::StudyError;
-
-/// The refusal of a full car (`what` names it): `simulate` runs the half car.
-fn refuse_full_car(suspension: &str, what: &str) -> Result<(), StudyError> {
-    if !presets::is_full_car(suspension) {
-        return Ok(());
-    }
-    Err(HalfCarOnly {
-        controller: "simulate (the full car's scenarios: `hisrl full-car`)",
-        env: what.to_string(),
-    }
-    .into())
-}
 
 /// What to simulate.
 #[derive(Clone, Debug)]
@@ -131,10 +117,13 @@ fn scenario_config(
 /// What [`simulate`] ran and recorded.
 #[derive(Clone, Debug)]
 pub struct Simulated {
-    /// The recorded trajectory, its metrics and the circuits' fluid contents.
+    /// The recorded trajectory (the half car's rows), its metrics and the circuits' fluid
+    /// contents.
     pub trajectory: Trajectory,
-    /// The suspension it ran.
-    pub suspension: SuspensionConfig,
+    /// The full car's rows, when it ran a full car.
+    pub full_rows: Vec<FullCarRow>,
+    /// The car it ran.
+    pub plant: PlantConfig,
     /// What the reader should know (a policy run on today's env of its id).
     pub notes: Vec<String>,
 }
@@ -156,16 +145,7 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
         ControllerName::Policy(p) => {
             let file = controllers::load_policy_file(p)?;
             match file.env {
-                Some(pinned) => match pinned.suspension {
-                    PlantConfig::Half(s) => Some((pinned.config, s)),
-                    PlantConfig::Full(_) => {
-                        return Err(HalfCarOnly {
-                            controller: "simulate (the full car's scenarios: `hisrl full-car`)",
-                            env: pinned.config.id,
-                        }
-                        .into())
-                    }
-                },
+                Some(pinned) => Some((pinned.config, pinned.suspension)),
                 None => {
                     notes.push(format!(
                         "warning: {} predates env pinning: running it on today's {}",
@@ -173,28 +153,24 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
                         file.env_id
                     ));
                     let cfg = env_config(&file.env_id, &[])?;
-                    refuse_full_car(&cfg.suspension, &cfg.id)?;
-                    let suspension = presets::suspension(&cfg.suspension)?;
-                    Some((cfg, suspension))
+                    let plant = PlantConfig::load(&cfg.suspension)?;
+                    Some((cfg, plant))
                 }
             }
         }
         _ => None,
     };
-    let suspension = match (&spec.suspension, &base) {
-        (Some(name), _) => {
-            refuse_full_car(name, name)?;
-            presets::suspension(name)?
-        }
-        (None, Some((_, s))) => s.clone(),
-        (None, None) => presets::suspension(DEFAULT_SUSPENSION)?,
+    let plant = match (&spec.suspension, &base) {
+        (Some(name), _) => PlantConfig::load(name)?,
+        (None, Some((_, p))) => p.clone(),
+        (None, None) => PlantConfig::load(DEFAULT_SUSPENSION)?,
     };
     let name = spec
         .suspension
         .clone()
-        .unwrap_or_else(|| suspension.name.clone());
+        .unwrap_or_else(|| plant.name().to_string());
     let (cfg, episode) = scenario_config(spec, &name, base.as_ref().map(|(c, _)| c));
-    let mut env = HalfCarEnv::with_suspension(cfg, suspension.clone())?;
+    let mut env = HalfCarEnv::with_plant(cfg, plant.clone())?;
     let mut c = controllers::build(&spec.controller, &env, None)?;
     let rec = run_episode(&mut env, c.as_mut(), episode, true)?;
     Ok(Simulated {
@@ -203,7 +179,8 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
             metrics: rec.summary.metrics,
             circuit_contents: rec.circuit_contents,
         },
-        suspension,
+        full_rows: rec.full_rows,
+        plant,
         notes,
     })
 }

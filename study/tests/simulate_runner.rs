@@ -51,7 +51,7 @@ fn a_policy_from_before_pinning_runs_on_today_s_env_of_its_id_with_a_note() {
         controller: ControllerName::Policy(policy),
     })
     .unwrap();
-    assert_eq!(run.suspension.name, "passive");
+    assert_eq!(run.plant.name(), "passive");
     assert!(
         run.notes[0].contains("predates env pinning"),
         "{:?}",
