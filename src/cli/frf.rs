@@ -11,7 +11,7 @@ use hisrl::envs::{presets, ConfigError};
 use hisrl::plot::{line_chart, Chart, Series};
 use nalgebra::Complex;
 
-use super::output::{create_dir, csv_error, csv_writer, to_json, Written};
+use super::output::{create_dir, to_json, write_csv, Written};
 use super::CliError;
 
 /// Arguments of `hisrl frf`.
@@ -180,7 +180,6 @@ pub fn run(args: FrfArgs) -> Result<(), CliError> {
     create_dir(&args.out)?;
     let mut written = Written::default();
     let csv_path = args.out.join("frf.csv");
-    let mut w = csv_writer(&csv_path)?;
     let mut header = vec!["freq_hz".to_string()];
     for (ex, _) in EXCITATIONS {
         for (name, _, _) in outputs {
@@ -189,29 +188,28 @@ pub fn run(args: FrfArgs) -> Result<(), CliError> {
             header.push(format!("{name}_{ex}_gain_impedance"));
         }
     }
-    w.write_record(&header).map_err(csv_error(&csv_path))?;
-    for (i, f) in freqs.iter().enumerate() {
-        let mut rec = vec![format!("{f}")];
-        for (r, z) in responses.iter().zip(&impedance) {
-            for o in 0..n_out {
-                match &r[i] {
-                    Some(h) => {
-                        rec.push(format!("{}", h[o].norm()));
-                        rec.push(format!("{}", h[o].arg().to_degrees()));
+    write_csv(&csv_path, |w| {
+        w.write_record(&header)?;
+        for (i, f) in freqs.iter().enumerate() {
+            let mut rec = vec![format!("{f}")];
+            for (r, z) in responses.iter().zip(&impedance) {
+                for o in 0..n_out {
+                    match &r[i] {
+                        Some(h) => {
+                            rec.push(format!("{}", h[o].norm()));
+                            rec.push(format!("{}", h[o].arg().to_degrees()));
+                        }
+                        None => rec.extend(["nan".to_string(), "nan".to_string()]),
                     }
-                    None => rec.extend(["nan".to_string(), "nan".to_string()]),
+                    rec.push(
+                        z[i].as_ref()
+                            .map_or("nan".to_string(), |h| format!("{}", h[o].norm())),
+                    );
                 }
-                rec.push(
-                    z[i].as_ref()
-                        .map_or("nan".to_string(), |h| format!("{}", h[o].norm())),
-                );
             }
+            w.write_record(&rec)?;
         }
-        w.write_record(&rec).map_err(csv_error(&csv_path))?;
-    }
-    w.flush().map_err(|source| CliError::Io {
-        path: csv_path.clone(),
-        source,
+        Ok(())
     })?;
     written.push(csv_path);
 

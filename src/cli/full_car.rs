@@ -11,7 +11,7 @@ use hisrl::envs::presets;
 use hisrl::plot::{line_chart, Chart, Series};
 use serde::Serialize;
 
-use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
+use super::output::{create_dir, to_json, write_csv, write_json, Written};
 use super::CliError;
 
 /// Control step of the runs [s], the envs' 5 ms.
@@ -104,26 +104,23 @@ fn summary(name: &str, trace: &Trace, f0: &[f64; 4]) -> CarSummary {
     }
 }
 
-fn write_csv(path: &std::path::Path, trace: &Trace) -> Result<(), CliError> {
-    let mut w = csv_writer(path)?;
-    let mut header = vec!["t".to_string(), "roll_rad".into(), "pitch_rad".into()];
-    for what in ["road", "travel", "tyre_load"] {
-        header.extend(["fl", "fr", "rl", "rr"].map(|c| format!("{what}_{c}")));
-    }
-    header.push("acc_heave".into());
-    w.write_record(&header).map_err(csv_error(path))?;
-    for (k, s) in trace.signals.iter().enumerate() {
-        let mut row = vec![trace.time[k], s.roll, s.pitch];
-        row.extend(s.road);
-        row.extend(s.travel);
-        row.extend(s.tyre_load);
-        row.push(s.acc_heave);
-        w.write_record(row.iter().map(|v| format!("{v:.6e}")))
-            .map_err(csv_error(path))?;
-    }
-    w.flush().map_err(|source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
+fn write_trace(path: &std::path::Path, trace: &Trace) -> Result<(), CliError> {
+    write_csv(path, |w| {
+        let mut header = vec!["t".to_string(), "roll_rad".into(), "pitch_rad".into()];
+        for what in ["road", "travel", "tyre_load"] {
+            header.extend(["fl", "fr", "rl", "rr"].map(|c| format!("{what}_{c}")));
+        }
+        header.push("acc_heave".into());
+        w.write_record(&header)?;
+        for (k, s) in trace.signals.iter().enumerate() {
+            let mut row = vec![trace.time[k], s.roll, s.pitch];
+            row.extend(s.road);
+            row.extend(s.travel);
+            row.extend(s.tyre_load);
+            row.push(s.acc_heave);
+            w.write_record(row.iter().map(|v| format!("{v:.6e}")))?;
+        }
+        Ok(())
     })
 }
 
@@ -137,7 +134,7 @@ pub fn run(args: FullCarArgs) -> Result<(), CliError> {
     for name in &args.suspension {
         let (trace, f0) = run_car(name, scenario)?;
         let path = args.out.join(format!("{}.csv", stem(name)));
-        write_csv(&path, &trace)?;
+        write_trace(&path, &trace)?;
         written.push(path);
         let series = |f: &dyn Fn(usize) -> f64| {
             (0..trace.time.len())

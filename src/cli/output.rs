@@ -32,15 +32,29 @@ pub fn write_json<T: Serialize>(
 }
 
 /// A CSV writer on `path`.
-pub fn csv_writer(path: &Path) -> Result<csv::Writer<std::fs::File>, CliError> {
+fn csv_writer(path: &Path) -> Result<csv::Writer<std::fs::File>, CliError> {
     csv::Writer::from_path(path).map_err(|source| CliError::Csv {
         path: path.to_path_buf(),
         source,
     })
 }
 
+/// Writes the CSV file `path`: `rows` writes its records, then it is flushed; an error names
+/// the file.
+pub fn write_csv(
+    path: &Path,
+    rows: impl FnOnce(&mut csv::Writer<std::fs::File>) -> Result<(), csv::Error>,
+) -> Result<(), CliError> {
+    let mut w = csv_writer(path)?;
+    rows(&mut w).map_err(csv_error(path))?;
+    w.flush().map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Maps a CSV error on `path`.
-pub fn csv_error(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
+fn csv_error(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
     move |source| CliError::Csv {
         path: path.to_path_buf(),
         source,

@@ -10,7 +10,7 @@ use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config, Iso8608Road, Ro
 use hisrl::envs::ConfigError;
 use hisrl::plot::{line_chart, Chart, Series};
 
-use super::output::{create_dir, csv_error, csv_writer, to_json, Written};
+use super::output::{create_dir, to_json, write_csv, Written};
 use super::CliError;
 
 /// Arguments of `hisrl road`.
@@ -88,58 +88,50 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
     create_dir(&args.out)?;
     let mut written = Written::default();
     let profile_path = args.out.join("profile.csv");
-    let mut w = csv_writer(&profile_path)?;
-    w.write_record(["x", "z_l", "z_r"])
-        .map_err(csv_error(&profile_path))?;
-    for k in 0..n {
-        w.write_record([
-            format!("{}", k as f64 * cfg.dx),
-            format!("{}", zl[k]),
-            format!("{}", zr[k]),
-        ])
-        .map_err(csv_error(&profile_path))?;
-    }
-    w.flush().map_err(|source| CliError::Io {
-        path: profile_path.clone(),
-        source,
+    write_csv(&profile_path, |w| {
+        w.write_record(["x", "z_l", "z_r"])?;
+        for k in 0..n {
+            w.write_record([
+                format!("{}", k as f64 * cfg.dx),
+                format!("{}", zl[k]),
+                format!("{}", zr[k]),
+            ])?;
+        }
+        Ok(())
     })?;
     written.push(profile_path);
 
     let psd_path = args.out.join("psd.csv");
-    let mut w = csv_writer(&psd_path)?;
-    w.write_record([
-        "band_lo",
-        "band_hi",
-        "n_eff",
-        "g_left",
-        "g_right",
-        "g_class_mean",
-        "g_d_n0_left",
-        "g_d_n0_right",
-        "coherency",
-        "coherency_model",
-    ])
-    .map_err(csv_error(&psd_path))?;
     let g0 = cfg.class.g_d_n0();
-    for b in &bands {
-        let rec = [
-            b.lo,
-            b.hi,
-            b.n_eff,
-            b.g_left,
-            b.g_right,
-            g0 * (N0 / b.n_eff).powi(2),
-            b.g_d_n0_left,
-            b.g_d_n0_right,
-            b.coherency,
-            cfg.coherency(b.n_eff),
-        ];
-        w.write_record(rec.iter().map(|v| v.to_string()))
-            .map_err(csv_error(&psd_path))?;
-    }
-    w.flush().map_err(|source| CliError::Io {
-        path: psd_path.clone(),
-        source,
+    write_csv(&psd_path, |w| {
+        w.write_record([
+            "band_lo",
+            "band_hi",
+            "n_eff",
+            "g_left",
+            "g_right",
+            "g_class_mean",
+            "g_d_n0_left",
+            "g_d_n0_right",
+            "coherency",
+            "coherency_model",
+        ])?;
+        for b in &bands {
+            let rec = [
+                b.lo,
+                b.hi,
+                b.n_eff,
+                b.g_left,
+                b.g_right,
+                g0 * (N0 / b.n_eff).powi(2),
+                b.g_d_n0_left,
+                b.g_d_n0_right,
+                b.coherency,
+                cfg.coherency(b.n_eff),
+            ];
+            w.write_record(rec.iter().map(|v| v.to_string()))?;
+        }
+        Ok(())
     })?;
     written.push(psd_path);
 

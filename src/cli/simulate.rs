@@ -1,21 +1,19 @@
 //! `hisrl simulate`: one run of a suspension (half car or full car) over a bump scenario, an
 //! ISO 8608 random road or a manoeuvre, written as `trajectory.csv`, `summary.json` and PNG
 //! plots.
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use hisrl::envs::env::PlantConfig;
 use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode};
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
-use hisrl::envs::scenario::{
-    BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario, Trajectory,
-};
+use hisrl::envs::scenario::{BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario};
 use hisrl::plot::line_chart;
 use hisrl::render;
 use hisrl::study::simulate::{simulate, SimulateSpec};
 
-use super::output::{create_dir, csv_error, csv_writer, to_json, write_json, Written};
+use super::output::{create_dir, to_json, write_csv, write_json, Written};
 use super::CliError;
 
 /// Road scenarios of `hisrl simulate`.
@@ -176,7 +174,11 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
                 .iter()
                 .map(|s| s.to_string())
                 .collect();
-            written.push(write_trajectory(&out, &traj, &node_names)?);
+            let path = out.join("trajectory.csv");
+            write_csv(&path, |w| {
+                render::simulate::write_trajectory(w, &traj, &node_names)
+            })?;
+            written.push(path);
             let floor = cfg
                 .hydraulics
                 .as_ref()
@@ -192,12 +194,8 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
         }
         PlantConfig::Full(car) => {
             let path = out.join("trajectory.csv");
-            let mut w = csv_writer(&path)?;
-            render::simulate::write_full_car_trajectory(&mut w, &run.full_rows)
-                .map_err(csv_error(&path))?;
-            w.flush().map_err(|source| CliError::Io {
-                path: path.clone(),
-                source,
+            write_csv(&path, |w| {
+                render::simulate::write_full_car_trajectory(w, &run.full_rows)
             })?;
             written.push(path);
             let f0 = car.vehicle.static_tyre_loads();
@@ -278,16 +276,4 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     }
     written.report();
     Ok(())
-}
-
-/// Writes `trajectory.csv` into `out`.
-fn write_trajectory(out: &Path, traj: &Trajectory, nodes: &[String]) -> Result<PathBuf, CliError> {
-    let path = out.join("trajectory.csv");
-    let mut w = csv_writer(&path)?;
-    render::simulate::write_trajectory(&mut w, traj, nodes).map_err(csv_error(&path))?;
-    w.flush().map_err(|source| CliError::Io {
-        path: path.clone(),
-        source,
-    })?;
-    Ok(path)
 }
