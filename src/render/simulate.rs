@@ -77,14 +77,7 @@ pub fn charts(
         let (t0, t1) = (traj.rows[0].t, traj.rows[traj.rows.len() - 1].t);
         vec![(t0, v), (t1, v)]
     };
-    let chart = |what: &str, y: &str, series: Vec<Series>| Chart {
-        title: title(what),
-        x_label: "time [s]".into(),
-        y_label: y.into(),
-        series,
-        log_x: false,
-        log_y: false,
-    };
+    let chart = |what: &str, y: &str, series: Vec<Series>| time_chart(title(what), y, series);
     let mut out = vec![
         (
             "body_heave.png",
@@ -164,6 +157,18 @@ pub fn charts(
     out
 }
 
+/// A chart over time titled `title`, its y axis labelled `y`.
+fn time_chart(title: String, y: &str, series: Vec<Series>) -> Chart {
+    Chart {
+        title,
+        x_label: "time [s]".into(),
+        y_label: y.into(),
+        series,
+        log_x: false,
+        log_y: false,
+    }
+}
+
 /// The full car's corners in column and legend order.
 const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
@@ -208,14 +213,7 @@ pub fn full_car_charts(
     let series = |f: &dyn Fn(&FullCarRow) -> f64| -> Vec<(f64, f64)> {
         rows.iter().map(|r| (r.t, f(r))).collect()
     };
-    let chart = |what: &str, y: &str, series: Vec<Series>| Chart {
-        title: title(what),
-        x_label: "time [s]".into(),
-        y_label: y.into(),
-        series,
-        log_x: false,
-        log_y: false,
-    };
+    let chart = |what: &str, y: &str, series: Vec<Series>| time_chart(title(what), y, series);
     let per_corner = |f: &dyn Fn(&FullCarRow, usize) -> f64| -> Vec<Series> {
         (0..4)
             .map(|i| Series::solid(CORNERS[i], series(&|r| f(r, i))))

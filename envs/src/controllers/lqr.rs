@@ -75,19 +75,15 @@ impl Lqr {
         let n = lin.a.nrows();
         let m = n + 2;
         let nq = lay.n_q;
-        let (f, g) = design_model(
-            &lin.a,
-            &lin.b_road.columns(0, 2).into_owned(),
-            &lin.b_u,
-            &model.circuit_nodes(),
-            lay.content(),
-        );
         // scaling ξ = T ξ̃ for conditioning: the model's natural state scales, road 1 cm
         let mut scale = model.error_scales();
         scale.extend([1e-2, 1e-2]);
-        let t = DVector::from_vec(scale.clone());
-        let (f, g) = scaled(&f, &g, &t);
-        let (a, b) = hold(&f, &g, cfg.episode.control_dt);
+        let HeldDesign { t, f, g, a, b } = held_design(
+            (&lin.a, &lin.b_road.columns(0, 2).into_owned(), &lin.b_u),
+            (&model.circuit_nodes(), lay.content()),
+            &scale,
+            cfg.episode.control_dt,
+        );
         // cost outputs y = C ξ̃ + D u with weights W
         let w = &cfg.reward;
         let vehicle = &model.config().vehicle;
@@ -131,10 +127,39 @@ impl Lqr {
     }
 }
 
+/// A car's design model held over the control interval, in the scaled state `ξ = T ξ̃`.
+pub(super) struct HeldDesign {
+    /// The scales `T` (diagonal).
+    pub t: DVector<f64>,
+    /// Scaled continuous `F`.
+    pub f: DMatrix<f64>,
+    /// Scaled continuous `G`.
+    pub g: DMatrix<f64>,
+    /// Held `A`.
+    pub a: DMatrix<f64>,
+    /// Held `B`.
+    pub b: DMatrix<f64>,
+}
+
+/// The design model of a linear model `(a, b_heights, b_u)` and its `(circuits, content)`
+/// ([`design_model`]), scaled by `scale` ([`scaled`]) and held over `dt` [s] ([`hold`]).
+pub(super) fn held_design(
+    (a, b_heights, b_u): (&DMatrix<f64>, &DMatrix<f64>, &DMatrix<f64>),
+    (circuits, content): (&[Vec<usize>], usize),
+    scale: &[f64],
+    dt: f64,
+) -> HeldDesign {
+    let (f, g) = design_model(a, b_heights, b_u, circuits, content);
+    let t = DVector::from_column_slice(scale);
+    let (f, g) = scaled(&f, &g, &t);
+    let (a, b) = hold(&f, &g, dt);
+    HeldDesign { t, f, g, a, b }
+}
+
 /// The continuous design model `ξ̇ = F ξ + G u` of `ξ = [δx; road heights]`: the linear model
 /// `(a, b_u)` with the road heights entering through `b_heights` and decaying at ε, and each
 /// closed circuit's total content (its nodes' contents from `content`) leaking at ε.
-pub(super) fn design_model(
+fn design_model(
     a: &DMatrix<f64>,
     b_heights: &DMatrix<f64>,
     b_u: &DMatrix<f64>,
@@ -163,11 +188,7 @@ pub(super) fn design_model(
 }
 
 /// `F` and `G` of the design state `ξ = T ξ̃` scaled by `t` for conditioning.
-pub(super) fn scaled(
-    f: &DMatrix<f64>,
-    g: &DMatrix<f64>,
-    t: &DVector<f64>,
-) -> (DMatrix<f64>, DMatrix<f64>) {
+fn scaled(f: &DMatrix<f64>, g: &DMatrix<f64>, t: &DVector<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
     let (m, k) = (f.nrows(), g.ncols());
     (
         DMatrix::from_fn(m, m, |r, c| f[(r, c)] * t[c] / t[r]),
@@ -176,7 +197,7 @@ pub(super) fn scaled(
 }
 
 /// The zero-order hold of `ξ̇ = F ξ + G u` over `dt` [s]: `(A, B)`.
-pub(super) fn hold(f: &DMatrix<f64>, g: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+fn hold(f: &DMatrix<f64>, g: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f64>) {
     let (m, k) = (f.nrows(), g.ncols());
     let mut aug = DMatrix::<f64>::zeros(m + k, m + k);
     aug.view_mut((0, 0), (m, m)).copy_from(f);

@@ -14,7 +14,7 @@
 //! without its ISO weighting filters, tyre damping and force-rate term, as on the half car.
 use nalgebra::{DMatrix, DVector};
 
-use super::lqr::{design_model, hold, scaled, stabilising_gain, Lqr, LqrError};
+use super::lqr::{held_design, stabilising_gain, HeldDesign, Lqr, LqrError};
 use crate::env::{HalfCarEnv, K_RY};
 use crate::physics::full_car::FullCarModel;
 
@@ -29,19 +29,15 @@ impl Lqr {
         let n = lin.a.nrows();
         let m = n + 4;
         let nq = lay.n_q;
-        let (f, g) = design_model(
-            &lin.a,
-            &lin.b_road.columns(0, 4).into_owned(),
-            &lin.b_u,
-            &model.circuit_nodes(),
-            lay.content(),
-        );
         // scaling for conditioning: the model's state scales, road 1 cm
         let mut scale = model.state_scales();
         scale.extend([1e-2; 4]);
-        let t = DVector::from_vec(scale.clone());
-        let (f, g) = scaled(&f, &g, &t);
-        let (a, b) = hold(&f, &g, cfg.episode.control_dt);
+        let HeldDesign { t, f, g, a, b } = held_design(
+            (&lin.a, &lin.b_road.columns(0, 4).into_owned(), &lin.b_u),
+            (&model.circuit_nodes(), lay.content()),
+            &scale,
+            cfg.episode.control_dt,
+        );
         // cost outputs y = C ξ̃ + D u: heave, roll and pitch accelerations, four travels, four
         // tyre deflections, the roll angle
         let w = &cfg.reward;
