@@ -12,8 +12,9 @@ use crate::physics::{
 use crate::presets;
 use crate::roads::Road;
 
-/// ISO 2631-1 (1997) Table 1 (seat surface, seated person), pitch multiplying factor `k_ry`
-/// [m/rad]: the full car's reward weighs its We-weighted pitch by it beside the roll's `k_rx`.
+/// ISO 2631-1:1997, comfort evaluation: the multiplying factor `k_ry` [m/rad] of rotational
+/// (pitch) vibration on the seat surface of a seated person (beside `k_rx` = 0.63 for roll and
+/// `k_rz` = 0.20 for yaw); the full car's reward weighs its We-weighted pitch by it.
 pub const K_RY: f64 = 0.40;
 
 /// What a pinned environment runs on: a half car's suspension or a full car, by contents.
