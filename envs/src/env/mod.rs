@@ -9,7 +9,7 @@ pub use config::{
 pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
 pub use pinned::PinnedEnv;
-pub use plant::{Plant, PlantConfig, K_RY};
+pub use plant::{CarKind, Plant, PlantConfig, K_RY};
 pub use randomize::{
     is_vg15_at_40c, vg15_at, EpisodeDraw, Randomization, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,
     VG15_AT_40C,

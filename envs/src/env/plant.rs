@@ -43,7 +43,34 @@ impl<'de> Deserialize<'de> for PlantConfig {
     }
 }
 
+/// Which car a plant or its configuration is: the one way to ask "is this the full car?".
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CarKind {
+    /// The roll-plane half car: corners `[l, r]`.
+    HalfCar,
+    /// The 7-DOF full car: corners `[fl, fr, rl, rr]`.
+    FullCar,
+}
+
+impl CarKind {
+    /// Its corners (struts): 2 or 4.
+    pub fn corners(self) -> usize {
+        match self {
+            Self::HalfCar => 2,
+            Self::FullCar => 4,
+        }
+    }
+}
+
 impl PlantConfig {
+    /// Which car it is.
+    pub fn kind(&self) -> CarKind {
+        match self {
+            Self::Half(_) => CarKind::HalfCar,
+            Self::Full(_) => CarKind::FullCar,
+        }
+    }
+
     /// The preset `name` (or `.toml` file): a full car when [`presets::is_full_car`] says so.
     pub fn load(name: &str) -> Result<Self, ConfigError> {
         if presets::is_full_car(name) {
@@ -138,9 +165,14 @@ impl Plant {
 
     /// Corners: 2 (half car) or 4 (full car).
     pub fn corners(&self) -> usize {
+        self.kind().corners()
+    }
+
+    /// Which car it is.
+    pub fn kind(&self) -> CarKind {
         match self {
-            Self::Half { .. } => 2,
-            Self::Full { .. } => 4,
+            Self::Half { .. } => CarKind::HalfCar,
+            Self::Full { .. } => CarKind::FullCar,
         }
     }
 
