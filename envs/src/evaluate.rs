@@ -1,6 +1,6 @@
 //! Running a controller in an environment over one episode, recording its trajectory and
 //! metrics: the loop behind `simulate --controller`, `compare` and evaluation.
-use crate::controllers::{Controller, PlantView};
+use crate::controller::{Controller, PlantView};
 use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HalfCarEnv};
 use crate::error::ConfigError;
 use crate::physics::full_car::FullSignals;

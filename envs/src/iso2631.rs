@@ -16,7 +16,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 use nalgebra::{Complex, DMatrix};
 
-use crate::linear_system::StateSpace;
+use hisrl_linalg::StateSpace;
 
 /// Which ISO 2631-1 weighting.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

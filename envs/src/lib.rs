@@ -1,17 +1,20 @@
-//! hisrl-envs: the roll-plane half car with passive and hydraulically interconnected
-//! suspensions, its road inputs and metrics. No burn dependency: this crate is the fast,
-//! dependency-light part that users step from their own code.
+//! hisrl-envs: the suspension-control environments and everything they step — the roll-plane
+//! half car and the 7-DOF full car with passive, anti-roll-bar and hydraulically interconnected
+//! suspensions (`physics`), ISO 8608 roads, bumps and manoeuvres, the ISO 2631 metrics, the
+//! Gymnasium-shaped env with its vector env and wrappers (`env`), the controller contract and
+//! the frozen policies that run in the step loop (`policy`, with their ONNX export). No burn:
+//! users step it from their own code; the designed controllers are in hisrl-control, the linear
+//! algebra in hisrl-linalg.
 // numeric kernels index several arrays in lockstep; iterator zips would obscure them
 #![allow(clippy::needless_range_loop)]
 
-pub mod controllers;
+pub mod controller;
 pub mod corners;
 pub mod env;
 pub mod error;
 pub mod evaluate;
 pub mod iso2631;
 pub mod limits;
-pub mod linear_system;
 pub mod manoeuvre;
 pub mod metrics;
 pub mod physics;

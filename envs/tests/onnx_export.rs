@@ -6,7 +6,7 @@
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::env::{make, Env};
 use hisrl_envs::policy::onnx_proto::{ModelProto, TensorProto, FLOAT, INT64};
 use hisrl_envs::policy::{

@@ -1,6 +1,6 @@
 //! The frozen quaternion policy: Hamilton-product layers, parameter count, file round trip,
 //! pinned environments, and bad files as errors (not panics).
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::env::{make, HalfCarEnv, PlantConfig};
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};

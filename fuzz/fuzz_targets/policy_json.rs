@@ -1,7 +1,7 @@
 //! A policy file from arbitrary bytes: parse and validate it, then run the frozen network on
 //! an observation of its size; errors are fine, panics and non-finite actions are not.
 #![no_main]
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use libfuzzer_sys::fuzz_target;
 

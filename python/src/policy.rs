@@ -2,7 +2,7 @@
 //! mean action), with the observation normaliser stored in the file.
 use std::path::PathBuf;
 
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::policy::{OnnxPolicy, QnnPolicy};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;

@@ -3,7 +3,8 @@
 //! `hisrl.compare` give exactly the numbers of `hisrl compare` and `hisrl eval`.
 use std::path::PathBuf;
 
-use hisrl_envs::controllers::{Controller, PlantView, Uncontrolled};
+use hisrl_envs::controller::{Controller, PlantView};
+use hisrl_control::Uncontrolled;
 use hisrl_envs::env::{env_config, HalfCarEnv};
 use hisrl_study::compare::{compare as run_compare, CompareSpec};
 use hisrl_study::controllers::ControllerName;

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use clap::Args;
-use hisrl::envs::controllers::{Controller, PlantView};
+use hisrl::envs::controller::{Controller, PlantView};
 use hisrl::envs::env::{env_ids, make, Env, HalfCarEnv, VecEnv};
 use hisrl::envs::limits::{count, positive_at_most, MAX_THREADS};
 use hisrl::envs::physics::full_car::{FullCarModel, FullCarSimulator, FullInputs};

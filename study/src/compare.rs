@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use hisrl_envs::controllers::Controller;
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
 use hisrl_envs::policy::PolicyFile;

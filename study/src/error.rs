@@ -13,7 +13,7 @@ pub enum StudyError {
     Config(#[from] ConfigError),
     /// A controller or study of the half car asked of a full car.
     #[error(transparent)]
-    HalfCarOnly(#[from] hisrl_envs::controllers::HalfCarOnly),
+    HalfCarOnly(#[from] hisrl_control::HalfCarOnly),
     /// A policy file that cannot be used (bad input).
     #[error(transparent)]
     Policy(#[from] PolicyError),

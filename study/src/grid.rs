@@ -6,7 +6,7 @@
 //! bootstrap of [`crate::stats`]. The sourced values are in `docs/evaluation.md#robustness-grid`.
 use std::collections::BTreeMap;
 
-use hisrl_envs::controllers::Controller;
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{
     env_config, is_vg15_at_40c, vg15_at, EnvConfig, HalfCarEnv, ObservationMode, ObservationNoise,
     PlantConfig, RoadKind, PAYLOAD_MASS, PAYLOAD_ROLL_INERTIA,

@@ -3,7 +3,7 @@
 //! [`HeldOutRoads::specs`] with [`run_roads`] and summarise the result with [`RoadRuns`].
 use std::collections::BTreeMap;
 
-use hisrl_envs::controllers::Controller;
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
 use hisrl_envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, EvaluateError};
 pub use hisrl_envs::evaluate::{SeedSet, TEST_SEEDS, VALIDATION_SEEDS};

@@ -3,7 +3,7 @@
 //! Hamilton weight constructions (`cat` vs one selection matmul) in a training step.
 use burn::tensor::{Device, Tensor, TensorData};
 use criterion::{criterion_group, criterion_main, Criterion};
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::policy::QnnPolicy;
 use hisrl_train::quaternion::{
     hamilton_weight, hamilton_weight_cat, selection_matrix, QuaternionMlpConfig,

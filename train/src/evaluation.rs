@@ -2,7 +2,7 @@
 //! same validation roads (`eval.seed`…, inside `SeedSet::Validation`: never the test roads that
 //! `compare`/`eval` report), through the held-out runner every study uses; mean ISO-weighted
 //! comfort and travel, the smoothness of the commanded action, early terminations.
-use hisrl_envs::controllers::Uncontrolled;
+use hisrl_control::Uncontrolled;
 use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
 use hisrl_envs::evaluate::EvaluateError;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};

@@ -291,7 +291,7 @@ fn a_mirror_symmetric_actor_has_the_same_mean_in_the_loss_as_in_the_step_loop() 
 /// log-probability moves approx_kl by the expected amount.
 fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>, rest: Option<Vec<f32>>) {
     use burn::tensor::Device;
-    use hisrl_envs::controllers::{Controller, PlantView};
+    use hisrl_envs::controller::{Controller, PlantView};
     use hisrl_envs::policy::{PolicyFile, QnnPolicy};
     use hisrl_train::agent::AgentConfig;
     use hisrl_train::ppo::{ppo_loss, LossCoefficients, Minibatch};

@@ -2,7 +2,7 @@
 //! plain-Rust policy.
 use burn::module::Module;
 use burn::tensor::{Device, Tensor, TensorData};
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::policy::{hamilton_matrix, LayerFile, PolicyFile, QnnPolicy};
 use hisrl_train::quaternion::{
     hamilton_weight, hamilton_weight_cat, selection_matrix, QuaternionLinear, QuaternionMlp,

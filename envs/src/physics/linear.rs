@@ -9,7 +9,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::model::HalfCarModel;
 use crate::error::ConfigError;
-use crate::linear_system::eigenvalues;
+use hisrl_linalg::eigenvalues;
 
 /// The linear model of one suspension.
 #[derive(Clone, Debug)]

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::file::{NormalizerFile, PolicyError, PolicyFile};
 use super::symmetry::symmetrize;
-use crate::controllers::{Controller, PlantView};
+use crate::controller::{Controller, PlantView};
 use crate::env::{Env, HalfCarEnv};
 
 /// One layer, component matrices row-major `[n_in][n_out]` (quaternion units).

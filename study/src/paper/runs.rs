@@ -1,6 +1,6 @@
 //! One run of the paper's study: a controller on an env turned into one of the study's
 //! scenarios (the paper's bump, or a class-C test road), recorded.
-use hisrl_envs::controllers::Controller;
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
 use hisrl_envs::physics::SuspensionConfig;

@@ -3,7 +3,7 @@
 //! around `his-paper` — viscosity, precharge, entrained air, pipe diameter, an accumulator — and
 //! the retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive
 //! on every peak of Figs 11–15; its QNN below the HIS on every peak) hold.
-use hisrl_envs::controllers::Uncontrolled;
+use hisrl_control::Uncontrolled;
 use hisrl_envs::env::{EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::physics::{AccumulatorConfig, SuspensionConfig};
 use hisrl_envs::policy::QnnPolicy;
@@ -162,7 +162,7 @@ pub fn sensitivity(
     let cfg = his_env.config();
     let mut rows = Vec::new();
     for (label, suspension) in &cases {
-        let run = |cfg: &EnvConfig, kind, ctl: &mut dyn hisrl_envs::controllers::Controller| {
+        let run = |cfg: &EnvConfig, kind, ctl: &mut dyn hisrl_envs::controller::Controller| {
             paper_run(cfg.clone(), Some(suspension), kind, ctl)
         };
         let mut his = Vec::new();

@@ -1,6 +1,6 @@
 //! Transitions for the plant emulator: contiguous pieces of episodes (observation sequence and
 //! the actions applied between), collected from a `VecEnv` with an exploratory controller.
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::env::{HalfCarEnv, RunningMeanVar, VecEnv};
 use hisrl_envs::policy::QnnPolicy;
 use rand_chacha::ChaCha8Rng;

@@ -1,7 +1,7 @@
 //! Acting in the rollout: the actor frozen for the step loop (the plain-Rust `QnnPolicy`,
 //! exported from the module once per rollout, so its mirror and rest options act as the
 //! frozen policy's) plus the Gaussian noise of the current log-std (`gaussian.rs`).
-use hisrl_envs::controllers::{Controller, PlantView};
+use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::env::Mirror;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use rand_chacha::ChaCha8Rng;

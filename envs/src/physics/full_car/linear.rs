@@ -13,7 +13,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 use super::config::FullCarConfig;
 use super::model::{CornerRoad, FullCarModel, FullInputs};
 use crate::error::ConfigError;
-use crate::linear_system::eigenvalues;
+use hisrl_linalg::eigenvalues;
 use crate::physics::linear::modes_of;
 use crate::physics::Mode;
 

@@ -31,11 +31,11 @@
 //! solves.
 use nalgebra::{DMatrix, DVector};
 
-use crate::env::{ActionMode, HalfCarEnv, RoadKind};
-use crate::iso2631::{HighPass, Weighting, WeightingFilter};
-use crate::linear_system::{dlyap, lq_gain, sample, spectral_radius, RiccatiError, StateSpace};
-use crate::metrics::CHATTER_HZ;
-use crate::roads::{Iso8608Class, Iso8608Config, RoadShaping};
+use hisrl_envs::env::{ActionMode, HalfCarEnv, RoadKind};
+use hisrl_envs::iso2631::{HighPass, Weighting, WeightingFilter};
+use hisrl_linalg::{dlyap, lq_gain, sample, spectral_radius, RiccatiError, StateSpace};
+use hisrl_envs::metrics::CHATTER_HZ;
+use hisrl_envs::roads::{Iso8608Class, Iso8608Config, RoadShaping};
 
 /// Leak of each circuit's content and decay of nothing else [1/s].
 const CONTENT_LEAK: f64 = 2.0 * std::f64::consts::PI * 0.05;
@@ -70,7 +70,7 @@ pub enum DesignError {
     NotActive(&'static str),
     /// The design model is the half car's.
     #[error(transparent)]
-    HalfCar(#[from] crate::controllers::HalfCarOnly),
+    HalfCar(#[from] crate::HalfCarOnly),
     /// A Riccati or Lyapunov equation did not solve.
     #[error(transparent)]
     Riccati(#[from] RiccatiError),
@@ -252,7 +252,7 @@ impl DesignModel {
         if cfg.action.mode != ActionMode::Active {
             return Err(DesignError::NotActive("an optimal controller"));
         }
-        let model = crate::controllers::half_car(env, "an optimal controller")?.model();
+        let model = crate::half_car(env, "an optimal controller")?.model();
         let lin = model.linear_model();
         let lay = model.layout().clone();
         let (n, nq) = (lin.a.nrows(), lay.n_q);

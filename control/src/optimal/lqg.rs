@@ -18,8 +18,8 @@ use nalgebra::DMatrix;
 
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
-use crate::controllers::{half_car, Controller, HalfCarOnly, PlantView};
-use crate::env::{HalfCarEnv, ObservationMode};
+use crate::{half_car, Controller, HalfCarOnly, PlantView};
+use hisrl_envs::env::{HalfCarEnv, ObservationMode};
 
 /// Sensor noise of the observation entries, per sample.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,7 +7,7 @@
 //! on validation roads (the nonlinear HIS travels ~10 % less than its linear model).
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::h2::H2;
-use crate::env::HalfCarEnv;
+use hisrl_envs::env::HalfCarEnv;
 
 /// Largest tyre load of the matched design over the uncontrolled suspension's [–] (the issue's
 /// +10 %: road holding is not given away for comfort).

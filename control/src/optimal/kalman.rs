@@ -8,7 +8,7 @@
 //! `P = Φ P Φᵀ − Φ P Cᵀ (C P Cᵀ + V)⁻¹ C P Φᵀ + W`.
 use nalgebra::{DMatrix, DVector};
 
-use crate::linear_system::{dare, RiccatiError};
+use hisrl_linalg::{dare, RiccatiError};
 
 /// A steady-state Kalman filter with its estimate.
 #[derive(Clone, Debug)]

@@ -13,7 +13,7 @@
 //! `ż_i = ż + y_i θ̇ + x_i φ̇` read from the body's rates (the same gains: the full car's
 //! dampers, 1 400 / 1 600 N·s/m, are the half car's within 7 %).
 use super::{Controller, CornerVelocities, PlantView};
-use crate::env::{ActionMode, HalfCarEnv};
+use hisrl_envs::env::{ActionMode, HalfCarEnv};
 
 /// The env's suspension alone (`uncontrolled`).
 #[derive(Clone, Debug, Default)]

@@ -15,8 +15,8 @@ use nalgebra::{DMatrix, DVector};
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
 use super::lqg::model_error;
-use crate::controllers::{Controller, PlantView};
-use crate::env::HalfCarEnv;
+use crate::{Controller, PlantView};
+use hisrl_envs::env::HalfCarEnv;
 
 /// Mechanical-state measurement noise of the oracle, per natural state scale (1 mm, 1 cm/s)
 /// [–]: 0.1 mm and 1 mm/s, a precise sensor (a judgement). Near-exact (1e-3), with every node's
@@ -54,7 +54,7 @@ impl H2 {
         penalties: Penalties,
     ) -> Result<Self, DesignError> {
         let (n, m) = (design.blocks.n, design.blocks.m);
-        let model = crate::controllers::half_car(env, "h2")?.model();
+        let model = crate::half_car(env, "h2")?.model();
         let nq = model.layout().n_q;
         let scales = model.error_scales();
         let rows = 2 * nq + 2;

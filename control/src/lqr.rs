@@ -16,8 +16,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::{half_car, Controller, HalfCarOnly, PlantView};
-use crate::env::{ActionMode, HalfCarEnv};
-use crate::linear_system::{lq_gain, spectral_radius, RiccatiError};
+use hisrl_envs::env::{ActionMode, HalfCarEnv};
+use hisrl_linalg::{lq_gain, spectral_radius, RiccatiError};
 
 /// Why an LQR could not be designed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,6 +1,13 @@
-//! Controllers: classical baselines (uncontrolled, skyhook, groundhook), the LQR oracle, the
-//! optimal ISO-weighted references (`h2`, `lqg`), and the
-//! trait every controller, learned or not, implements.
+//! hisrl-control: the controllers designed rather than learned, on the environments of
+//! hisrl-envs: the classical baselines (uncontrolled, skyhook, groundhook), the LQR oracles of
+//! the half and the full car, and the optimal ISO-weighted references of the half car (`h2`,
+//! `lqg`: design model, Kalman filter, the LQ performance envelope). They implement
+//! [`hisrl_envs::controller::Controller`]; the linear algebra is hisrl-linalg's.
+// numeric kernels index several arrays in lockstep; iterator zips would obscure them
+#![allow(clippy::needless_range_loop)]
+
+pub use hisrl_envs::controller::{Controller, PlantView};
+
 pub use baselines::{Groundhook, Skyhook, Uncontrolled};
 pub use lqr::{Lqr, LqrError};
 pub use optimal::{
@@ -13,9 +20,9 @@ mod lqr;
 mod lqr_full_car;
 mod optimal;
 
-use crate::corners::PerCorner;
-use crate::env::{HalfCarEnv, ObservationMode};
-use crate::physics::Simulator;
+use hisrl_envs::corners::PerCorner;
+use hisrl_envs::env::{HalfCarEnv, ObservationMode};
+use hisrl_envs::physics::Simulator;
 
 /// A controller or study built on the roll-plane half car, asked of an environment running the
 /// full car.
@@ -37,31 +44,6 @@ pub(crate) fn half_car<'a>(
         controller,
         env: env.config().id.clone(),
     })
-}
-
-/// What a controller may read besides the observation: the true plant (oracles only).
-#[derive(Clone, Copy, Debug)]
-pub struct PlantView<'a> {
-    /// The simulator state (layout of `HalfCarModel::layout`).
-    pub state: &'a [f64],
-    /// Road heights under the wheels [m], per corner (half car `[l, r]`, full car
-    /// `[fl, fr, rl, rr]`); empty when not given (learned controllers do not read it; an
-    /// oracle then takes the road as level).
-    pub road: PerCorner<f64>,
-}
-
-/// A controller: observation (and, for oracles, the plant) in, action in `[-1, 1]^n` out.
-pub trait Controller: Send {
-    /// Name in reports (`uncontrolled`, `skyhook`, …).
-    fn name(&self) -> String;
-    /// Clears internal state at the start of an episode.
-    fn reset(&mut self);
-    /// Writes the action for observation `obs`.
-    fn act(&mut self, obs: &[f32], plant: &PlantView, action: &mut [f32]);
-    /// Whether it reads the true state (reports label oracles).
-    fn is_oracle(&self) -> bool {
-        false
-    }
 }
 
 /// Body-corner and wheel absolute vertical velocities `(ż_i, ẋ_ui)` [m/s] from an

@@ -15,8 +15,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::lqr::{held_design, stabilising_gain, HeldDesign, Lqr, LqrError};
-use crate::env::{HalfCarEnv, K_RY};
-use crate::physics::full_car::FullCarModel;
+use hisrl_envs::env::{HalfCarEnv, K_RY};
+use hisrl_envs::physics::full_car::FullCarModel;
 
 impl Lqr {
     /// The LQR of `env`'s full car `model` (its reward weights and control interval).
