@@ -12,8 +12,8 @@ fn set(overrides: &[&str]) -> Vec<String> {
 
 #[test]
 fn skyhook_damps_each_body_corner_of_the_full_car() {
+    use hisrl_control::Skyhook;
     use hisrl_envs::controller::{Controller, PlantView};
-use hisrl_control::Skyhook;
     let mut env = make(HIS, &set(&["observation.lateral=true"])).unwrap();
     let (mut obs, _) = env.reset(Some(2));
     for _ in 0..50 {
@@ -77,8 +77,8 @@ fn the_full_cars_lqr_is_stable_and_rides_better_than_the_uncontrolled_his() {
 
 #[test]
 fn groundhook_reads_each_wheel_and_the_oracles_see_the_road_under_every_wheel() {
+    use hisrl_control::Groundhook;
     use hisrl_envs::controller::{Controller, PlantView};
-use hisrl_control::Groundhook;
     use hisrl_envs::roads::{Iso8608Config, Iso8608Road, Road};
     let spec = EpisodeSpec {
         class: Iso8608Class::C,

@@ -1,8 +1,10 @@
 //! The optimal references: the H2 design model predicts what the linear plant does under the
 //! controllers built on it, and only with the right weighting filter; its chatter filter
 //! predicts the force above 20 Hz a chatter penalty holds down.
+use hisrl_control::{
+    DesignError, DesignModel, Lqg, Penalties, Predicted, SensorNoise, Uncontrolled, H2,
+};
 use hisrl_envs::controller::Controller;
-use hisrl_control::{DesignError, DesignModel, Lqg, Penalties, Predicted, SensorNoise, Uncontrolled, H2};
 use hisrl_envs::env::{make, EpisodeSpec, HalfCarEnv};
 use hisrl_envs::evaluate::run_episode;
 use hisrl_envs::iso2631::{Weighting, WeightingFilter};

@@ -3,8 +3,11 @@
 //! on (the one pinned in it).
 use std::path::{Path, PathBuf};
 
+use hisrl_control::{
+    DesignError, DesignModel, Envelope, EnvelopePoint, Groundhook, Lqg, Lqr, SensorNoise, Skyhook,
+    Uncontrolled, H2,
+};
 use hisrl_envs::controller::Controller;
-use hisrl_control::{DesignError, DesignModel, Envelope, EnvelopePoint, Groundhook, Lqg, Lqr, SensorNoise, Skyhook, Uncontrolled, H2};
 use hisrl_envs::env::{env_config, Env, HalfCarEnv, RoadKind};
 use hisrl_envs::policy::{initial_layers, InitScheme, PolicyFile, QnnPolicy};
 use hisrl_envs::roads::Iso8608Class;

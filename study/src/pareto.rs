@@ -4,8 +4,8 @@
 //! each simulated on the same held-out roads as the compared controllers, whose own figures
 //! stand beside them as points. Comfort is read with its travel, tyre load and chatter: comfort
 //! bought with tyre load costs road holding, comfort bought with chatter costs the actuator.
-use hisrl_envs::controller::Controller;
 use hisrl_control::{DesignError, DesignModel, EnvelopePoint, Penalties, Predicted, Skyhook, H2};
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{ActionMode, EpisodeSpec, HalfCarEnv};
 use serde::Serialize;
 

@@ -33,9 +33,9 @@ use nalgebra::{DMatrix, DVector};
 
 use hisrl_envs::env::{ActionMode, HalfCarEnv, RoadKind};
 use hisrl_envs::iso2631::{HighPass, Weighting, WeightingFilter};
-use hisrl_linalg::{dlyap, lq_gain, sample, spectral_radius, RiccatiError, StateSpace};
 use hisrl_envs::metrics::CHATTER_HZ;
 use hisrl_envs::roads::{Iso8608Class, Iso8608Config, RoadShaping};
+use hisrl_linalg::{dlyap, lq_gain, sample, spectral_radius, RiccatiError, StateSpace};
 
 /// Leak of each circuit's content and decay of nothing else [1/s].
 const CONTENT_LEAK: f64 = 2.0 * std::f64::consts::PI * 0.05;
@@ -342,7 +342,7 @@ impl DesignModel {
         let fmax = cfg.action.max_force;
         for i in 0..2 {
             let mut travel = vec![0.0; m0];
-            for (k, jk) in model.strut_jacobian[i].iter().enumerate() {
+            for (k, jk) in model.strut_jacobian()[i].iter().enumerate() {
                 travel[k] = *jk;
             }
             let mut tyre = vec![0.0; m0];

@@ -160,7 +160,7 @@ fn observation_model(
     };
     let strut = |i: usize, offset: usize, scale: f64| {
         let mut r = vec![0.0; m];
-        for (k, j) in model.strut_jacobian[i].iter().enumerate() {
+        for (k, j) in model.strut_jacobian()[i].iter().enumerate() {
             r[offset + k] = j * scale;
         }
         r

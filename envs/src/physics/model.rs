@@ -132,6 +132,12 @@ pub struct HalfCarModel {
 }
 
 impl HalfCarModel {
+    /// The strut Jacobians `∂s_i/∂q` of the mechanical coordinates `q = [x_s, θ, x_ul, x_ur]`,
+    /// per strut `[left, right]` (compression positive).
+    pub fn strut_jacobian(&self) -> &[[f64; 4]; 2] {
+        &self.strut_jacobian
+    }
+
     /// Builds the model from a suspension preset; every field is validated.
     pub fn new(config: &SuspensionConfig) -> Result<Self, ConfigError> {
         config.validate()?;

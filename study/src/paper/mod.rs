@@ -13,8 +13,8 @@ pub mod sensitivity;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use hisrl_envs::controller::Controller;
 use hisrl_control::Uncontrolled;
+use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv, RoadKind};
 use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::physics::SuspensionConfig;

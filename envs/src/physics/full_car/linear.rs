@@ -13,9 +13,9 @@ use nalgebra::{Complex, DMatrix, DVector};
 use super::config::FullCarConfig;
 use super::model::{CornerRoad, FullCarModel, FullInputs};
 use crate::error::ConfigError;
-use hisrl_linalg::eigenvalues;
 use crate::physics::linear::modes_of;
 use crate::physics::Mode;
+use hisrl_linalg::eigenvalues;
 
 /// Relative finite-difference step of each state, in units of its scale.
 const STEP: f64 = 1e-3;
