@@ -8,7 +8,7 @@ use std::path::Path;
 
 use hisrl_envs::controllers::{Controller, PlantView};
 use hisrl_envs::env::{make, Env};
-use hisrl_envs::policy::onnx_proto::{ModelProto, TensorProto, FLOAT, INT64};
+use hisrl_envs::policy::onnx::proto::{ModelProto, TensorProto, FLOAT, INT64};
 use hisrl_envs::policy::{
     initial_layers, ForceOutput, InitScheme, NormalizerFile, OnnxPolicy, PolicyFile, QnnPolicy,
     ACTION, BATCH, FORCE, IR_VERSION, OBS, OPSET,
@@ -168,7 +168,7 @@ impl Value {
     }
 }
 
-fn axis(node: &hisrl_envs::policy::onnx_proto::NodeProto) -> i64 {
+fn axis(node: &hisrl_envs::policy::onnx::proto::NodeProto) -> i64 {
     let a = node.attribute.iter().find(|a| a.name == "axis");
     a.and_then(|a| a.i)
         .unwrap_or_else(|| panic!("{} has no axis", node.name))

@@ -8,9 +8,11 @@
 //! signals; the policy reorders them to component blocks before the first layer. Actions are
 //! the first `act_dim` entries of `tanh` of the last layer, times `action_scale`, plus
 //! `action_bias`.
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
+
+use super::PolicyError;
 
 /// Format tag of policy files.
 pub const FORMAT: &str = "hisrl-policy";
@@ -129,81 +131,6 @@ pub struct PolicyFile {
     pub rest_observation: Option<Vec<f32>>,
 }
 
-/// A policy file that cannot be used.
-#[derive(Debug, thiserror::Error)]
-pub enum PolicyError {
-    /// The file cannot be read.
-    #[error("cannot read policy {path:?}")]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O cause.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The file is not valid policy JSON (corrupt, truncated, wrong fields).
-    #[error("policy {path:?} is not a valid policy file")]
-    Parse {
-        /// The file.
-        path: PathBuf,
-        /// The JSON cause.
-        #[source]
-        source: serde_json::Error,
-    },
-    /// Another format or a newer version.
-    #[error("policy {path:?}: format {format:?} version {version} (this build reads {FORMAT:?} version {VERSION})")]
-    Version {
-        /// The file.
-        path: PathBuf,
-        /// Its format tag.
-        format: String,
-        /// Its version.
-        version: u32,
-    },
-    /// A tensor of the wrong shape, or inconsistent layer widths.
-    #[error("policy {path:?}: {what}")]
-    Shape {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong, naming the layer and tensor.
-        what: String,
-    },
-    /// NaN or infinite weights.
-    #[error("policy {path:?}: layer {layer} tensor `{tensor}` holds a non-finite value")]
-    NonFinite {
-        /// The file.
-        path: PathBuf,
-        /// Layer index.
-        layer: usize,
-        /// Tensor name.
-        tensor: &'static str,
-    },
-    /// The policy was trained for another environment layout.
-    #[error(
-        "policy {path:?} was trained on {policy_env}; this environment is {env}: {difference}"
-    )]
-    EnvMismatch {
-        /// The file.
-        path: PathBuf,
-        /// Env id in the file.
-        policy_env: String,
-        /// The environment's id.
-        env: String,
-        /// The first difference, in words: the observation or action sizes, or the first
-        /// observation entry that differs.
-        difference: String,
-    },
-    /// The file cannot be written.
-    #[error("cannot write policy {path:?}")]
-    Write {
-        /// The file.
-        path: PathBuf,
-        /// The I/O cause.
-        #[source]
-        source: std::io::Error,
-    },
-}
-
 impl PolicyFile {
     /// Reads and validates a policy file.
     pub fn load(path: &Path) -> Result<Self, PolicyError> {
@@ -231,182 +158,12 @@ impl PolicyFile {
         std::fs::rename(&tmp, path).map_err(err)
     }
 
-    /// Checks format, version, shapes and finiteness; `path` names the file in errors.
-    pub fn validate(&self, path: &Path) -> Result<(), PolicyError> {
-        let shape = |what: String| PolicyError::Shape {
-            path: path.to_path_buf(),
-            what,
-        };
-        if self.format != FORMAT || self.version != VERSION {
-            return Err(PolicyError::Version {
-                path: path.to_path_buf(),
-                format: self.format.clone(),
-                version: self.version,
-            });
-        }
-        // the id must agree; the hash is the one written at training time (a field added to
-        // the env config since changes today's hash of the same env, so envs are compared
-        // field by field, `PinnedEnv::first_difference`, never by hash)
-        if let Some(env) = &self.env {
-            if env.config.id != self.env_id {
-                return Err(shape(format!(
-                    "its pinned env is {} but env_id says {:?}",
-                    env.config.id, self.env_id
-                )));
-            }
-        }
-        if self.activation != "tanh" {
-            return Err(shape(format!(
-                "activation {:?} (accepted: \"tanh\")",
-                self.activation
-            )));
-        }
-        if self.layers.is_empty() {
-            return Err(shape("no layers".into()));
-        }
-        if !self.obs_dim.is_multiple_of(4) || self.obs_dim != self.layers[0].d_input {
-            return Err(shape(format!(
-                "obs_dim {} must be a multiple of 4 and equal layer 0 d_input {}",
-                self.obs_dim, self.layers[0].d_input
-            )));
-        }
-        for (l, layer) in self.layers.iter().enumerate() {
-            if layer.d_input % 4 != 0 || layer.d_output % 4 != 0 {
-                return Err(shape(format!("layer {l}: widths must be multiples of 4")));
-            }
-            if l > 0 && layer.d_input != self.layers[l - 1].d_output {
-                return Err(shape(format!(
-                    "layer {l} d_input {} != layer {} d_output {}",
-                    layer.d_input,
-                    l - 1,
-                    self.layers[l - 1].d_output
-                )));
-            }
-            let (ni, no) = (layer.d_input / 4, layer.d_output / 4);
-            for (name, m) in [
-                ("r", &layer.r),
-                ("i", &layer.i),
-                ("j", &layer.j),
-                ("k", &layer.k),
-            ] {
-                if m.len() != ni || m.iter().any(|row| row.len() != no) {
-                    return Err(shape(format!(
-                        "layer {l} tensor `{name}` must be [{ni}][{no}]"
-                    )));
-                }
-                if m.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(PolicyError::NonFinite {
-                        path: path.to_path_buf(),
-                        layer: l,
-                        tensor: tensor_name(name),
-                    });
-                }
-            }
-            if layer.bias.len() != layer.d_output {
-                return Err(shape(format!(
-                    "layer {l} tensor `bias` must have {} entries",
-                    layer.d_output
-                )));
-            }
-            if layer.bias.iter().any(|v| !v.is_finite()) {
-                return Err(PolicyError::NonFinite {
-                    path: path.to_path_buf(),
-                    layer: l,
-                    tensor: "bias",
-                });
-            }
-        }
-        let last = self.layers[self.layers.len() - 1].d_output;
-        if self.act_dim == 0 || self.act_dim > last {
-            return Err(shape(format!(
-                "act_dim {} must be in 1..={last}",
-                self.act_dim
-            )));
-        }
-        if self.action_scale.len() != self.act_dim || self.action_bias.len() != self.act_dim {
-            return Err(shape(format!(
-                "action_scale and action_bias must have {} entries",
-                self.act_dim
-            )));
-        }
-        if let Some(n) = &self.obs_norm {
-            if n.mean.len() != self.obs_dim || n.var.len() != self.obs_dim {
-                return Err(shape(format!(
-                    "obs_norm mean and var must have {} entries",
-                    self.obs_dim
-                )));
-            }
-            if n.mean.iter().chain(&n.var).any(|v| !v.is_finite()) || n.var.iter().any(|v| *v < 0.0)
-            {
-                return Err(shape(
-                    "obs_norm holds a non-finite mean or a negative variance".into(),
-                ));
-            }
-        }
-        if let Some(m) = &self.mirror {
-            self.validate_mirror(m).map_err(shape)?;
-        }
-        if let Some(rest) = &self.rest_observation {
-            if rest.len() != self.obs_dim || rest.iter().any(|v| !v.is_finite()) {
-                return Err(shape(format!(
-                    "rest_observation must hold {} finite entries",
-                    self.obs_dim
-                )));
-            }
-        }
-        Ok(())
-    }
-
-    /// Checks that `m` maps this file's observations and actions onto themselves, with the
-    /// action scaling and the normaliser symmetric under it.
-    fn validate_mirror(&self, m: &crate::env::Mirror) -> Result<(), String> {
-        if let Some(d) = m.observation.defect(self.obs_dim) {
-            return Err(format!("mirror.observation: {d}"));
-        }
-        if let Some(d) = m.action.defect(self.act_dim) {
-            return Err(format!("mirror.action: {d}"));
-        }
-        let a = &m.action;
-        for i in 0..self.act_dim {
-            let j = a.source[i];
-            if self.action_scale[i] != self.action_scale[j]
-                || self.action_bias[i] != a.sign[i] * self.action_bias[j]
-            {
-                return Err(format!(
-                    "action_scale and action_bias of entries {i} and {j} are not mirror images"
-                ));
-            }
-        }
-        if let Some(n) = &self.obs_norm {
-            let o = &m.observation;
-            for i in 0..self.obs_dim {
-                let j = o.source[i];
-                if n.mean[i] != f64::from(o.sign[i]) * n.mean[j] || n.var[i] != n.var[j] {
-                    return Err(format!(
-                        "obs_norm entries {i} and {j} are not mirror images (a mirror-symmetric \
-                         policy needs symmetric statistics)"
-                    ));
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// Number of trainable parameters: `in·out/4 + out` per layer.
     pub fn parameter_count(&self) -> usize {
         self.layers
             .iter()
             .map(|l| l.d_input * l.d_output / 4 + l.d_output)
             .sum()
-    }
-}
-
-fn tensor_name(name: &str) -> &'static str {
-    match name {
-        "r" => "r",
-        "i" => "i",
-        "j" => "j",
-        _ => "k",
     }
 }
 

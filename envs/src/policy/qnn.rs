@@ -3,8 +3,9 @@
 //! weight), in f32, into preallocated buffers: no allocation per action.
 use std::path::Path;
 
-use super::file::{NormalizerFile, PolicyError, PolicyFile};
+use super::file::{NormalizerFile, PolicyFile};
 use super::symmetry::symmetrize;
+use super::PolicyError;
 use crate::controllers::{Controller, PlantView};
 use crate::env::{Env, HalfCarEnv};
 
