@@ -1,0 +1,89 @@
+//! Grouped bar charts: one group per category, one bar per series.
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::{register_font, PlotError, FONT, HEIGHT, PALETTE, WIDTH};
+
+/// Writes a grouped bar chart: one group per category, one bar per series in it.
+pub fn bar_chart(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    categories: &[String],
+    series: &[(String, Vec<f64>)],
+) -> Result<(), PlotError> {
+    register_font()?;
+    let values = series
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .filter(|v| v.is_finite());
+    let (lo, hi) = values.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if categories.is_empty() || series.is_empty() {
+        return Err(PlotError::Empty {
+            title: title.into(),
+        });
+    }
+    let pad = 0.08 * (hi - lo).max(1e-9);
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let n = categories.len() as f64;
+        let mut ctx = ChartBuilder::on(&root)
+            .caption(title, (FONT, 30))
+            .margin(20)
+            .x_label_area_size(60)
+            .y_label_area_size(100)
+            .build_cartesian_2d(0.0..n, (lo - pad)..(hi + pad))?;
+        let cats = categories.to_vec();
+        ctx.configure_mesh()
+            .disable_x_mesh()
+            .x_labels(categories.len() * 2 + 1)
+            .x_label_formatter(&|x: &f64| {
+                let i = x.floor() as usize;
+                if (x - x.floor() - 0.5).abs() < 0.26 && i < cats.len() {
+                    cats[i].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(y_label)
+            .label_style((FONT, 20))
+            .axis_desc_style((FONT, 22))
+            .draw()?;
+        let k = series.len() as f64;
+        let width = 0.8 / k;
+        for (j, (name, vals)) in series.iter().enumerate() {
+            let color = PALETTE[j % PALETTE.len()];
+            let bars = vals
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.is_finite())
+                .map(|(i, v)| {
+                    let x0 = i as f64 + 0.1 + j as f64 * width;
+                    Rectangle::new([(x0, 0.0), (x0 + width * 0.9, *v)], color.filled())
+                });
+            ctx.draw_series(bars)?
+                .label(name.as_str())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.filled())
+                });
+        }
+        ctx.draw_series(LineSeries::new(
+            vec![(0.0, 0.0), (n, 0.0)],
+            BLACK.stroke_width(1),
+        ))?;
+        ctx.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 20))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
