@@ -2,10 +2,11 @@
 //! PSD on the first road, and bars of the key metrics relative to the uncontrolled suspension.
 use std::path::{Path, PathBuf};
 
+use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::{CompareReport, KEY_METRICS};
 
 /// The full car's We-weighted pitch, reported after the key metrics where it exists.
-const PITCH_METRIC: &str = "rms_pitch_acc_w";
+const PITCH_METRIC: Metric = Metric::RmsPitchAccW;
 use hisrl_study::controllers::PASSIVE_CAR;
 use hisrl_study::scenarios::SCENARIOS;
 use hisrl_study::stats::Stat;
@@ -54,7 +55,7 @@ pub fn markdown(r: &CompareReport) -> String {
         "---|".repeat(labels.len())
     );
     // the full car's pitch beside them, where it was measured
-    let pitch = r.controllers[&r.reference].contains_key(PITCH_METRIC);
+    let pitch = r.controllers[&r.reference].contains_key(&PITCH_METRIC);
     let keys = KEY_METRICS
         .iter()
         .copied()
@@ -62,11 +63,11 @@ pub fn markdown(r: &CompareReport) -> String {
     for key in keys {
         s += &format!("| `{key}` |");
         for l in labels {
-            let Some(st) = r.controllers[l].get(key) else {
+            let Some(st) = r.controllers[l].get(&key) else {
                 s += " – |";
                 continue;
             };
-            s += &match r.change_vs_uncontrolled.get(l).and_then(|c| c.get(key)) {
+            s += &match r.change_vs_uncontrolled.get(l).and_then(|c| c.get(&key)) {
                 Some(c) => format!(" {:.4} ({}) |", st.mean, percent(c)),
                 None => format!(" {:.4} [{:.4}, {:.4}] |", st.mean, st.ci95[0], st.ci95[1]),
             };
@@ -112,7 +113,7 @@ pub fn markdown(r: &CompareReport) -> String {
         for key in &KEY_METRICS[..6] {
             s += &format!("| `{key}` |");
             for l in &others {
-                s += &match r.change_vs_passive_car[*l].get(*key) {
+                s += &match r.change_vs_passive_car[*l].get(key) {
                     Some(c) => format!(" {} |", percent(c)),
                     None => " – |".into(),
                 };
@@ -134,7 +135,7 @@ pub fn markdown(r: &CompareReport) -> String {
         for &key in sc.metrics {
             s += &format!("| `{key}` |");
             for l in labels {
-                s += &format!(" {:.4} |", table[l].get(key).copied().unwrap_or(f64::NAN));
+                s += &format!(" {:.4} |", table[l].get(&key).copied().unwrap_or(f64::NAN));
             }
             s += "\n";
         }
@@ -229,14 +230,15 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         written.push(path);
     }
     // bars: mean relative to the reference per key metric
-    let cats: Vec<String> = KEY_METRICS[..6].iter().map(|s| s.to_string()).collect();
+    let keys = &KEY_METRICS[..6];
+    let cats: Vec<String> = keys.iter().map(Metric::to_string).collect();
     let reference = &r.controllers[&r.reference];
     let bars: Vec<(String, Vec<f64>)> = labels
         .iter()
         .map(|l| {
             (
                 l.clone(),
-                cats.iter()
+                keys.iter()
                     .map(|k| match (r.controllers[l].get(k), reference.get(k)) {
                         (Some(a), Some(b)) => a.mean / b.mean,
                         _ => f64::NAN,

@@ -1,10 +1,11 @@
 //! The table `hisrl eval` prints for an [`EvalReport`].
+use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::KEY_METRICS;
 use hisrl_study::evaluate::EvalReport;
 
 /// The actuator's chatter, shown after the first six key metrics: the force above 20 Hz and
 /// the CAPS smoothness score of the commanded action.
-const CHATTER_METRICS: [&str; 2] = ["rms_force_hf", "smoothness"];
+const CHATTER_METRICS: [Metric; 2] = [Metric::RmsForceHf, Metric::Smoothness];
 
 /// The markdown table: the policy, the uncontrolled suspension and the paired change.
 pub fn table(r: &EvalReport) -> String {
@@ -17,9 +18,9 @@ pub fn table(r: &EvalReport) -> String {
         r.roads.first_seed, r.roads.last_seed
     );
     for k in KEY_METRICS[..6].iter().chain(&CHATTER_METRICS) {
-        if let (Some(m), Some(p)) = (r.metrics.get(*k), r.uncontrolled.get(*k)) {
+        if let (Some(m), Some(p)) = (r.metrics.get(k), r.uncontrolled.get(k)) {
             // no change against an uncontrolled suspension that does not act (its chatter is 0)
-            let change = r.change_vs_uncontrolled.get(*k).map_or("–".into(), |c| {
+            let change = r.change_vs_uncontrolled.get(k).map_or("–".into(), |c| {
                 format!(
                     "{:+.1} % [{:+.1}, {:+.1}]",
                     100.0 * c.mean,

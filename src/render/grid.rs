@@ -3,16 +3,22 @@
 //! perturbations (rows) by controller (columns).
 use std::path::{Path, PathBuf};
 
+use hisrl_envs::metrics::Metric;
 use hisrl_study::grid::{GridCell, GridReport};
 use hisrl_study::stats::Stat;
 
 use crate::plot::{heat_map, HeatMap, PlotError};
 
 /// The metric the heat maps show.
-const MAP_METRIC: &str = "rms_acc_w";
+const MAP_METRIC: Metric = Metric::RmsAccW;
 
 /// The metrics of `grid.md`'s one-at-a-time tables.
-const TABLE_METRICS: [&str; 4] = ["rms_acc_w", "rms_travel_l", "rms_travel_r", "rms_tyre_dyn"];
+const TABLE_METRICS: [Metric; 4] = [
+    Metric::RmsAccW,
+    Metric::RmsTravelL,
+    Metric::RmsTravelR,
+    Metric::RmsTyreDyn,
+];
 
 /// The label of a cell's row in the one-at-a-time map and tables.
 fn row_name(r: &GridReport, c: &GridCell) -> String {
@@ -36,8 +42,8 @@ fn compared(r: &GridReport) -> &[String] {
     &r.order[1..]
 }
 
-fn change<'a>(c: &'a GridCell, label: &str, metric: &str) -> Option<&'a Stat> {
-    c.change_vs_uncontrolled.get(label)?.get(metric)
+fn change<'a>(c: &'a GridCell, label: &str, metric: Metric) -> Option<&'a Stat> {
+    c.change_vs_uncontrolled.get(label)?.get(&metric)
 }
 
 /// `−38.6 %` and, on a second line, the paired CI.
@@ -83,7 +89,7 @@ pub fn plots(r: &GridReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         grid_cells
             .iter()
             .flat_map(|c| c.change_vs_uncontrolled.values())
-            .filter_map(|m| m.get(MAP_METRIC)),
+            .filter_map(|m| m.get(&MAP_METRIC)),
     );
     let scale_label = "change [%]".to_string();
     for label in compared(r) {
@@ -124,7 +130,7 @@ pub fn plots(r: &GridReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
             cells
                 .iter()
                 .flat_map(|c| c.change_vs_uncontrolled.values())
-                .filter_map(|m| m.get(MAP_METRIC)),
+                .filter_map(|m| m.get(&MAP_METRIC)),
         );
         let map = HeatMap {
             title: format!(
@@ -227,7 +233,7 @@ pub fn markdown(r: &GridReport) -> String {
                 let reference = c
                     .controllers
                     .get(&r.reference)
-                    .and_then(|m| m.get(metric))
+                    .and_then(|m| m.get(&metric))
                     .map_or("–".into(), |s| format!("{:.4}", s.mean));
                 s += &format!("| {} | {reference} |", row_name(r, c));
                 for l in labels {

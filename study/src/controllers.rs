@@ -8,6 +8,7 @@ use hisrl_envs::controllers::{
     SensorNoise, Skyhook, Uncontrolled, H2,
 };
 use hisrl_envs::env::{env_config, Env, HalfCarEnv, RoadKind};
+use hisrl_envs::metrics::Metric;
 use hisrl_envs::policy::{initial_layers, InitScheme, PolicyFile, QnnPolicy};
 use hisrl_envs::roads::Iso8608Class;
 use hisrl_envs::ConfigError;
@@ -205,7 +206,7 @@ pub fn matched_design(
     let mut uncontrolled = Uncontrolled::new(env);
     let specs = roads.specs(plant.config());
     let runs = run_roads(&mut plant, &mut uncontrolled, &specs, false)?;
-    let travel = 0.5 * (runs.mean("rms_travel_l") + runs.mean("rms_travel_r"));
+    let travel = 0.5 * (runs.mean(Metric::RmsTravelL) + runs.mean(Metric::RmsTravelR));
     let smooth = *name == ControllerName::H2Smooth;
     let design = if smooth {
         DesignModel::with_chatter(env)
@@ -214,7 +215,7 @@ pub fn matched_design(
     }
     .map_err(failed)?;
     let matched = Envelope::new(env, &design)
-        .map(|e| e.with_targets(travel, runs.mean("rms_tyre_dyn")))
+        .map(|e| e.with_targets(travel, runs.mean(Metric::RmsTyreDyn)))
         .and_then(|e| {
             if smooth {
                 e.smooth(SMOOTH_CAP)

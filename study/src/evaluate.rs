@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 use crate::compare::{compare, CompareSpec};
@@ -45,11 +46,11 @@ pub struct EvalReport {
     /// Road seeds, in order.
     pub seeds: Vec<u64>,
     /// The policy's metrics: mean and 95 % bootstrap CI.
-    pub metrics: BTreeMap<String, Stat>,
+    pub metrics: BTreeMap<Metric, Stat>,
     /// The uncontrolled suspension's.
-    pub uncontrolled: BTreeMap<String, Stat>,
+    pub uncontrolled: BTreeMap<Metric, Stat>,
     /// The policy's change against it on the same roads, paired 95 % CI (negative = lower).
-    pub change_vs_uncontrolled: BTreeMap<String, Stat>,
+    pub change_vs_uncontrolled: BTreeMap<Metric, Stat>,
     /// Why episodes ended early, counted, for `policy` and `uncontrolled`.
     pub early_terminations: BTreeMap<String, BTreeMap<String, usize>>,
     /// What the reader should know.
@@ -79,7 +80,7 @@ pub fn evaluate(spec: &EvalSpec) -> Result<EvalReport, StudyError> {
     })?;
     let label = r.order[1].clone();
     let take =
-        |m: &mut BTreeMap<String, BTreeMap<String, Stat>>, k: &str| m.remove(k).unwrap_or_default();
+        |m: &mut BTreeMap<String, BTreeMap<Metric, Stat>>, k: &str| m.remove(k).unwrap_or_default();
     let metrics = take(&mut r.controllers, &label);
     let uncontrolled = take(&mut r.controllers, &r.reference);
     let change = take(&mut r.change_vs_uncontrolled, &label);

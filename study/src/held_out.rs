@@ -8,7 +8,7 @@ use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
 use hisrl_envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, EvaluateError};
 pub use hisrl_envs::evaluate::{SeedSet, TEST_SEEDS, VALIDATION_SEEDS};
 use hisrl_envs::limits::{count, EPISODES_RANGE, MAX_EPISODES};
-use hisrl_envs::metrics::Metrics;
+use hisrl_envs::metrics::Metric;
 use hisrl_envs::ConfigError;
 use serde::Serialize;
 
@@ -123,22 +123,11 @@ pub struct RoadsReport {
     pub legend: &'static str,
 }
 
-/// The metrics as a name → value map (absent optional metrics left out).
-pub fn metric_map(m: &Metrics) -> BTreeMap<String, f64> {
-    match serde_json::to_value(m) {
-        Ok(serde_json::Value::Object(o)) => o
-            .into_iter()
-            .filter_map(|(k, v)| v.as_f64().map(|x| (k, x)))
-            .collect(),
-        _ => BTreeMap::new(),
-    }
-}
-
 /// One controller's episodes on a list of roads.
 #[derive(Clone, Debug, Default)]
 pub struct RoadRuns {
-    /// Per road: metric name → value.
-    pub metrics: Vec<BTreeMap<String, f64>>,
+    /// Per road: metric → value (finite values only, [`hisrl_envs::metrics::Metrics::values`]).
+    pub metrics: Vec<BTreeMap<Metric, f64>>,
     /// Per road: why it ended early, if it did.
     pub reasons: Vec<Option<&'static str>>,
     /// Per road: the return and length of the episode.
@@ -158,7 +147,7 @@ pub fn run_roads(
     let mut runs = RoadRuns::default();
     for (i, spec) in specs.iter().enumerate() {
         let rec = run_episode(env, ctl, *spec, record_first && i == 0)?;
-        runs.metrics.push(metric_map(&rec.summary.metrics));
+        runs.metrics.push(rec.summary.metrics.values());
         runs.reasons.push(rec.reason);
         runs.returns
             .push((rec.summary.episode_return, rec.summary.length));
@@ -170,24 +159,25 @@ pub fn run_roads(
 }
 
 impl RoadRuns {
-    /// Per-road values of `key` (NaN where a road lacks it).
-    pub fn column(&self, key: &str) -> Vec<f64> {
+    /// Per-road values of `metric` (NaN where a road has none: an optional metric this env
+    /// lacks, or a non-finite value).
+    pub fn column(&self, metric: Metric) -> Vec<f64> {
         self.metrics
             .iter()
-            .map(|r| r.get(key).copied().unwrap_or(f64::NAN))
+            .map(|r| r.get(&metric).copied().unwrap_or(f64::NAN))
             .collect()
     }
 
-    /// Mean of `key` over the roads, summed in road order.
-    pub fn mean(&self, key: &str) -> f64 {
-        self.column(key).iter().sum::<f64>() / self.metrics.len() as f64
+    /// Mean of `metric` over the roads, summed in road order.
+    pub fn mean(&self, metric: Metric) -> f64 {
+        self.column(metric).iter().sum::<f64>() / self.metrics.len() as f64
     }
 
-    /// The metric names of the first road.
-    pub fn keys(&self) -> Vec<String> {
+    /// The metrics of the first road, by name.
+    pub fn keys(&self) -> Vec<Metric> {
         self.metrics
             .first()
-            .map(|m| m.keys().cloned().collect())
+            .map(|m| m.keys().copied().collect())
             .unwrap_or_default()
     }
 
@@ -207,21 +197,21 @@ impl RoadRuns {
 
     /// Mean and bootstrap interval of every metric, resampling roads with `seed` (a metric
     /// with a non-finite value on some road is left out).
-    pub fn stats(&self, seed: u64) -> BTreeMap<String, Stat> {
+    pub fn stats(&self, seed: u64) -> BTreeMap<Metric, Stat> {
         self.keys()
             .into_iter()
-            .filter_map(|k| bootstrap(&self.column(&k), seed).map(|s| (k, s)))
+            .filter_map(|k| bootstrap(&self.column(k), seed).map(|s| (k, s)))
             .collect()
     }
 
     /// The change of every metric against `reference` on the same roads with its paired
     /// bootstrap interval (resampling roads with `seed`); metrics whose change is undefined (the
     /// reference 0 on the resampled roads, or missing) are left out.
-    pub fn change_against(&self, reference: &RoadRuns, seed: u64) -> BTreeMap<String, Stat> {
+    pub fn change_against(&self, reference: &RoadRuns, seed: u64) -> BTreeMap<Metric, Stat> {
         self.keys()
             .into_iter()
             .filter_map(|k| {
-                paired_change(&self.column(&k), &reference.column(&k), seed).map(|c| (k, c))
+                paired_change(&self.column(k), &reference.column(k), seed).map(|c| (k, c))
             })
             .collect()
     }

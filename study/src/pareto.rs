@@ -7,7 +7,8 @@
 use hisrl_envs::controllers::{
     Controller, DesignError, DesignModel, EnvelopePoint, Penalties, Predicted, Skyhook, H2,
 };
-use hisrl_envs::env::{ActionMode, EpisodeSpec, HalfCarEnv};
+use hisrl_envs::env::{ActionMode, CarKind, EpisodeSpec, HalfCarEnv};
+use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 use crate::compare::{study_env, CompareReport, CompareSpec};
@@ -66,11 +67,11 @@ impl ParetoPoint {
             penalties: None,
             skyhook_gain: None,
             predicted: None,
-            rms_acc_w: runs.mean("rms_acc_w"),
-            rms_travel: 0.5 * (runs.mean("rms_travel_l") + runs.mean("rms_travel_r")),
-            rms_tyre_dyn: runs.mean("rms_tyre_dyn"),
-            energy_j: runs.mean("energy_j"),
-            rms_force_hf: runs.mean("rms_force_hf"),
+            rms_acc_w: runs.mean(Metric::RmsAccW),
+            rms_travel: 0.5 * (runs.mean(Metric::RmsTravelL) + runs.mean(Metric::RmsTravelR)),
+            rms_tyre_dyn: runs.mean(Metric::RmsTyreDyn),
+            energy_j: runs.mean(Metric::EnergyJ),
+            rms_force_hf: runs.mean(Metric::RmsForceHf),
         }
     }
 }
@@ -150,7 +151,7 @@ pub fn pareto(
 ) -> Result<Option<ParetoReport>, StudyError> {
     let (mut env, _) = study_env(spec, &mut Vec::new())?;
     // the h2 envelope and skyhook are the half car's designs
-    if env.config().action.mode != ActionMode::Active || env.simulator().is_none() {
+    if env.config().action.mode != ActionMode::Active || env.plant().kind() == CarKind::FullCar {
         return Ok(None);
     }
     let (design, matched) = matched_design(&env, &ControllerName::H2)?;

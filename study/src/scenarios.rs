@@ -3,6 +3,7 @@
 //! 15 m/s.
 use hisrl_envs::env::{EnvConfig, EpisodeSpec, RoadKind};
 use hisrl_envs::manoeuvre::ManoeuvreKind;
+use hisrl_envs::metrics::Metric;
 use hisrl_envs::scenario::PAPER_BUMP;
 
 /// A fixed scenario.
@@ -19,36 +20,36 @@ pub struct FixedScenario {
     /// What a report's heading says of it.
     pub heading: &'static str,
     /// The metrics a report's table shows.
-    pub metrics: &'static [&'static str],
+    pub metrics: &'static [Metric],
 }
 
-const BUMP_METRICS: &[&str] = &[
-    "peak_body",
-    "peak_roll",
-    "peak_wheel_l",
-    "peak_wheel_r",
-    "rms_acc_w",
-    "max_travel",
+const BUMP_METRICS: &[Metric] = &[
+    Metric::PeakBody,
+    Metric::PeakRoll,
+    Metric::PeakWheelL,
+    Metric::PeakWheelR,
+    Metric::RmsAccW,
+    Metric::MaxTravel,
 ];
-const MANOEUVRE_METRICS: &[&str] = &[
-    "steady_roll",
-    "peak_roll",
-    "peak_roll_rate",
-    "peak_ltr",
-    "contact_loss_frac",
-    "max_travel",
+const MANOEUVRE_METRICS: &[Metric] = &[
+    Metric::SteadyRoll,
+    Metric::PeakRoll,
+    Metric::PeakRollRate,
+    Metric::PeakLtr,
+    Metric::ContactLossFrac,
+    Metric::MaxTravel,
 ];
 
 /// What a controller does on its own: a car at rest on a flat road does not move, so any roll,
 /// acceleration or force here is the controller's (a lean, a limit cycle, chatter; a
 /// `smoothness` above 0 is its action moving at all).
-const FLAT_METRICS: &[&str] = &[
-    "steady_roll",
-    "peak_roll",
-    "peak_roll_rate",
-    "rms_acc_w",
-    "rms_force_hf",
-    "smoothness",
+const FLAT_METRICS: &[Metric] = &[
+    Metric::SteadyRoll,
+    Metric::PeakRoll,
+    Metric::PeakRollRate,
+    Metric::RmsAccW,
+    Metric::RmsForceHf,
+    Metric::Smoothness,
 ];
 
 /// The paper's bumps (10 cm, 15 m/s), a flat road, and the driver manoeuvres on a flat road.

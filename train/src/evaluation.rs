@@ -5,6 +5,7 @@
 use hisrl_envs::controllers::Uncontrolled;
 use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
 use hisrl_envs::evaluate::EvaluateError;
+use hisrl_envs::metrics::Metric;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use hisrl_study::held_out::{run_roads, RoadRuns};
 
@@ -78,14 +79,14 @@ impl Evaluator {
         let mut policy = QnnPolicy::from_file(policy, "policy");
         let runs = run_roads(&mut self.env, &mut policy, &self.specs, false)?;
         let base = self.uncontrolled.as_ref().expect("computed above");
-        let travel = |r: &RoadRuns| [r.mean("rms_travel_l"), r.mean("rms_travel_r")];
-        let acc = runs.mean("rms_acc_w");
+        let travel = |r: &RoadRuns| [r.mean(Metric::RmsTravelL), r.mean(Metric::RmsTravelR)];
+        let acc = runs.mean(Metric::RmsAccW);
         Ok(EvalResult {
             rms_acc_w: acc,
-            change_vs_uncontrolled: acc / base.mean("rms_acc_w") - 1.0,
+            change_vs_uncontrolled: acc / base.mean(Metric::RmsAccW) - 1.0,
             rms_travel: travel(&runs),
             uncontrolled_rms_travel: travel(base),
-            smoothness: runs.mean("smoothness"),
+            smoothness: runs.mean(Metric::Smoothness),
             early_terminations: runs.early_terminations(),
         })
     }

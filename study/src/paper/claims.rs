@@ -2,6 +2,7 @@
 //! below the passive car on every peak of Figs 11–15 (its claim 1), a controller below the HIS
 //! on every peak (claim 2, made for its QNN; checked for every controller), and the guard the
 //! paper does not state: the controller keeps the HIS's random-road comfort.
+use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 use super::peaks::{value, CONFIGS, PAPER_PEAKS};
@@ -64,7 +65,7 @@ pub fn claims(s: &SuspensionStudy) -> Vec<Claim> {
         holds: his.iter().all(|(_, r)| *r < 1.0),
         evidence: describe(&his),
     }];
-    let road = |c: &str| value(&s.results, "road-C", c, "rms_acc_w");
+    let road = |c: &str| value(&s.results, "road-C", c, Metric::RmsAccW);
     for (i, config) in CONFIGS.iter().enumerate().skip(2) {
         let controller = match i {
             2 => format!("{config}: {}", s.paper_policy.display()),
@@ -120,10 +121,10 @@ mod tests {
                     .or_default()
                     .entry((*c).into())
                     .or_default();
-                m.insert("peak_body".into(), peaks[i][0]);
-                m.insert("peak_wheel_l".into(), peaks[i][1]);
-                m.insert("peak_wheel_r".into(), peaks[i][2]);
-                m.insert("rms_acc_w".into(), road[i]);
+                m.insert(Metric::PeakBody, peaks[i][0]);
+                m.insert(Metric::PeakWheelL, peaks[i][1]);
+                m.insert(Metric::PeakWheelR, peaks[i][2]);
+                m.insert(Metric::RmsAccW, road[i]);
             }
         }
         SuspensionStudy {

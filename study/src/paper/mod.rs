@@ -21,7 +21,6 @@ use hisrl_envs::policy::QnnPolicy;
 use serde::Serialize;
 
 use crate::controllers::{build, load_policy_file, policy_env, policy_path, ControllerName};
-use crate::held_out::metric_map;
 use crate::StudyError;
 pub use claims::{claims, Claim};
 pub use peaks::{peak_table, value, PeakRow, Results, CONFIGS, PAPER_PEAKS, QNN};
@@ -178,7 +177,7 @@ fn study(
         }
         let m = results.entry(name.into()).or_default();
         for (c, r) in CONFIGS.iter().zip(&recs) {
-            m.insert((*c).into(), metric_map(&r.summary.metrics));
+            m.insert((*c).into(), r.summary.metrics.values());
         }
         records.insert(name.into(), recs);
     }

@@ -6,6 +6,7 @@
 //! "absolute" columns is then a prediction, and the displacement columns need no anchor.
 use std::collections::BTreeMap;
 
+use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 /// The paper's controller: a QNN trained by its method (through a learned plant emulator).
@@ -30,7 +31,7 @@ pub struct PaperPeak {
     /// Scenario.
     pub scenario: &'static str,
     /// Our metric.
-    pub metric: &'static str,
+    pub metric: Metric,
     /// Whether the anchor is the body (else a wheel).
     pub body: bool,
     /// The paper's values, passive / HIS / HIS + QNN [m].
@@ -42,42 +43,42 @@ pub const PAPER_PEAKS: [PaperPeak; 5] = [
     PaperPeak {
         label: "body, both wheels (Fig 11)",
         scenario: "bump-both",
-        metric: "peak_body",
+        metric: Metric::PeakBody,
         body: true,
         paper: [0.73, 0.70, 0.67],
     },
     PaperPeak {
         label: "body, right wheel (Fig 12)",
         scenario: "bump-right",
-        metric: "peak_body",
+        metric: Metric::PeakBody,
         body: true,
         paper: [0.70, 0.67, 0.66],
     },
     PaperPeak {
         label: "wheel, both wheels (Fig 13)",
         scenario: "bump-both",
-        metric: "peak_wheel_r",
+        metric: Metric::PeakWheelR,
         body: false,
         paper: [0.30, 0.27, 0.23],
     },
     PaperPeak {
         label: "right wheel, right only (Fig 14)",
         scenario: "bump-right",
-        metric: "peak_wheel_r",
+        metric: Metric::PeakWheelR,
         body: false,
         paper: [0.29, 0.25, 0.22],
     },
     PaperPeak {
         label: "left wheel, right only (Fig 15)",
         scenario: "bump-right",
-        metric: "peak_wheel_l",
+        metric: Metric::PeakWheelL,
         body: false,
         paper: [0.24, 0.23, 0.21],
     },
 ];
 
 /// Metrics per scenario and configuration.
-pub type Results = BTreeMap<String, BTreeMap<String, BTreeMap<String, f64>>>;
+pub type Results = BTreeMap<String, BTreeMap<String, BTreeMap<Metric, f64>>>;
 
 /// One row of our peak table.
 #[derive(Clone, Debug, Serialize)]
@@ -100,11 +101,11 @@ pub struct PeakRow {
 }
 
 /// `metric` of `config` on `scenario` (NaN when absent).
-pub fn value(results: &Results, scenario: &str, config: &str, metric: &str) -> f64 {
+pub fn value(results: &Results, scenario: &str, config: &str, metric: Metric) -> f64 {
     results
         .get(scenario)
         .and_then(|s| s.get(config))
-        .and_then(|m| m.get(metric))
+        .and_then(|m| m.get(&metric))
         .copied()
         .unwrap_or(f64::NAN)
 }
@@ -112,9 +113,10 @@ pub fn value(results: &Results, scenario: &str, config: &str, metric: &str) -> f
 /// The peak table: static heights anchored on the passive `bump-both` peaks (body and wheel),
 /// then every row in absolute heights beside the paper's, and changes vs passive.
 pub fn peak_table(results: &Results) -> Vec<PeakRow> {
-    let anchor_body = PAPER_PEAKS[0].paper[0] - value(results, "bump-both", "passive", "peak_body");
+    let anchor_body =
+        PAPER_PEAKS[0].paper[0] - value(results, "bump-both", "passive", Metric::PeakBody);
     let anchor_wheel =
-        PAPER_PEAKS[2].paper[0] - value(results, "bump-both", "passive", "peak_wheel_r");
+        PAPER_PEAKS[2].paper[0] - value(results, "bump-both", "passive", Metric::PeakWheelR);
     PAPER_PEAKS
         .iter()
         .map(|p| {

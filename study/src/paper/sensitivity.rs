@@ -5,6 +5,7 @@
 //! on every peak of Figs 11–15; its QNN below the HIS on every peak) hold.
 use hisrl_envs::controllers::Uncontrolled;
 use hisrl_envs::env::{EnvConfig, HalfCarEnv, RoadKind};
+use hisrl_envs::metrics::Metric;
 use hisrl_envs::physics::{AccumulatorConfig, SuspensionConfig};
 use hisrl_envs::policy::QnnPolicy;
 use hisrl_envs::presets;
@@ -12,7 +13,6 @@ use serde::Serialize;
 
 use super::peaks::Results;
 use super::runs::paper_run;
-use crate::held_out::metric_map;
 use crate::StudyError;
 
 /// The paper's bump scenarios, as `hisrl paper` names them in its results.
@@ -22,12 +22,12 @@ const BUMPS: [(RoadKind, &str); 2] = [
 ];
 
 /// The peaks of Figs 11–15: (index into [`BUMPS`], metric).
-const PEAKS: [(usize, &str); 5] = [
-    (0, "peak_body"),    // Fig 11 body
-    (1, "peak_body"),    // Fig 12 body
-    (0, "peak_wheel_r"), // Fig 13 wheel
-    (1, "peak_wheel_r"), // Fig 14 right wheel
-    (1, "peak_wheel_l"), // Fig 15 left wheel
+const PEAKS: [(usize, Metric); 5] = [
+    (0, Metric::PeakBody),   // Fig 11 body
+    (1, Metric::PeakBody),   // Fig 12 body
+    (0, Metric::PeakWheelR), // Fig 13 wheel
+    (1, Metric::PeakWheelR), // Fig 14 right wheel
+    (1, Metric::PeakWheelL), // Fig 15 left wheel
 ];
 
 /// One row of the study.
@@ -143,9 +143,9 @@ pub fn sensitivity(
 ) -> Result<(Vec<SensitivityRow>, Vec<SuspensionConfig>), StudyError> {
     let passive_peaks: Vec<f64> = PEAKS
         .iter()
-        .map(|&(b, key)| results[BUMPS[b].1]["passive"][key])
+        .map(|&(b, key)| results[BUMPS[b].1]["passive"][&key])
         .collect();
-    let passive_road = results["road-C"]["passive"]["rms_acc_w"];
+    let passive_road = results["road-C"]["passive"][&Metric::RmsAccW];
     let base = presets::suspension("his-paper")?;
     let mut cases: Vec<(String, SuspensionConfig)> = variants()
         .into_iter()
@@ -168,15 +168,16 @@ pub fn sensitivity(
         let mut his = Vec::new();
         let mut with_qnn = Vec::new();
         for (kind, _) in BUMPS {
-            his.push(metric_map(
-                &run(cfg, kind, &mut Uncontrolled::new(his_env))?
+            his.push(
+                run(cfg, kind, &mut Uncontrolled::new(his_env))?
                     .summary
-                    .metrics,
-            ));
-            with_qnn.push(metric_map(&run(qnn_cfg, kind, qnn)?.summary.metrics));
+                    .metrics
+                    .values(),
+            );
+            with_qnn.push(run(qnn_cfg, kind, qnn)?.summary.metrics.values());
         }
-        let his_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| his[b][key]).collect();
-        let qnn_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_qnn[b][key]).collect();
+        let his_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| his[b][&key]).collect();
+        let qnn_peaks: Vec<f64> = PEAKS.iter().map(|&(b, key)| with_qnn[b][&key]).collect();
         let road = run(cfg, RoadKind::Road, &mut Uncontrolled::new(his_env))?;
         let ratio =
             |a: &[f64], b: &[f64]| -> Vec<f64> { a.iter().zip(b).map(|(a, b)| a / b).collect() };

@@ -1,13 +1,13 @@
 //! `paper.md`, the figures in the style of the paper's Figs 11–15 and `sensitivity.png` of a
 //! [`PaperReport`].
-use std::path::{Path, PathBuf};
-
-use hisrl_envs::scenario::TrajectoryRow;
+use hisrl_envs::metrics::Metric;
 use hisrl_study::paper::{
     value, Claim, PaperReport, PeakRow, Results, SensitivityRow, SuspensionStudy, CONFIGS, QNN,
 };
 
-use crate::plot::{bar_chart, line_chart, Chart, PlotError, Series};
+pub use figures::plots;
+
+mod figures;
 
 /// The whole `paper.md`: the study on `his-paper`, the same on `his-classic`, the claims, then
 /// the sensitivity section.
@@ -62,12 +62,12 @@ fn comfort_markdown(results: &Results) -> String {
     s += "\n";
     for scenario in ["bump-both", "bump-right", "road-C"] {
         for metric in [
-            "rms_acc_w",
-            "vdv_w",
-            "rms_roll_acc_w",
-            "max_travel",
-            "contact_loss_frac",
-            "cavitation_frac",
+            Metric::RmsAccW,
+            Metric::VdvW,
+            Metric::RmsRollAccW,
+            Metric::MaxTravel,
+            Metric::ContactLossFrac,
+            Metric::CavitationFrac,
         ] {
             s += &format!("| {scenario} | `{metric}` |");
             for c in CONFIGS {
@@ -191,16 +191,16 @@ pub fn report(results: &Results, peaks: &[PeakRow], paper_policy: &str, ppo: &st
     if differ.is_empty() {
         s += "- none\n";
     }
-    let his_acc = value(results, "road-C", "HIS", "rms_acc_w")
-        / value(results, "road-C", "passive", "rms_acc_w")
+    let his_acc = value(results, "road-C", "HIS", Metric::RmsAccW)
+        / value(results, "road-C", "passive", Metric::RmsAccW)
         - 1.0;
-    let ppo_acc = value(results, "road-C", "HIS + PPO", "rms_acc_w")
-        / value(results, "road-C", "HIS", "rms_acc_w")
+    let ppo_acc = value(results, "road-C", "HIS + PPO", Metric::RmsAccW)
+        / value(results, "road-C", "HIS", Metric::RmsAccW)
         - 1.0;
-    let qnn_acc = value(results, "road-C", QNN, "rms_acc_w")
-        / value(results, "road-C", "HIS", "rms_acc_w")
+    let qnn_acc = value(results, "road-C", QNN, Metric::RmsAccW)
+        / value(results, "road-C", "HIS", Metric::RmsAccW)
         - 1.0;
-    let cav = value(results, "bump-right", "HIS", "cavitation_frac");
+    let cav = value(results, "bump-right", "HIS", Metric::CavitationFrac);
     let body_higher = peaks
         .iter()
         .filter(|r| r.label.starts_with("body"))
@@ -279,122 +279,6 @@ pub fn sensitivity_markdown(rows: &[SensitivityRow]) -> String {
     s
 }
 
-/// A picker of one signal of a recorded row.
-type Pick = fn(&TrajectoryRow) -> f64;
-
-/// The figures: (file, scenario, title, y label, signal).
-const FIGURES: [(&str, &str, &str, &str, Pick); 6] = [
-    (
-        "body_bump_both.png",
-        "bump-both",
-        "body heave, both wheels over the bump (Fig 11)",
-        "body heave x_s [mm]",
-        |r| 1e3 * r.heave[0],
-    ),
-    (
-        "body_bump_right.png",
-        "bump-right",
-        "body heave, right wheel over the bump (Fig 12)",
-        "body heave x_s [mm]",
-        |r| 1e3 * r.heave[0],
-    ),
-    (
-        "wheel_bump_both.png",
-        "bump-both",
-        "wheel heave, both wheels over the bump (Fig 13)",
-        "wheel heave x_ur [mm]",
-        |r| 1e3 * r.heave[3],
-    ),
-    (
-        "right_wheel_bump_right.png",
-        "bump-right",
-        "right wheel, right wheel over the bump (Fig 14)",
-        "right wheel heave x_ur [mm]",
-        |r| 1e3 * r.heave[3],
-    ),
-    (
-        "left_wheel_bump_right.png",
-        "bump-right",
-        "left wheel, right wheel over the bump (Fig 15)",
-        "left wheel heave x_ul [mm]",
-        |r| 1e3 * r.heave[2],
-    ),
-    (
-        "body_acc_road.png",
-        "road-C",
-        "body heave acceleration, class-C road at 15 m/s",
-        "body acceleration ẍ_s [m/s²]",
-        |r| r.signals.acc_body,
-    ),
-];
-
-/// The PNGs into `out` (the figures, `sensitivity.png`); returns their paths.
-pub fn plots(r: &PaperReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    let mut written = Vec::new();
-    let studies = [(&r.his_paper, ""), (&r.his_classic, "his_classic_")];
-    for ((study, prefix), (png, scenario, title, y, pick)) in studies
-        .into_iter()
-        .flat_map(|s| FIGURES.into_iter().map(move |f| (s, f)))
-    {
-        let series = CONFIGS
-            .iter()
-            .zip(&study.records[scenario])
-            .enumerate()
-            .map(|(i, (c, rec))| {
-                let pts: Vec<(f64, f64)> = rec
-                    .rows
-                    .iter()
-                    .filter(|row| scenario != "road-C" || row.t <= 3.0)
-                    .map(|row| (row.t, pick(row)))
-                    .collect();
-                if i == 1 {
-                    Series::dashed((*c).to_string(), pts)
-                } else {
-                    Series::solid((*c).to_string(), pts)
-                }
-            })
-            .collect();
-        let path = out.join(format!("{prefix}{png}"));
-        line_chart(
-            &path,
-            &Chart {
-                title: format!("{}: {title}", study.suspension),
-                x_label: "time [s]".into(),
-                y_label: y.into(),
-                series,
-                log_x: false,
-                log_y: false,
-            },
-        )?;
-        written.push(path);
-    }
-    let rows = &r.sensitivity;
-    let categories: Vec<String> = (0..rows.len()).map(|i| format!("{i}")).collect();
-    let path = out.join("sensitivity.png");
-    bar_chart(
-        &path,
-        "HIS over passive: class-C rms_acc_w and mean Fig 11-15 peak (variants: sensitivity table)",
-        "ratio to the passive car [-]",
-        &categories,
-        &[
-            (
-                "road rms_acc_w".into(),
-                rows.iter().map(|r| r.road_his_over_passive).collect(),
-            ),
-            (
-                "mean peak Figs 11-15".into(),
-                rows.iter()
-                    .map(|r| {
-                        r.his_over_passive.iter().sum::<f64>() / r.his_over_passive.len() as f64
-                    })
-                    .collect(),
-            ),
-        ],
-    )?;
-    written.push(path);
-    Ok(written)
-}
-
 #[cfg(test)]
 mod tests {
     use std::collections::BTreeMap;
@@ -414,10 +298,10 @@ mod tests {
                     .or_default()
                     .entry((*c).into())
                     .or_default();
-                m.insert("peak_body".into(), p[0]);
-                m.insert("peak_wheel_l".into(), p[1]);
-                m.insert("peak_wheel_r".into(), p[2]);
-                m.insert("rms_acc_w".into(), 1.0);
+                m.insert(Metric::PeakBody, p[0]);
+                m.insert(Metric::PeakWheelL, p[1]);
+                m.insert(Metric::PeakWheelR, p[2]);
+                m.insert(Metric::RmsAccW, 1.0);
             }
         }
         r
