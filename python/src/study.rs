@@ -1,10 +1,12 @@
 //! The studies of `hisrl-study` for Python: the one bootstrap, the held-out runner with a
 //! Python policy, and `compare` — so `hisrl.evaluate`, `hisrl.paired_change` and
 //! `hisrl.compare` give exactly the numbers of `hisrl compare` and `hisrl eval`.
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use hisrl_envs::controllers::{Controller, PlantView, Uncontrolled};
 use hisrl_envs::env::{env_config, HalfCarEnv};
+use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::{compare as run_compare, CompareSpec};
 use hisrl_study::controllers::ControllerName;
 use hisrl_study::held_out::{run_roads, HeldOutRoads};
@@ -93,9 +95,17 @@ impl Controller for PyController {
 type EpisodeRow = (
     f64,
     usize,
-    std::collections::BTreeMap<String, f64>,
+    BTreeMap<String, f64>,
     Option<String>,
 );
+
+/// One road's metrics keyed by their names (a Python dict in name order).
+fn by_name(metrics: BTreeMap<Metric, f64>) -> BTreeMap<String, f64> {
+    metrics
+        .into_iter()
+        .map(|(m, v)| (m.name().to_string(), v))
+        .collect()
+}
 
 /// Runs `act` (or, with `act=None`, the uncontrolled suspension) over `episodes` held-out roads
 /// from `first_seed` on env `env_id` with `overrides`, through the runner `hisrl compare` uses.
@@ -129,7 +139,7 @@ pub fn evaluate(
         .iter()
         .zip(runs.metrics)
         .zip(&runs.reasons)
-        .map(|((&(r, l), m), why)| (r, l, m, why.map(String::from)))
+        .map(|((&(r, l), m), why)| (r, l, by_name(m), why.map(String::from)))
         .collect())
 }
 
