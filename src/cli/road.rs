@@ -1,11 +1,13 @@
 //! `hisrl road`: generate a two-track ISO 8608 profile and verify it: `profile.csv`,
 //! `psd.csv` (octave bands against the class), PNGs of the profile and its PSD against the
 //! class limits, and (`--json`) the fitted class and `G_d(n₀)` per track.
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use hisrl::envs::limits::within;
-use hisrl::envs::roads::spectrum::{band_estimates, fit_tracks, validation_bands, welch};
+use hisrl::envs::roads::spectrum::{
+    band_estimates, fit_tracks, validation_bands, welch, BandEstimate, ClassFit, Spectrum,
+};
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config, Iso8608Road, Road, N0};
 use hisrl::envs::ConfigError;
 use hisrl::plot::{line_chart, Chart, Series};
@@ -44,6 +46,42 @@ const MAX_ROAD_SAMPLES: f64 = 1e7;
 
 /// Runs `hisrl road`.
 pub fn run(args: RoadArgs) -> Result<(), CliError> {
+    let cfg = road_config(&args)?;
+    let mut road = Iso8608Road::new(cfg.clone())?;
+    let n = (args.length / cfg.dx).round() as usize + 1;
+    let (zl, zr) = tracks(&mut road, n, cfg.dx);
+    // segments of 2^m samples, at least 4 / 0.02 = 200 m long, at least 8 of them
+    let mut segment = 1usize << 10;
+    while (segment as f64) * cfg.dx < 200.0 || segment * 8 <= n / 2 {
+        segment *= 2;
+    }
+    let spectrum = welch(&zl, &zr, cfg.dx, segment.min(n));
+    let bands = band_estimates(&spectrum, &validation_bands());
+    let fits = fit_tracks(&bands);
+
+    create_dir(&args.out)?;
+    let mut written = Written::default();
+    written.push(write_profile(&args.out, cfg.dx, &zl, &zr)?);
+    written.push(write_bands(&args.out, &cfg, &bands)?);
+    let path = args.out.join("profile.png");
+    line_chart(&path, &profile_chart(&cfg, &args.coherence, &zl, &zr))?;
+    written.push(path);
+    let path = args.out.join("psd.png");
+    line_chart(&path, &psd_chart(&cfg, &spectrum, &bands, &fits))?;
+    written.push(path);
+
+    let report = fit_report(&cfg, &args.coherence, n, &bands, &fits);
+    if args.json {
+        println!("{}", to_json(&report, "road fit")?);
+    } else {
+        print_fit(&cfg, n, &fits);
+    }
+    written.report();
+    Ok(())
+}
+
+/// The generator's configuration from the arguments, each checked by name.
+fn road_config(args: &RoadArgs) -> Result<Iso8608Config, CliError> {
     let cfg = Iso8608Config {
         class: args.class.parse::<Iso8608Class>()?,
         seed: args.seed,
@@ -68,42 +106,46 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         }
         .into());
     }
-    let mut road = Iso8608Road::new(cfg.clone())?;
-    let n = (args.length / cfg.dx).round() as usize + 1;
+    Ok(cfg)
+}
+
+/// The left and right heights [m] of `n` samples `dx` [m] apart.
+fn tracks(road: &mut Iso8608Road, n: usize, dx: f64) -> (Vec<f64>, Vec<f64>) {
     let (mut zl, mut zr) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for k in 0..n {
-        let s = road.sample(k as f64 * cfg.dx);
+        let s = road.sample(k as f64 * dx);
         zl.push(s.height[0]);
         zr.push(s.height[1]);
     }
-    // segments of 2^m samples, at least 4 / 0.02 = 200 m long, at least 8 of them
-    let mut segment = 1usize << 10;
-    while (segment as f64) * cfg.dx < 200.0 || segment * 8 <= n / 2 {
-        segment *= 2;
-    }
-    let spectrum = welch(&zl, &zr, cfg.dx, segment.min(n));
-    let bands = band_estimates(&spectrum, &validation_bands());
-    let fits = fit_tracks(&bands);
+    (zl, zr)
+}
 
-    create_dir(&args.out)?;
-    let mut written = Written::default();
-    let profile_path = args.out.join("profile.csv");
-    write_csv(&profile_path, |w| {
+/// `profile.csv`: `x, z_l, z_r` [m]; returns its path.
+fn write_profile(out: &Path, dx: f64, zl: &[f64], zr: &[f64]) -> Result<PathBuf, CliError> {
+    let path = out.join("profile.csv");
+    write_csv(&path, |w| {
         w.write_record(["x", "z_l", "z_r"])?;
-        for k in 0..n {
+        for k in 0..zl.len() {
             w.write_record([
-                format!("{}", k as f64 * cfg.dx),
+                format!("{}", k as f64 * dx),
                 format!("{}", zl[k]),
                 format!("{}", zr[k]),
             ])?;
         }
         Ok(())
     })?;
-    written.push(profile_path);
+    Ok(path)
+}
 
-    let psd_path = args.out.join("psd.csv");
+/// `psd.csv`: the octave bands against the class and the coherency model; returns its path.
+fn write_bands(
+    out: &Path,
+    cfg: &Iso8608Config,
+    bands: &[BandEstimate],
+) -> Result<PathBuf, CliError> {
+    let path = out.join("psd.csv");
     let g0 = cfg.class.g_d_n0();
-    write_csv(&psd_path, |w| {
+    write_csv(&path, |w| {
         w.write_record([
             "band_lo",
             "band_hi",
@@ -116,7 +158,7 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
             "coherency",
             "coherency_model",
         ])?;
-        for b in &bands {
+        for b in bands {
             let rec = [
                 b.lo,
                 b.hi,
@@ -133,15 +175,18 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         }
         Ok(())
     })?;
-    written.push(psd_path);
+    Ok(path)
+}
 
-    let shown = ((200.0 / cfg.dx) as usize).min(n);
-    let profile_chart = Chart {
+/// The first 200 m of both tracks [mm].
+fn profile_chart(cfg: &Iso8608Config, coherence: &str, zl: &[f64], zr: &[f64]) -> Chart {
+    let shown = ((200.0 / cfg.dx) as usize).min(zl.len());
+    Chart {
         title: format!(
             "ISO 8608 class {} profile (seed {}, {} coherence), first {:.0} m",
             cfg.class.letter(),
             cfg.seed,
-            args.coherence,
+            coherence,
             (shown - 1) as f64 * cfg.dx
         ),
         x_label: "distance x [m]".into(),
@@ -162,11 +207,16 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         ],
         log_x: false,
         log_y: false,
-    };
-    let path = args.out.join("profile.png");
-    line_chart(&path, &profile_chart)?;
-    written.push(path);
+    }
+}
 
+/// Both tracks' Welch PSD, the left octave-band means, the class mean and the class limits.
+fn psd_chart(
+    cfg: &Iso8608Config,
+    spectrum: &Spectrum,
+    bands: &[BandEstimate],
+    fits: &[ClassFit],
+) -> Chart {
     let lines = |v: &[f64]| -> Vec<(f64, f64)> {
         spectrum
             .freq
@@ -189,7 +239,10 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
             "left, octave-band means",
             bands.iter().map(|b| (b.n_eff, b.g_left)).collect(),
         ),
-        Series::dashed(format!("class {} mean", cfg.class.letter()), law(g0)),
+        Series::dashed(
+            format!("class {} mean", cfg.class.letter()),
+            law(cfg.class.g_d_n0()),
+        ),
     ];
     // the class limits (geometric midpoints between class means, 2 × mean): A|B … G|H
     for (i, c) in Iso8608Class::ALL[..7].iter().enumerate() {
@@ -200,7 +253,7 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         };
         series.push(Series::grey(name, law(2.0 * c.g_d_n0())));
     }
-    let psd_chart = Chart {
+    Chart {
         title: format!(
             "displacement PSD: fitted class {} / {} (left / right)",
             fits[0].class.letter(),
@@ -211,11 +264,17 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
         series,
         log_x: true,
         log_y: true,
-    };
-    let path = args.out.join("psd.png");
-    line_chart(&path, &psd_chart)?;
-    written.push(path);
+    }
+}
 
+/// The `--json` object: the class, the profile's extent and each track's fit.
+fn fit_report(
+    cfg: &Iso8608Config,
+    coherence: &str,
+    n: usize,
+    bands: &[BandEstimate],
+    fits: &[ClassFit],
+) -> serde_json::Value {
     let track = |i: usize| {
         serde_json::json!({
             "fitted_class": fits[i].class.letter().to_string(),
@@ -223,36 +282,35 @@ pub fn run(args: RoadArgs) -> Result<(), CliError> {
             "waviness": fits[i].waviness,
         })
     };
-    let report = serde_json::json!({
+    serde_json::json!({
         "class": cfg.class.letter().to_string(),
-        "g_d_n0_class_mean": g0,
+        "g_d_n0_class_mean": cfg.class.g_d_n0(),
         "seed": cfg.seed,
         "length_m": (n - 1) as f64 * cfg.dx,
         "dx_m": cfg.dx,
-        "coherence": args.coherence,
+        "coherence": coherence,
         "tracks": { "left": track(0), "right": track(1) },
         "bands": bands,
-    });
-    if args.json {
-        println!("{}", to_json(&report, "road fit")?);
-    } else {
+    })
+}
+
+/// The fit in words: the class mean, then each track's fitted class and `G_d(n₀)`.
+fn print_fit(cfg: &Iso8608Config, n: usize, fits: &[ClassFit]) {
+    let g0 = cfg.class.g_d_n0();
+    println!(
+        "ISO 8608 class {} ({:.0} m, seed {}): class mean G_d(n0) = {:.3e} m³",
+        cfg.class.letter(),
+        (n - 1) as f64 * cfg.dx,
+        cfg.seed,
+        g0
+    );
+    for (name, f) in ["left", "right"].iter().zip(fits) {
         println!(
-            "ISO 8608 class {} ({:.0} m, seed {}): class mean G_d(n0) = {:.3e} m³",
-            cfg.class.letter(),
-            (n - 1) as f64 * cfg.dx,
-            cfg.seed,
-            g0
+            "  {name:<5} fitted class {}  G_d(n0) = {:.3e} m³ ({:+.2} dB)  w = {:.3}",
+            f.class.letter(),
+            f.g_d_n0,
+            10.0 * (f.g_d_n0 / g0).log10(),
+            f.waviness
         );
-        for (name, f) in ["left", "right"].iter().zip(&fits) {
-            println!(
-                "  {name:<5} fitted class {}  G_d(n0) = {:.3e} m³ ({:+.2} dB)  w = {:.3}",
-                f.class.letter(),
-                f.g_d_n0,
-                10.0 * (f.g_d_n0 / g0).log10(),
-                f.waviness
-            );
-        }
     }
-    written.report();
-    Ok(())
 }
