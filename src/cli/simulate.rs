@@ -1,7 +1,7 @@
 //! `hisrl simulate`: one run of a suspension (half car or full car) over a bump scenario, an
 //! ISO 8608 random road or a manoeuvre, written as `trajectory.csv`, `summary.json` and PNG
 //! plots.
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use hisrl::envs::env::PlantConfig;
@@ -9,9 +9,9 @@ use hisrl::envs::manoeuvre::{Manoeuvre, ManoeuvreKind};
 use hisrl::envs::physics::{HalfCarModel, PhysicsMode};
 use hisrl::envs::roads::{Coherence, Iso8608Class, Iso8608Config};
 use hisrl::envs::scenario::{BumpRun, BumpScenario, ManoeuvreRun, RandomRoadRun, Scenario};
-use hisrl::plot::line_chart;
+use hisrl::plot::{line_chart, Chart};
 use hisrl::render;
-use hisrl::study::simulate::{simulate, SimulateSpec};
+use hisrl::study::simulate::{simulate, SimulateSpec, Simulated};
 
 use super::output::{create_dir, to_json, write_csv, write_json, Written};
 use super::CliError;
@@ -108,6 +108,56 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
         PhysicsArg::Nonlinear => (PhysicsMode::Nonlinear, "nonlinear"),
         PhysicsArg::Linear => (PhysicsMode::Linear, "linear"),
     };
+    let scenario = scenario_of(&args)?;
+    let run = simulate(&SimulateSpec {
+        suspension: args.suspension.clone(),
+        physics: mode,
+        scenario: scenario.clone(),
+        controller: args.controller.parse()?,
+    })?;
+    for note in &run.notes {
+        eprintln!("{note}");
+    }
+    let plant = &run.plant;
+    let out = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("out/simulate/{}-{}", plant.name(), scenario.name()))
+    });
+    create_dir(&out)?;
+    let mut written = Written::default();
+    let title = |what: &str| format!("{} — {} — {what}", plant.name(), scenario.name());
+    let (trajectory, charts) = trajectory_and_charts(&run, &out, &title)?;
+    written.push(trajectory);
+
+    let summary = summary(&run, &scenario, &args.controller, mode_name)?;
+    let summary_path = out.join("summary.json");
+    write_json(&summary_path, &summary, "summary")?;
+    written.push(summary_path);
+
+    for (file, chart) in charts {
+        let path = out.join(file);
+        line_chart(&path, &chart)?;
+        written.push(path);
+    }
+
+    if args.json {
+        println!("{}", to_json(&summary, "summary")?);
+    } else {
+        print!(
+            "{}",
+            render::simulate::summary_text(
+                &run.trajectory.metrics,
+                run.plant.name(),
+                &scenario,
+                mode_name
+            )
+        );
+    }
+    written.report();
+    Ok(())
+}
+
+/// The scenario the arguments describe (a bump, a random road or a manoeuvre).
+fn scenario_of(args: &SimulateArgs) -> Result<Scenario, CliError> {
     let bump = |kind| {
         let d = BumpRun::default();
         Scenario::Bump(
@@ -121,7 +171,7 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
             },
         )
     };
-    let scenario = match args.scenario {
+    Ok(match args.scenario {
         ScenarioArg::Both => bump(BumpScenario::BumpBoth),
         ScenarioArg::Right => bump(BumpScenario::BumpRight),
         ScenarioArg::Left => bump(BumpScenario::BumpLeft),
@@ -150,67 +200,71 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
                 duration: args.duration.unwrap_or(kind.default_duration()),
             })
         }
-    };
-    let run = simulate(&SimulateSpec {
-        suspension: args.suspension.clone(),
-        physics: mode,
-        scenario: scenario.clone(),
-        controller: args.controller.parse()?,
-    })?;
-    for note in &run.notes {
-        eprintln!("{note}");
-    }
-    let (traj, plant) = (run.trajectory, run.plant);
-    let out = args.out.unwrap_or_else(|| {
-        PathBuf::from(format!("out/simulate/{}-{}", plant.name(), scenario.name()))
-    });
-    create_dir(&out)?;
-    let mut written = Written::default();
-    let title = |what: &str| format!("{} — {} — {what}", plant.name(), scenario.name());
-    let charts = match &plant {
+    })
+}
+
+/// A chart with its file name.
+type NamedChart = (&'static str, Chart);
+
+/// Writes `trajectory.csv` into `out` (the half car's rows with its node names, or the full
+/// car's per corner); returns its path and the car's charts, titled by `title`.
+fn trajectory_and_charts(
+    run: &Simulated,
+    out: &Path,
+    title: &dyn Fn(&str) -> String,
+) -> Result<(PathBuf, Vec<NamedChart>), CliError> {
+    let traj = &run.trajectory;
+    let path = out.join("trajectory.csv");
+    let charts = match &run.plant {
         PlantConfig::Half(cfg) => {
             let node_names: Vec<String> = HalfCarModel::new(cfg)?
                 .node_names()
                 .iter()
                 .map(|s| s.to_string())
                 .collect();
-            let path = out.join("trajectory.csv");
             write_csv(&path, |w| {
-                render::simulate::write_trajectory(w, &traj, &node_names)
+                render::simulate::write_trajectory(w, traj, &node_names)
             })?;
-            written.push(path);
             let floor = cfg
                 .hydraulics
                 .as_ref()
                 .map(|h| h.fluid.air_release_pressure);
             render::simulate::charts(
-                &traj,
+                traj,
                 &node_names,
                 cfg.strut.travel_limit,
                 cfg.vehicle.static_tyre_loads(),
                 floor,
-                &title,
+                title,
             )
         }
         PlantConfig::Full(car) => {
-            let path = out.join("trajectory.csv");
             write_csv(&path, |w| {
                 render::simulate::write_full_car_trajectory(w, &run.full_rows)
             })?;
-            written.push(path);
             let f0 = car.vehicle.static_tyre_loads();
-            render::simulate::full_car_charts(&run.full_rows, &f0, &title)
+            render::simulate::full_car_charts(&run.full_rows, &f0, title)
         }
     };
+    Ok((path, charts))
+}
 
+/// `summary.json`'s object: what ran, the circuits' fluid content, then every metric.
+fn summary(
+    run: &Simulated,
+    scenario: &Scenario,
+    controller: &str,
+    mode_name: &str,
+) -> Result<serde_json::Value, CliError> {
+    let traj = &run.trajectory;
     let mut summary = serde_json::Map::new();
-    summary.insert("suspension".into(), plant.name().into());
+    summary.insert("suspension".into(), run.plant.name().into());
     summary.insert("scenario".into(), scenario.name().into());
-    summary.insert("controller".into(), args.controller.clone().into());
+    summary.insert("controller".into(), controller.into());
     summary.insert("physics".into(), mode_name.into());
     summary.insert("speed".into(), scenario.speed().into());
     summary.insert("duration".into(), scenario.duration().into());
-    if let Scenario::Road(run) = &scenario {
+    if let Scenario::Road(run) = scenario {
         summary.insert("class".into(), run.road.class.letter().to_string().into());
         summary.insert("seed".into(), run.road.seed.into());
     }
@@ -229,51 +283,5 @@ pub fn run(args: SimulateArgs) -> Result<(), CliError> {
     {
         summary.extend(m);
     }
-    let summary = serde_json::Value::Object(summary);
-    let summary_path = out.join("summary.json");
-    write_json(&summary_path, &summary, "summary")?;
-    written.push(summary_path);
-
-    for (file, chart) in charts {
-        let path = out.join(file);
-        line_chart(&path, &chart)?;
-        written.push(path);
-    }
-
-    if args.json {
-        println!("{}", to_json(&summary, "summary")?);
-    } else {
-        let m = &traj.metrics;
-        println!(
-            "{} over {} at {} m/s ({mode_name} physics, {} s):",
-            plant.name(),
-            scenario.name(),
-            scenario.speed(),
-            scenario.duration()
-        );
-        println!(
-            "  peak body heave  {:8.4} m     peak roll   {:8.5} rad",
-            m.peak_body, m.peak_roll
-        );
-        if let Some(pitch) = m.peak_pitch {
-            println!("  peak pitch       {pitch:8.5} rad");
-        }
-        println!(
-            "  peak wheel l / r {:8.4} / {:.4} m   max travel {:.4} m",
-            m.peak_wheel_l, m.peak_wheel_r, m.max_travel
-        );
-        println!(
-            "  peak / rms acc   {:8.3} / {:.3} m/s²",
-            m.peak_acc, m.rms_acc
-        );
-        println!(
-            "  contact loss     {:8.3}        cavitation  {:8.3} (share of time)",
-            m.contact_loss_frac, m.cavitation_frac
-        );
-        if let (Some(hi), Some(lo)) = (m.peak_pressure, m.min_pressure) {
-            println!("  pressure range   {:8.0} .. {:.0} Pa abs", lo, hi);
-        }
-    }
-    written.report();
-    Ok(())
+    Ok(serde_json::Value::Object(summary))
 }

@@ -1,7 +1,8 @@
-//! The files of `hisrl simulate`: `trajectory.csv` and the PNG charts of one run, of the half
-//! car or the full car.
+//! The files of `hisrl simulate`: `trajectory.csv`, the PNG charts and the summary in words of
+//! one run, of the half car or the full car.
 use hisrl_envs::evaluate::FullCarRow;
-use hisrl_envs::scenario::{Trajectory, TrajectoryRow};
+use hisrl_envs::metrics::Metrics;
+use hisrl_envs::scenario::{Scenario, Trajectory, TrajectoryRow};
 
 use crate::plot::{Chart, Series};
 
@@ -264,4 +265,39 @@ pub fn full_car_charts(
             ),
         ),
     ]
+}
+
+/// The run's peaks, accelerations, shares and pressures in words, one line each (`hisrl
+/// simulate` without `--json`): `suspension` over `scenario` in `mode_name` physics.
+pub fn summary_text(m: &Metrics, suspension: &str, scenario: &Scenario, mode_name: &str) -> String {
+    let mut s = format!(
+        "{} over {} at {} m/s ({mode_name} physics, {} s):\n",
+        suspension,
+        scenario.name(),
+        scenario.speed(),
+        scenario.duration()
+    );
+    s += &format!(
+        "  peak body heave  {:8.4} m     peak roll   {:8.5} rad\n",
+        m.peak_body, m.peak_roll
+    );
+    if let Some(pitch) = m.peak_pitch {
+        s += &format!("  peak pitch       {pitch:8.5} rad\n");
+    }
+    s += &format!(
+        "  peak wheel l / r {:8.4} / {:.4} m   max travel {:.4} m\n",
+        m.peak_wheel_l, m.peak_wheel_r, m.max_travel
+    );
+    s += &format!(
+        "  peak / rms acc   {:8.3} / {:.3} m/s²\n",
+        m.peak_acc, m.rms_acc
+    );
+    s += &format!(
+        "  contact loss     {:8.3}        cavitation  {:8.3} (share of time)\n",
+        m.contact_loss_frac, m.cavitation_frac
+    );
+    if let (Some(hi), Some(lo)) = (m.peak_pressure, m.min_pressure) {
+        s += &format!("  pressure range   {:8.0} .. {:.0} Pa abs\n", lo, hi);
+    }
+    s
 }
