@@ -30,7 +30,7 @@ impl Lqr {
         let m = n + 4;
         let nq = lay.n_q;
         // scaling for conditioning: the model's state scales, road 1 cm
-        let mut scale = model.state_scales();
+        let mut scale = model.tangent_error_scales();
         scale.extend([1e-2; 4]);
         let HeldDesign { t, f, g, a, b } = held_design(
             (&lin.a, &lin.b_road.columns(0, 4).into_owned(), &lin.b_u),

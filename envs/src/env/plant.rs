@@ -1,13 +1,15 @@
-//! The car an environment drives: the roll-plane half car or the full car, behind one interface
-//! of corner-indexed signals (corner order: half car `[l, r]`, full car `[fl, fr, rl, rr]`; the
-//! left corners are the even indices), and the pinned description of either.
+//! The car an environment drives: the roll-plane half car or the full car, read through the
+//! [`Car`] interface of corner-indexed signals (corner order: half car `[l, r]`, full car
+//! `[fl, fr, rl, rr]`; the left corners are the even indices), and the pinned description of
+//! either.
 use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::error::{ConfigError, SimError};
 use crate::metrics::RideSample;
 use crate::physics::full_car::{FullCarConfig, FullCarModel, FullCarSimulator, FullInputs};
 use crate::physics::{
-    HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings, SuspensionConfig,
+    Car, CarInputs, Drive, HalfCarModel, Inputs, PhysicsMode, Simulator, StepSettings,
+    SuspensionConfig,
 };
 use crate::presets;
 use crate::roads::Road;
@@ -113,8 +115,6 @@ pub enum Plant {
         sim: Box<FullCarSimulator>,
         /// The inputs of the next step.
         inputs: FullInputs,
-        /// Actuator power of the last step `−Σ u_i ṡ_i` [W] (as the half car's).
-        power: f64,
     },
 }
 
@@ -157,15 +157,9 @@ impl Plant {
                         valve_opening: vec![1.0; n_valves],
                         ..FullInputs::default()
                     },
-                    power: 0.0,
                 }
             }
         })
-    }
-
-    /// Corners: 2 (half car) or 4 (full car).
-    pub fn corners(&self) -> usize {
-        self.kind().corners()
     }
 
     /// Which car it is.
@@ -173,6 +167,35 @@ impl Plant {
         match self {
             Self::Half { .. } => CarKind::HalfCar,
             Self::Full { .. } => CarKind::FullCar,
+        }
+    }
+
+    /// The car, whichever it is.
+    pub fn car(&self) -> &dyn Car {
+        match self {
+            Self::Half { sim, .. } => sim.as_ref(),
+            Self::Full { sim, .. } => sim.as_ref(),
+        }
+    }
+
+    fn car_mut(&mut self) -> &mut dyn Car {
+        match self {
+            Self::Half { sim, .. } => sim.as_mut(),
+            Self::Full { sim, .. } => sim.as_mut(),
+        }
+    }
+
+    fn inputs(&self) -> &dyn CarInputs {
+        match self {
+            Self::Half { inputs, .. } => inputs,
+            Self::Full { inputs, .. } => inputs,
+        }
+    }
+
+    fn inputs_mut(&mut self) -> &mut dyn CarInputs {
+        match self {
+            Self::Half { inputs, .. } => inputs,
+            Self::Full { inputs, .. } => inputs,
         }
     }
 
@@ -192,183 +215,112 @@ impl Plant {
         }
     }
 
+    /// Corners: 2 (half car) or 4 (full car).
+    pub fn corners(&self) -> usize {
+        self.kind().corners()
+    }
+
     /// Mechanical coordinates `n_q` (the velocities follow them in the state).
     pub fn n_q(&self) -> usize {
-        match self {
-            Self::Half { sim, .. } => sim.model().layout().n_q,
-            Self::Full { sim, .. } => sim.model().layout().n_q,
-        }
+        self.car().network().layout().n_q
     }
 
     /// Drivable valves.
     pub fn n_valves(&self) -> usize {
-        match self {
-            Self::Half { sim, .. } => sim.model().n_valves(),
-            Self::Full { sim, .. } => sim.model().n_valves(),
-        }
+        self.car().network().n_valves()
     }
 
     /// Smallest opening of each drivable valve [–].
     pub fn valve_min_openings(&self) -> Vec<f64> {
-        match self {
-            Self::Half { sim, .. } => sim.model().valve_min_openings(),
-            Self::Full { sim, .. } => sim.model().valve_min_openings(),
-        }
+        self.car().network().valve_min_openings()
     }
 
     /// Chamber nodes of the strut cylinders, `[lower, upper]` per corner, if every strut
     /// carries one.
     pub fn strut_chamber_nodes(&self) -> Option<Vec<usize>> {
-        match self {
-            Self::Half { sim, .. } => sim.model().strut_chamber_nodes().map(|n| n.to_vec()),
-            Self::Full { sim, .. } => sim.model().strut_chamber_nodes(),
-        }
+        self.car().network().strut_chamber_nodes()
     }
 
     /// Equilibrium pressure of node `j` [Pa absolute].
     pub fn initial_pressure(&self, j: usize) -> f64 {
-        match self {
-            Self::Half { sim, .. } => sim.model().initial_pressure(j),
-            Self::Full { sim, .. } => sim.model().initial_pressure(j),
-        }
+        self.car().network().initial_pressure(j)
     }
 
     /// Static tyre loads [N], per corner.
     pub fn static_tyre_loads(&self) -> Vec<f64> {
-        match self {
-            Self::Half { sim, .. } => sim.model().config().vehicle.static_tyre_loads().to_vec(),
-            Self::Full { sim, .. } => sim.model().static_tyre_loads().to_vec(),
-        }
+        self.car().static_tyre_loads()
     }
 
-    /// Half tracks `[left, right]` [m] (the full car's front axle: each axle's struts sit
-    /// symmetrically by construction).
+    /// Half tracks `[left, right]` [m] ([`Car::half_tracks`]).
     pub fn half_tracks(&self) -> [f64; 2] {
-        match self {
-            Self::Half { sim, .. } => {
-                let v = &sim.model().config().vehicle;
-                [v.half_track_left, v.half_track_right]
-            }
-            Self::Full { sim, .. } => {
-                let half = 0.5 * sim.model().vehicle().track_front;
-                [half, half]
-            }
-        }
+        self.car().half_tracks()
     }
 
-    /// Displacement scales of the body coordinates `[heave, roll, pitch?]` for an initial
-    /// displacement of σ metres at the body's corners: 1, 1/half track (the full car's front)
-    /// and (full car) 2/wheelbase.
+    /// Displacement scales of the body coordinates ([`Car::body_scales`]).
     pub fn body_scales(&self) -> Vec<f64> {
-        match self {
-            Self::Half { sim, .. } => {
-                vec![1.0, 1.0 / sim.model().config().vehicle.half_track_left]
-            }
-            Self::Full { sim, .. } => {
-                let v = sim.model().vehicle();
-                vec![1.0, 2.0 / v.track_front, 2.0 / v.wheelbase()]
-            }
-        }
+        self.car().body_scales()
     }
 
     /// The integrator stepping the nonlinear model (`rk4`, `rosenbrock-w`, `exponential`).
     pub fn integrator(&self) -> &'static str {
-        match self {
-            Self::Half { sim, .. } => sim.integrator().name(),
-            Self::Full { sim, .. } => sim.integrator(),
-        }
+        self.car().integrator_name()
     }
 
     /// Sub-steps accepted and rejected in the last control step.
     pub fn last_substeps(&self) -> (usize, usize) {
-        match self {
-            Self::Half { sim, .. } => (sim.substeps(), sim.rejected_substeps()),
-            Self::Full { sim, .. } => sim.last_substeps(),
-        }
+        self.car().last_substeps()
     }
 
     /// Back to static equilibrium at time 0, position 0.
     pub fn reset(&mut self) {
-        match self {
-            Self::Half { sim, .. } => sim.reset(),
-            Self::Full { sim, power, .. } => {
-                sim.reset();
-                *power = 0.0;
-            }
-        }
+        self.car_mut().reset();
     }
 
     /// The state vector.
     pub fn state(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => sim.state(),
-            Self::Full { sim, .. } => sim.state(),
-        }
+        self.car().state()
     }
 
     /// Fluid content per closed circuit now [m³] (empty without hydraulics).
     pub fn circuit_contents(&self) -> Vec<f64> {
-        match self {
-            Self::Half { sim, .. } => sim.model().circuit_contents(sim.state()),
-            Self::Full { sim, .. } => sim.model().circuit_contents(sim.state()),
-        }
+        let car = self.car();
+        car.network().circuit_contents(car.state())
     }
 
     /// Replaces the state (finite, of the state's length).
     pub fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
-        match self {
-            Self::Half { sim, .. } => sim.set_state(x),
-            Self::Full { sim, .. } => sim.set_state(x),
-        }
+        self.car_mut().set_state(x)
     }
 
     /// Simulation time [s].
     pub fn time(&self) -> f64 {
-        match self {
-            Self::Half { sim, .. } => sim.time(),
-            Self::Full { sim, .. } => sim.time(),
-        }
+        self.car().time()
     }
 
     /// Distance travelled (the full car's front axle) [m].
     pub fn position(&self) -> f64 {
-        match self {
-            Self::Half { sim, .. } => sim.position(),
-            Self::Full { sim, .. } => sim.position(),
-        }
+        self.car().position()
     }
 
     /// The active forces of the next step [N], per corner.
     pub fn force_mut(&mut self) -> &mut [f64] {
-        match self {
-            Self::Half { inputs, .. } => &mut inputs.force,
-            Self::Full { inputs, .. } => &mut inputs.force,
-        }
+        self.inputs_mut().force_mut()
     }
 
     /// The active forces held over the next step [N], per corner (the last step's, until
     /// changed).
     pub fn acting_force(&self) -> &[f64] {
-        match self {
-            Self::Half { inputs, .. } => &inputs.force,
-            Self::Full { inputs, .. } => &inputs.force,
-        }
+        self.inputs().force()
     }
 
     /// The valve openings of the next step [–].
     pub fn valve_opening_mut(&mut self) -> &mut [f64] {
-        match self {
-            Self::Half { inputs, .. } => &mut inputs.valve_opening,
-            Self::Full { inputs, .. } => &mut inputs.valve_opening,
-        }
+        self.inputs_mut().valve_opening_mut()
     }
 
     /// Sets the lateral acceleration of the next step [m/s²].
     pub fn set_lateral_acc(&mut self, a_y: f64) {
-        match self {
-            Self::Half { inputs, .. } => inputs.lateral_acc = a_y,
-            Self::Full { inputs, .. } => inputs.lateral_acc = a_y,
-        }
+        self.inputs_mut().set_lateral_acc(a_y);
     }
 
     /// Zero forces, open valves, no lateral acceleration.
@@ -381,104 +333,49 @@ impl Plant {
     /// Advances one control step over `road` at `speed` [m/s] with the held inputs.
     pub fn step(&mut self, road: &mut dyn Road, speed: f64) -> Result<(), SimError> {
         match self {
-            Self::Half { sim, inputs } => sim.step(inputs, road, speed).map(|_| ()),
-            Self::Full { sim, inputs, power } => {
-                let s = sim.step(inputs, road, speed)?;
-                *power = -(0..4)
-                    .map(|i| inputs.force[i] * s.travel_rate[i])
-                    .sum::<f64>();
-                Ok(())
-            }
+            Self::Half { sim, inputs } => sim.drive(inputs, road, speed),
+            Self::Full { sim, inputs } => sim.drive(inputs, road, speed),
         }
     }
 
     /// Strut travels [m].
     pub fn travel(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => &sim.signals().travel,
-            Self::Full { sim, .. } => &sim.signals().travel,
-        }
+        self.car().travel()
     }
 
     /// Strut travel rates [m/s].
     pub fn travel_rate(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => &sim.signals().travel_rate,
-            Self::Full { sim, .. } => &sim.signals().travel_rate,
-        }
+        self.car().travel_rate()
     }
 
     /// Tyre loads [N].
     pub fn tyre_load(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => &sim.signals().tyre_load,
-            Self::Full { sim, .. } => &sim.signals().tyre_load,
-        }
+        self.car().tyre_load()
     }
 
     /// Active forces applied in the last step [N].
     pub fn force(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => &sim.signals().force,
-            Self::Full { sim, .. } => &sim.signals().force,
-        }
+        self.car().force()
     }
 
     /// Node pressures [Pa absolute].
     pub fn pressure(&self) -> &[f64] {
-        match self {
-            Self::Half { sim, .. } => &sim.signals().pressure,
-            Self::Full { sim, .. } => &sim.signals().pressure,
-        }
+        self.car().pressure()
     }
 
     /// Nodes holding a cavity.
     pub fn cavitated_nodes(&self) -> usize {
-        match self {
-            Self::Half { sim, .. } => sim.signals().cavitated_nodes,
-            Self::Full { sim, .. } => sim.signals().cavitated_nodes,
-        }
+        self.car().cavitated_nodes()
     }
 
     /// Body accelerations `[heave [m/s²], roll [rad/s²], pitch [rad/s²]]` (pitch 0 on the
     /// half car).
     pub fn body_acc(&self) -> [f64; 3] {
-        match self {
-            Self::Half { sim, .. } => {
-                let s = sim.signals();
-                [s.acc_body, s.acc_roll, 0.0]
-            }
-            Self::Full { sim, .. } => {
-                let s = sim.signals();
-                [s.acc_heave, s.acc_roll, s.acc_pitch]
-            }
-        }
+        self.car().body_acc()
     }
 
     /// This step's signals as the metrics read them.
     pub fn sample(&self) -> RideSample<'_> {
-        match self {
-            Self::Half { sim, .. } => RideSample::half_car(sim.state(), sim.signals()),
-            Self::Full { sim, power, .. } => {
-                let (x, s) = (sim.state(), sim.signals());
-                let nq = sim.model().layout().n_q;
-                RideSample {
-                    heave: x[0],
-                    roll: x[1],
-                    pitch: x[2],
-                    acc_heave: s.acc_heave,
-                    acc_roll: s.acc_roll,
-                    acc_pitch: Some(s.acc_pitch),
-                    roll_rate: x[nq + 1],
-                    wheel: &x[3..7],
-                    travel: &s.travel,
-                    tyre_load: &s.tyre_load,
-                    force: &s.force,
-                    pressure: &s.pressure,
-                    cavitated_nodes: s.cavitated_nodes,
-                    actuator_power: *power,
-                }
-            }
-        }
+        self.car().sample()
     }
 }

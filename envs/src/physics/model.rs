@@ -21,8 +21,8 @@
 //! with `J_i = ∂s_i/∂q`, cylinder coordinates `d_c = D_c q` carrying seal friction and piston
 //! end stops `f_c`, and the hydraulic network of [`super::hydraulic_network`]: node contents
 //! `L_j` with `L̇ = Σ ±Q`, inertial pipe flows `I Q̇ = p_from − p_to − Δp_loss(Q)`.
+use super::car_network::CarNetwork;
 use super::coupling::{Coupling, Scratch};
-use super::hydraulic_network::HydraulicNetwork;
 use super::suspension::SuspensionConfig;
 use super::vehicle::{StrutConfig, VehicleConfig};
 use crate::error::ConfigError;
@@ -120,15 +120,21 @@ pub struct HalfCarModel {
     pub(crate) config: SuspensionConfig,
     pub(crate) vehicle: VehicleConfig,
     pub(crate) strut: StrutConfig,
-    pub(crate) network: Option<HydraulicNetwork>,
-    pub(crate) layout: StateLayout,
+    /// The network, its coupling and the state layout ([`CarNetwork`], shared with the full
+    /// car; the model dereferences to it).
+    pub(crate) hydraulics: CarNetwork,
     pub(crate) static_tyre: [f64; 2],
     /// Diagonal mass matrix [kg, kg·m², …].
     pub(crate) mass: Vec<f64>,
     /// Strut Jacobians `∂s_i/∂q` over the first four coordinates.
     pub(crate) strut_jacobian: [[f64; 4]; 2],
-    /// The network's cylinders on `q` (empty for the passive car).
-    pub(crate) coupling: Coupling,
+}
+
+impl std::ops::Deref for HalfCarModel {
+    type Target = CarNetwork;
+    fn deref(&self) -> &CarNetwork {
+        &self.hydraulics
+    }
 }
 
 impl HalfCarModel {
@@ -149,13 +155,6 @@ impl HalfCarModel {
             .transpose()?;
         let n_pistons = network.as_ref().map_or(0, |n| n.pistons.len());
         let n_q = 4 + n_pistons;
-        let layout = StateLayout {
-            n_q,
-            n_nodes: network.as_ref().map_or(0, |n| n.nodes.len()),
-            n_flows: network.as_ref().map_or(0, |n| {
-                n.pipes.iter().filter(|p| p.inertance.is_some()).count()
-            }),
-        };
         let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
         let strut_jacobian = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
         let mut mass = vec![
@@ -164,33 +163,23 @@ impl HalfCarModel {
             vehicle.wheel_mass,
             vehicle.wheel_mass,
         ];
-        let empty = Coupling {
-            cylinders: Vec::new(),
-            area_matrix: Vec::new(),
-            static_force: vec![0.0; n_q],
-        };
-        let coupling = match &network {
-            Some(net) => {
-                mass.extend(net.pistons.iter().map(|p| p.mass));
-                Coupling::new(
-                    net,
-                    n_q,
-                    |i| strut_jacobian[i].iter().copied().enumerate().collect(),
-                    |p, fp| vec![(4 + p, 1.0), (0, -1.0), (1, -fp.mount_y)],
-                )
-            }
-            None => empty,
-        };
+        let coupling = network.as_ref().map(|net| {
+            mass.extend(net.pistons.iter().map(|p| p.mass));
+            Coupling::new(
+                net,
+                n_q,
+                |i| strut_jacobian[i].iter().copied().enumerate().collect(),
+                |p, fp| vec![(4 + p, 1.0), (0, -1.0), (1, -fp.mount_y)],
+            )
+        });
         Ok(Self {
             config: config.clone(),
             static_tyre: vehicle.static_tyre_loads(),
             vehicle,
             strut,
-            network,
-            layout,
+            hydraulics: CarNetwork::new(network, coupling, n_q, 2),
             mass,
             strut_jacobian,
-            coupling,
         })
     }
 
@@ -199,45 +188,11 @@ impl HalfCarModel {
         &self.config
     }
 
-    /// Where each quantity sits in the state vector.
-    pub fn layout(&self) -> &StateLayout {
-        &self.layout
-    }
-
-    /// Node names in state order (empty for the passive car).
-    pub fn node_names(&self) -> Vec<&str> {
-        self.network.as_ref().map_or(Vec::new(), |n| {
-            n.nodes.iter().map(|n| n.name.as_str()).collect()
-        })
-    }
-
-    /// Number of drivable valves.
-    pub fn n_valves(&self) -> usize {
-        self.network.as_ref().map_or(0, |n| n.n_valves)
-    }
-
     /// Chamber nodes of the strut cylinders `[left lower, left upper, right lower, right
     /// upper]`, if both struts carry a cylinder.
     pub fn strut_chamber_nodes(&self) -> Option<[usize; 4]> {
-        let nodes = self.network.as_ref()?.strut_chamber_nodes(2)?;
+        let nodes = self.hydraulics.strut_chamber_nodes()?;
         Some([nodes[0], nodes[1], nodes[2], nodes[3]])
-    }
-
-    /// Initial (equilibrium) pressure of node `j` [Pa].
-    pub fn initial_pressure(&self, j: usize) -> f64 {
-        self.network.as_ref().map_or(0.0, |n| n.nodes[j].p0)
-    }
-
-    /// Smallest opening of each drivable valve, in valve order [–].
-    pub fn valve_min_openings(&self) -> Vec<f64> {
-        self.network
-            .as_ref()
-            .map_or(Vec::new(), |n| n.valve_min_openings())
-    }
-
-    /// Number of closed fluid circuits.
-    pub fn n_circuits(&self) -> usize {
-        self.network.as_ref().map_or(0, |n| n.n_circuits)
     }
 
     /// Human-readable names of the state entries, in state order.
@@ -269,42 +224,6 @@ impl HalfCarModel {
         q.into_iter().chain(v).chain(rest).collect()
     }
 
-    /// The state at static equilibrium: zero displacements and flows, initial contents.
-    pub fn equilibrium(&self) -> Vec<f64> {
-        let mut x = vec![0.0; self.layout.len()];
-        if let Some(net) = &self.network {
-            let off = self.layout.content();
-            for (j, n) in net.nodes.iter().enumerate() {
-                x[off + j] = n.content0;
-            }
-        }
-        x
-    }
-
-    /// Node indices of each closed circuit.
-    pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
-        self.network
-            .as_ref()
-            .map_or(Vec::new(), |n| n.circuit_nodes())
-    }
-
-    /// Total fluid content of each closed circuit [m³].
-    pub fn circuit_contents(&self, x: &[f64]) -> Vec<f64> {
-        let Some(net) = &self.network else {
-            return Vec::new();
-        };
-        let mut c = vec![0.0; net.n_circuits];
-        for (j, n) in net.nodes.iter().enumerate() {
-            c[n.circuit] += x[self.layout.content() + j];
-        }
-        c
-    }
-
-    pub(crate) fn scratch(&self) -> Scratch {
-        self.coupling
-            .scratch(self.network.as_ref(), self.layout.n_q)
-    }
-
     /// Strut compressions and rates `(s, ṡ)` [m, m/s].
     #[inline]
     pub(crate) fn struts(&self, q: &[f64], v: &[f64]) -> ([f64; 2], [f64; 2]) {
@@ -328,33 +247,6 @@ impl HalfCarModel {
         let nq = self.layout.n_q;
         self.coupling
             .min_volume_ratio(net, &x[..nq], &x[nq..2 * nq], horizon, sc)
-    }
-
-    /// Per-state scales (integrator error norm, LQR design scaling): 1 mm (or mrad), 1 cm/s, the content that moves
-    /// a liquid-stiff node by 1 bar, 10 cm³/s of pipe flow.
-    pub fn error_scales(&self) -> Vec<f64> {
-        let lay = &self.layout;
-        let mut s = vec![1e-3; lay.n_q];
-        s.extend(std::iter::repeat_n(1e-2, lay.n_q));
-        if let Some(net) = &self.network {
-            s.extend(net.nodes.iter().map(|n| 1e5 * n.law.compliance));
-        }
-        s.extend(std::iter::repeat_n(1e-5, lay.n_flows));
-        s
-    }
-
-    /// [`Self::error_scales`] with each node's content scale taken at its tangent compliance
-    /// at `p₀` (gas and air included): the content that moves the node by 1 bar where it
-    /// sits, so an accumulator's gas volume is not held to the liquid's 1-bar content.
-    pub(crate) fn tangent_error_scales(&self) -> Vec<f64> {
-        let mut s = self.error_scales();
-        if let Some(net) = &self.network {
-            let off = self.layout.content();
-            for (j, n) in net.nodes.iter().enumerate() {
-                s[off + j] = 1e5 * n.law.compliance.max(n.law.tangent_compliance(n.p0));
-            }
-        }
-        s
     }
 
     /// The right-hand side `dx = f(x, inputs, road)`; returns the tyre loads [N].

@@ -7,7 +7,7 @@
 //! Linearisation: as the half car's (bilateral tyres about their static loads, stops inactive,
 //! valves fully open) — the right-hand side is smooth there once the Coulomb seal friction is
 //! left out, so the differences are exact to rounding. Each state is stepped by `10⁻³` of its
-//! scale ([`FullCarModel::state_scales`]).
+//! scale ([`FullCarModel::tangent_error_scales`]).
 use nalgebra::{Complex, DMatrix, DVector};
 
 use super::config::FullCarConfig;
@@ -51,7 +51,7 @@ impl FullCarModel {
     fn linearise(&self, inputs: &FullInputs) -> FullLinearModel {
         let n = self.layout().len();
         let x0 = self.equilibrium();
-        let scales = self.state_scales();
+        let scales = self.tangent_error_scales();
         let mut sc = self.scratch();
         let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
         let mut column = |x: &[f64], u: &FullInputs, r: &CornerRoad, out: &mut Vec<f64>| {

@@ -23,9 +23,8 @@
 //! The hydraulic network is the half car's ([`crate::physics::coupling`]).
 use super::config::{FullCarConfig, FullVehicleConfig, CORNERS};
 use crate::error::ConfigError;
+use crate::physics::car_network::CarNetwork;
 use crate::physics::coupling::{Coupling, Scratch};
-use crate::physics::hydraulic_network::HydraulicNetwork;
-use crate::physics::StateLayout;
 
 /// Number of mechanical coordinates: heave, roll, pitch and four wheels.
 pub const N_MECH: usize = 7;
@@ -75,6 +74,8 @@ pub struct FullSignals {
     pub road: [f64; 4],
     /// Active forces applied [N].
     pub force: [f64; 4],
+    /// Mechanical power the actuators deliver, `−Σ u_i ṡ_i` [W] (as the half car's).
+    pub actuator_power: f64,
     /// Node pressures [Pa absolute], in node order.
     pub pressure: Vec<f64>,
     /// Number of nodes holding a cavity.
@@ -85,9 +86,9 @@ pub struct FullSignals {
 #[derive(Clone, Debug)]
 pub struct FullCarModel {
     pub(crate) config: FullCarConfig,
-    pub(crate) network: Option<HydraulicNetwork>,
-    pub(crate) coupling: Coupling,
-    layout: StateLayout,
+    /// The network, its coupling and the state layout ([`CarNetwork`], shared with the half
+    /// car; the model dereferences to it).
+    hydraulics: CarNetwork,
     static_tyre: [f64; 4],
     /// Diagonal mass matrix [kg, kg·m²].
     pub(crate) mass: Vec<f64>,
@@ -107,6 +108,13 @@ pub struct FullCarModel {
     lateral_direct: [f64; 2],
     /// Longitudinal load moved straight to the tyres per m/s², per wheel [N·s²/m].
     longitudinal_direct: f64,
+}
+
+impl std::ops::Deref for FullCarModel {
+    type Target = CarNetwork;
+    fn deref(&self) -> &CarNetwork {
+        &self.hydraulics
+    }
 }
 
 impl FullCarModel {
@@ -144,26 +152,14 @@ impl FullCarModel {
             jacobian[i][2] = -x;
             jacobian[i][3 + i] = 1.0;
         }
-        let layout = StateLayout {
-            n_q: N_MECH,
-            n_nodes: network.as_ref().map_or(0, |n| n.nodes.len()),
-            n_flows: network.as_ref().map_or(0, |n| {
-                n.pipes.iter().filter(|p| p.inertance.is_some()).count()
-            }),
-        };
-        let coupling = match &network {
-            Some(net) => Coupling::new(
+        let coupling = network.as_ref().map(|net| {
+            Coupling::new(
                 net,
                 N_MECH,
                 |i| jacobian[i].iter().copied().enumerate().collect(),
                 |_, _| Vec::new(),
-            ),
-            None => Coupling {
-                cylinders: Vec::new(),
-                area_matrix: Vec::new(),
-                static_force: vec![0.0; N_MECH],
-            },
-        };
+            )
+        });
         let mut mass = vec![v.body_mass, v.roll_inertia, v.pitch_inertia];
         mass.extend((0..4).map(|i| v.wheel_mass(i)));
         let (h_s, h_p) = (
@@ -195,9 +191,7 @@ impl FullCarModel {
                     + 2.0 * (v.wheel_mass_front + v.wheel_mass_rear) * v.wheel_radius)
                 / l,
             config: config.clone(),
-            network,
-            coupling,
-            layout,
+            hydraulics: CarNetwork::new(network, coupling, N_MECH, 4),
             mass,
             jacobian,
         })
@@ -211,46 +205,6 @@ impl FullCarModel {
     /// The vehicle parameters.
     pub fn vehicle(&self) -> &FullVehicleConfig {
         &self.config.vehicle
-    }
-
-    /// Where each quantity sits in the state vector `x = [q | q̇ | L | Q]`.
-    pub fn layout(&self) -> &StateLayout {
-        &self.layout
-    }
-
-    /// Number of closed fluid circuits (0 without hydraulics).
-    pub fn n_circuits(&self) -> usize {
-        self.network.as_ref().map_or(0, |n| n.n_circuits)
-    }
-
-    /// Number of drivable valves.
-    pub fn n_valves(&self) -> usize {
-        self.network.as_ref().map_or(0, |n| n.n_valves)
-    }
-
-    /// Chamber nodes of the strut cylinders, `[lower, upper]` per corner in corner order, if
-    /// every strut carries a cylinder.
-    pub fn strut_chamber_nodes(&self) -> Option<Vec<usize>> {
-        self.network.as_ref()?.strut_chamber_nodes(4)
-    }
-
-    /// Node indices of each closed circuit (empty without hydraulics).
-    pub fn circuit_nodes(&self) -> Vec<Vec<usize>> {
-        self.network
-            .as_ref()
-            .map_or(Vec::new(), |n| n.circuit_nodes())
-    }
-
-    /// Initial (equilibrium) pressure of node `j` [Pa absolute].
-    pub fn initial_pressure(&self, j: usize) -> f64 {
-        self.network.as_ref().map_or(0.0, |n| n.nodes[j].p0)
-    }
-
-    /// Smallest opening of each drivable valve, in valve order [–].
-    pub fn valve_min_openings(&self) -> Vec<f64> {
-        self.network
-            .as_ref()
-            .map_or(Vec::new(), |n| n.valve_min_openings())
     }
 
     /// Static tyre loads [N], in corner order.
@@ -274,52 +228,6 @@ impl FullCarModel {
             );
         }
         q.into_iter().chain(v).chain(rest).collect()
-    }
-
-    /// The state at static equilibrium: zero displacements and flows, initial contents.
-    pub fn equilibrium(&self) -> Vec<f64> {
-        let mut x = vec![0.0; self.layout.len()];
-        if let Some(net) = &self.network {
-            let off = self.layout.content();
-            for (j, n) in net.nodes.iter().enumerate() {
-                x[off + j] = n.content0;
-            }
-        }
-        x
-    }
-
-    /// Total fluid content of each closed circuit [m³].
-    pub fn circuit_contents(&self, x: &[f64]) -> Vec<f64> {
-        let Some(net) = &self.network else {
-            return Vec::new();
-        };
-        let mut c = vec![0.0; net.n_circuits];
-        for (j, n) in net.nodes.iter().enumerate() {
-            c[n.circuit] += x[self.layout.content() + j];
-        }
-        c
-    }
-
-    /// Per-state scales (integrator error norm, finite differences): 1 mm (or mrad), 1 cm/s,
-    /// the content that moves a node by 1 bar at its tangent compliance, 10 cm³/s of flow.
-    pub fn state_scales(&self) -> Vec<f64> {
-        let lay = &self.layout;
-        let mut s = vec![1e-3; lay.n_q];
-        s.extend(std::iter::repeat_n(1e-2, lay.n_q));
-        if let Some(net) = &self.network {
-            s.extend(
-                net.nodes
-                    .iter()
-                    .map(|n| 1e5 * n.law.compliance.max(n.law.tangent_compliance(n.p0))),
-            );
-        }
-        s.extend(std::iter::repeat_n(1e-5, lay.n_flows));
-        s
-    }
-
-    /// Scratch buffers for one right-hand-side evaluation.
-    pub(crate) fn scratch(&self) -> Scratch {
-        self.coupling.scratch(self.network.as_ref(), N_MECH)
     }
 
     /// Strut compressions and rates `(s, ṡ)` [m, m/s], in corner order.
@@ -438,6 +346,9 @@ impl FullCarModel {
         out.pitch = x[2];
         out.road = road.height;
         out.force = inputs.force;
+        out.actuator_power = -(0..4)
+            .map(|i| inputs.force[i] * out.travel_rate[i])
+            .sum::<f64>();
         out.pressure.clear();
         out.pressure.extend_from_slice(&sc.pressure);
         out.cavitated_nodes = sc.cavitated.iter().filter(|&&c| c).count();

@@ -138,7 +138,7 @@ impl FullCarSimulator {
             _ => {
                 let lin = model.linear_model()?;
                 // pipe flows at 20 cm³/s, as the half car's exponential driver
-                let mut scale = model.state_scales();
+                let mut scale = model.tangent_error_scales();
                 let lay = model.layout();
                 scale[lay.flow()..].iter_mut().for_each(|s| *s *= 2.0);
                 Some(Box::new(Exponential::new(&lin.a, &lin.b_road, &scale)))
