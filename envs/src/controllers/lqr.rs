@@ -18,6 +18,7 @@ use nalgebra::{DMatrix, DVector};
 use super::{half_car, Controller, HalfCarOnly, PlantView};
 use crate::env::{ActionMode, HalfCarEnv};
 use crate::linear_system::{lq_gain, spectral_radius, RiccatiError};
+use crate::physics::StateLayout;
 
 /// Why an LQR could not be designed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -71,64 +72,117 @@ impl Lqr {
         }
         let model = half_car(env, "lqr")?.model();
         let lin = model.linear_model();
-        let lay = model.layout().clone();
-        let n = lin.a.nrows();
-        let m = n + 2;
-        let nq = lay.n_q;
+        let vehicle = &model.config().vehicle;
+        let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
+        let w = &cfg.reward;
         // scaling ξ = T ξ̃ for conditioning: the model's natural state scales, road 1 cm
         let mut scale = model.error_scales();
         scale.extend([1e-2, 1e-2]);
+        let j = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
+        Self::design(
+            env,
+            CarDesign {
+                linear: (&lin.a, lin.b_road.columns(0, 2).into_owned(), &lin.b_u),
+                circuits: model.circuit_nodes(),
+                layout: model.layout(),
+                scale,
+                x_eq: model.equilibrium(),
+                acc_weights: vec![w.w_acc, w.w_roll * w.k_rx * w.k_rx],
+                travel: j.map(|row| row.into_iter().enumerate().collect()).to_vec(),
+                first_wheel: 2,
+                static_tyre: vehicle.static_tyre_loads().to_vec(),
+                tyre_stiffness: vehicle.tyre.stiffness,
+            },
+        )
+    }
+
+    /// The LQR of one car's design `car` for `env`'s reward weights and control interval.
+    /// Cost outputs `y = C ξ̃ + D u`, in this order: the body accelerations (the physical rows
+    /// `n_q..` of F and G, the row scaling undone), each strut's travel `s_i`, each tyre's
+    /// deflection `k_t (x_gi − x_ui)/F_t0,i` and the roll angle θ = q_1, all scaled.
+    pub(super) fn design(env: &HalfCarEnv, car: CarDesign) -> Result<Self, LqrError> {
+        let cfg = env.config();
+        let (a_lin, b_heights, b_u) = car.linear;
+        let n = a_lin.nrows();
+        let corners = b_heights.ncols();
+        let m = n + corners;
+        let nq = car.layout.n_q;
         let HeldDesign { t, f, g, a, b } = held_design(
-            (&lin.a, &lin.b_road.columns(0, 2).into_owned(), &lin.b_u),
-            (&model.circuit_nodes(), lay.content()),
-            &scale,
+            (a_lin, &b_heights, b_u),
+            (&car.circuits, car.layout.content()),
+            &car.scale,
             cfg.episode.control_dt,
         );
-        // cost outputs y = C ξ̃ + D u with weights W
         let w = &cfg.reward;
-        let vehicle = &model.config().vehicle;
-        let f0 = vehicle.static_tyre_loads();
-        let kt = vehicle.tyre.stiffness;
-        let (ll, lr) = (vehicle.half_track_left, vehicle.half_track_right);
         let fmax = cfg.action.max_force;
-        let mut c = DMatrix::<f64>::zeros(7, m);
-        let mut d = DMatrix::<f64>::zeros(7, 2);
-        let mut weights = vec![w.w_acc, w.w_roll * w.k_rx * w.k_rx, w.w_travel, w.w_travel];
-        weights.extend([w.w_tyre, w.w_tyre, w.w_roll_angle]);
+        let n_acc = car.acc_weights.len();
+        let (travel_row, tyre_row, roll_row) = (n_acc, n_acc + corners, n_acc + 2 * corners);
+        let mut c = DMatrix::<f64>::zeros(roll_row + 1, m);
+        let mut d = DMatrix::<f64>::zeros(roll_row + 1, corners);
+        let mut weights = car.acc_weights;
+        weights.extend(std::iter::repeat_n(w.w_travel, corners));
+        weights.extend(std::iter::repeat_n(w.w_tyre, corners));
+        weights.push(w.w_roll_angle);
         // roll angle θ = q_1 (scaled)
-        c[(6, 1)] = t[1];
-        // accelerations: physical rows nq, nq+1 of F and G (undo the row scaling)
-        for col in 0..m {
-            c[(0, col)] = f[(nq, col)] * t[nq];
-            c[(1, col)] = f[(nq + 1, col)] * t[nq + 1];
-        }
-        for u in 0..2 {
-            d[(0, u)] = g[(nq, u)] * t[nq];
-            d[(1, u)] = g[(nq + 1, u)] * t[nq + 1];
-        }
-        // travels s = J q (scaled), tyre deflections k_t (x_g − x_u)/F0
-        let j = [[-1.0, ll, 1.0, 0.0], [-1.0, -lr, 0.0, 1.0]];
-        for i in 0..2 {
-            for k in 0..4 {
-                c[(2 + i, k)] = j[i][k] * t[k];
+        c[(roll_row, 1)] = t[1];
+        // accelerations: physical rows nq.. of F and G (the row scaling undone)
+        for (row, state) in (nq..nq + n_acc).enumerate() {
+            for col in 0..m {
+                c[(row, col)] = f[(state, col)] * t[state];
             }
-            c[(4 + i, n + i)] = kt / f0[i] * t[n + i];
-            c[(4 + i, 2 + i)] = -kt / f0[i] * t[2 + i];
+            for u in 0..corners {
+                d[(row, u)] = g[(state, u)] * t[state];
+            }
+        }
+        let (kt, f0) = (car.tyre_stiffness, &car.static_tyre);
+        for (i, coefs) in car.travel.iter().enumerate() {
+            // travel s_i = J_i q (scaled)
+            for &(k, coef) in coefs {
+                c[(travel_row + i, k)] = coef * t[k];
+            }
+            // tyre deflection k_t (x_gi − x_ui) / F_t0,i
+            let wheel = car.first_wheel + i;
+            c[(tyre_row + i, n + i)] = kt / f0[i] * t[n + i];
+            c[(tyre_row + i, wheel)] = -kt / f0[i] * t[wheel];
         }
         let force_weight = w.w_force.max(1e-6) / (fmax * fmax);
         let gain = stabilising_gain(&a, &b, &c, &d, weights, force_weight)?;
         Ok(Self {
             gain,
-            scale,
-            x_eq: model.equilibrium(),
+            scale: car.scale,
+            x_eq: car.x_eq,
             max_force: fmax,
             xi: DVector::zeros(m),
         })
     }
 }
 
+/// What one car brings to the LQR design ([`Lqr::design`]).
+pub(super) struct CarDesign<'a> {
+    /// The linear model's `A`, its road-height columns of `B_road` and `B_u`.
+    pub linear: (&'a DMatrix<f64>, DMatrix<f64>, &'a DMatrix<f64>),
+    /// Node indices of each closed circuit.
+    pub circuits: Vec<Vec<usize>>,
+    /// The state layout.
+    pub layout: &'a StateLayout,
+    /// The design-state scales `T`: the model's state scales, then 1 cm per road height.
+    pub scale: Vec<f64>,
+    /// The equilibrium state.
+    pub x_eq: Vec<f64>,
+    /// Weights of the body-acceleration cost rows (heave, roll and, full car, pitch).
+    pub acc_weights: Vec<f64>,
+    /// Each strut's travel `s_i = Σ_k coef q_k` as `(k, coef)`, in corner order.
+    pub travel: Vec<Vec<(usize, f64)>>,
+    /// Index of the first wheel coordinate in `q` (the wheels follow in corner order).
+    pub first_wheel: usize,
+    /// Static tyre loads `F_t0,i` [N].
+    pub static_tyre: Vec<f64>,
+    /// Tyre stiffness `k_t` [N/m].
+    pub tyre_stiffness: f64,
+}
+
 /// A car's design model held over the control interval, in the scaled state `ξ = T ξ̃`.
-pub(super) struct HeldDesign {
+struct HeldDesign {
     /// The scales `T` (diagonal).
     pub t: DVector<f64>,
     /// Scaled continuous `F`.
@@ -143,7 +197,7 @@ pub(super) struct HeldDesign {
 
 /// The design model of a linear model `(a, b_heights, b_u)` and its `(circuits, content)`
 /// ([`design_model`]), scaled by `scale` ([`scaled`]) and held over `dt` [s] ([`hold`]).
-pub(super) fn held_design(
+fn held_design(
     (a, b_heights, b_u): (&DMatrix<f64>, &DMatrix<f64>, &DMatrix<f64>),
     (circuits, content): (&[Vec<usize>], usize),
     scale: &[f64],
@@ -211,7 +265,7 @@ fn hold(f: &DMatrix<f64>, g: &DMatrix<f64>, dt: f64) -> (DMatrix<f64>, DMatrix<f
 
 /// The LQ gain of `(A, B)` for the cost outputs `y = C ξ + D u` weighted by `weights` and
 /// `force_weight` on each force squared [1/N²], checked stable.
-pub(super) fn stabilising_gain(
+fn stabilising_gain(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,
     c: &DMatrix<f64>,
