@@ -1,14 +1,14 @@
 //! Scenarios — the paper's half-sine bumps under both, the right or the left wheel, ISO 8608
-//! random roads, and driver manoeuvres (cornering, fishhook) on a flat road — and a runner that
-//! records a trajectory and its summary metrics.
+//! random roads, and driver manoeuvres (cornering, fishhook) on a flat road — and the runner of
+//! either car ([`drive`]) that records a trajectory and its summary metrics.
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ConfigError, SimError};
 use crate::manoeuvre::Manoeuvre;
-use crate::metrics::{Metrics, MetricsAccumulator, RideSample};
-use crate::physics::{Inputs, Signals, Simulator};
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::physics::{Drive, Inputs, Signals, Simulator};
 use crate::roads::{
-    CombinedRoad, EventRoad, EventShape, Iso8608Config, Iso8608Road, RoadEvent, Track,
+    CombinedRoad, EventRoad, EventShape, Iso8608Config, Iso8608Road, Road, RoadEvent, Track,
 };
 
 /// Which wheel(s) cross the bump.
@@ -278,41 +278,61 @@ pub fn run_bump(
 /// recording every control step.
 pub fn record(
     sim: &mut Simulator,
-    road: &mut dyn crate::roads::Road,
+    road: &mut dyn Road,
     manoeuvre: Option<&Manoeuvre>,
     speed: f64,
     duration: f64,
 ) -> Result<Trajectory, SimError> {
     let dt = sim.settings().control_dt;
     let steps = (duration / dt).round() as usize;
-    let mut inputs = Inputs::default();
-    let mut acc = MetricsAccumulator::new(dt, &sim.model().config().vehicle.static_tyre_loads());
-    let heave = |sim: &Simulator| {
+    let row = |sim: &Simulator| {
         let x = sim.state();
-        [x[0], x[1], x[2], x[3]]
+        TrajectoryRow {
+            t: sim.time(),
+            heave: [x[0], x[1], x[2], x[3]],
+            signals: sim.signals().clone(),
+        }
     };
     let start = sim.model().circuit_contents(sim.state());
     let mut rows = Vec::with_capacity(steps + 1);
-    rows.push(TrajectoryRow {
-        t: sim.time(),
-        heave: heave(sim),
-        signals: sim.signals().clone(),
-    });
-    for _ in 0..steps {
-        inputs.lateral_acc = manoeuvre.map_or(0.0, |m| m.lateral_acc(sim.time()));
-        let signals = sim.step(&inputs, road, speed)?.clone();
-        let h = heave(sim);
-        acc.push(&RideSample::half_car(sim.state(), &signals));
-        rows.push(TrajectoryRow {
-            t: sim.time(),
-            heave: h,
-            signals,
-        });
-    }
+    rows.push(row(sim));
+    let metrics = drive(
+        sim,
+        road,
+        speed,
+        (steps, dt),
+        |_, sim| Inputs {
+            lateral_acc: manoeuvre.map_or(0.0, |m| m.lateral_acc(sim.time())),
+            ..Inputs::default()
+        },
+        |sim| rows.push(row(sim)),
+    )?;
     let end = sim.model().circuit_contents(sim.state());
     Ok(Trajectory {
         rows,
-        metrics: acc.finish(),
+        metrics,
         circuit_contents: (start, end),
     })
+}
+
+/// The scenario runner of either car: `steps` control steps of `dt` [s] (`(steps, dt)`) of
+/// `car` from its current state over `road` at `speed` [m/s], step `k` with the inputs
+/// `inputs(k, car)`, each step's signals into the metrics and then `each(car)` called; the
+/// run's metrics.
+pub fn drive<C: Drive>(
+    car: &mut C,
+    road: &mut dyn Road,
+    speed: f64,
+    (steps, dt): (usize, f64),
+    mut inputs: impl FnMut(usize, &C) -> C::Inputs,
+    mut each: impl FnMut(&C),
+) -> Result<Metrics, SimError> {
+    let mut acc = MetricsAccumulator::new(dt, &car.static_tyre_loads());
+    for k in 0..steps {
+        let u = inputs(k, car);
+        car.drive(&u, road, speed)?;
+        acc.push(&car.sample());
+        each(car);
+    }
+    Ok(acc.finish())
 }

@@ -445,6 +445,7 @@ fn the_diagonal_obstacle_lifts_a_wheel_of_the_bar_car_but_none_of_the_his() {
         let sig: Vec<FullSignals> = FullCarScenario::Articulation
             .run(&mut s)
             .unwrap()
+            .rows
             .into_iter()
             .map(|(_, s)| s)
             .collect();
@@ -608,7 +609,7 @@ fn every_scenario_runs_on_every_full_car_with_finite_signals_loads_and_pressures
             .map_or(0.0, |h| h.fluid.air_release_pressure);
         for scenario in FullCarScenario::ALL {
             let mut s = sim(&cfg, 0.005);
-            let run = scenario.run(&mut s).unwrap();
+            let run = scenario.run(&mut s).unwrap().rows;
             if scenario == FullCarScenario::BumpLeft {
                 // the 8 cm bump at 10 m/s throws the left wheels off the road: the load floor
                 // below is met, not merely never approached

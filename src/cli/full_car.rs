@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::envs::physics::full_car::{
-    FullCarModel, FullCarScenario, FullCarSimulator, FullSignals, RideFigures,
+    FullCarModel, FullCarRun, FullCarScenario, FullCarSimulator, RunSummary,
 };
 use hisrl::envs::presets;
 use hisrl::plot::{line_chart, Chart, Series};
@@ -44,21 +44,9 @@ pub struct FullCarArgs {
 #[derive(Serialize)]
 struct CarSummary {
     suspension: String,
-    /// Smallest tyre load over the run over its static load, per wheel (fl, fr, rl, rr) [–].
-    min_tyre_load_ratio: [f64; 4],
-    /// Whether any tyre left the road (load 0).
-    wheel_lifted: bool,
-    /// Largest |body roll| over the run [deg] (a manoeuvre's overshoot included).
-    peak_roll_deg: f64,
-    /// Largest |body pitch| [deg].
-    peak_pitch_deg: f64,
-    /// Largest |strut travel| [mm], any wheel.
-    peak_travel_mm: f64,
-    /// Largest |body heave acceleration| [m/s²].
-    peak_heave_acc: f64,
-    /// ISO 2631 weighted comfort, dynamic tyre load and travel over the run.
+    /// Its peaks and ride figures.
     #[serde(flatten)]
-    ride: RideFigures,
+    run: RunSummary,
 }
 
 #[derive(Serialize)]
@@ -68,43 +56,13 @@ struct Report<'a> {
     cars: Vec<CarSummary>,
 }
 
-/// A run's time series: time [s] and signals.
-struct Trace {
-    time: Vec<f64>,
-    signals: Vec<FullSignals>,
-}
-
-fn run_car(name: &str, scenario: FullCarScenario) -> Result<(Trace, [f64; 4]), CliError> {
+fn run_car(name: &str, scenario: FullCarScenario) -> Result<FullCarRun, CliError> {
     let cfg = presets::full_car(name)?;
-    let f0 = cfg.vehicle.static_tyre_loads();
     let mut sim = FullCarSimulator::new(FullCarModel::new(&cfg)?, CONTROL_DT)?;
-    let run = scenario.run(&mut sim)?;
-    let (time, signals) = run.into_iter().unzip();
-    Ok((Trace { time, signals }, f0))
+    Ok(scenario.run(&mut sim)?)
 }
 
-fn summary(name: &str, trace: &Trace, f0: &[f64; 4]) -> CarSummary {
-    let peak = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0, |a: f64, b| a.max(b.abs()));
-    let min_tyre_load_ratio: [f64; 4] = std::array::from_fn(|i| {
-        trace
-            .signals
-            .iter()
-            .map(|s| s.tyre_load[i] / f0[i])
-            .fold(f64::INFINITY, f64::min)
-    });
-    CarSummary {
-        suspension: name.to_string(),
-        wheel_lifted: min_tyre_load_ratio.iter().any(|&r| r <= 0.0),
-        min_tyre_load_ratio,
-        peak_roll_deg: peak(&mut trace.signals.iter().map(|s| s.roll)).to_degrees(),
-        peak_pitch_deg: peak(&mut trace.signals.iter().map(|s| s.pitch)).to_degrees(),
-        peak_travel_mm: 1e3 * peak(&mut trace.signals.iter().flat_map(|s| s.travel)),
-        peak_heave_acc: peak(&mut trace.signals.iter().map(|s| s.acc_heave)),
-        ride: RideFigures::of(&trace.signals, CONTROL_DT, f0),
-    }
-}
-
-fn write_trace(path: &std::path::Path, trace: &Trace) -> Result<(), CliError> {
+fn write_trace(path: &std::path::Path, run: &FullCarRun) -> Result<(), CliError> {
     write_csv(path, |w| {
         let mut header = vec!["t".to_string(), "roll_rad".into(), "pitch_rad".into()];
         for what in ["road", "travel", "tyre_load"] {
@@ -112,8 +70,8 @@ fn write_trace(path: &std::path::Path, trace: &Trace) -> Result<(), CliError> {
         }
         header.push("acc_heave".into());
         w.write_record(&header)?;
-        for (k, s) in trace.signals.iter().enumerate() {
-            let mut row = vec![trace.time[k], s.roll, s.pitch];
+        for (t, s) in &run.rows {
+            let mut row = vec![*t, s.roll, s.pitch];
             row.extend(s.road);
             row.extend(s.travel);
             row.extend(s.tyre_load);
@@ -132,32 +90,28 @@ pub fn run(args: FullCarArgs) -> Result<(), CliError> {
     let mut cars = Vec::new();
     let (mut lightest, mut roll, mut pitch) = (Vec::new(), Vec::new(), Vec::new());
     for name in &args.suspension {
-        let (trace, f0) = run_car(name, scenario)?;
+        let run = run_car(name, scenario)?;
         let path = args.out.join(format!("{}.csv", stem(name)));
-        write_trace(&path, &trace)?;
+        write_trace(&path, &run)?;
         written.push(path);
-        let series = |f: &dyn Fn(usize) -> f64| {
-            (0..trace.time.len())
-                .map(|k| (trace.time[k], f(k)))
-                .collect()
-        };
+        let series =
+            |f: &dyn Fn(usize) -> f64| (0..run.rows.len()).map(|k| (run.rows[k].0, f(k))).collect();
         lightest.push(Series::solid(
             name.as_str(),
-            series(&|k| {
-                (0..4)
-                    .map(|i| trace.signals[k].tyre_load[i] / f0[i])
-                    .fold(f64::INFINITY, f64::min)
-            }),
+            series(&|k| run.lightest_tyre_ratio(k)),
         ));
         roll.push(Series::solid(
             name.as_str(),
-            series(&|k| trace.signals[k].roll.to_degrees()),
+            series(&|k| run.rows[k].1.roll.to_degrees()),
         ));
         pitch.push(Series::solid(
             name.as_str(),
-            series(&|k| trace.signals[k].pitch.to_degrees()),
+            series(&|k| run.rows[k].1.pitch.to_degrees()),
         ));
-        cars.push(summary(name, &trace, &f0));
+        cars.push(CarSummary {
+            suspension: name.to_string(),
+            run: run.summary(),
+        });
     }
     let title = scenario.name();
     for (file, chart_title, y_label, series) in [
@@ -208,12 +162,12 @@ pub fn run(args: FullCarArgs) -> Result<(), CliError> {
             "roll_w",
             "pitch_w"
         );
-        for c in &report.cars {
+        for CarSummary { suspension, run: c } in &report.cars {
             let m = c.min_tyre_load_ratio;
             println!(
                 "  {:<18} {:>5.2} {:>5.2} {:>5.2} {:>5.2} {:>6} {:>9.2} {:>9.2} {:>9.1} \
                  {:>10.3} {:>10.3} {:>10.3}",
-                c.suspension,
+                suspension,
                 m[0],
                 m[1],
                 m[2],

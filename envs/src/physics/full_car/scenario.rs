@@ -1,15 +1,15 @@
 //! Test scenarios of the full car: what a user (and the invariants) drive it through — a
 //! class-C random road, the diagonal articulation course, a bump under one or both tracks, a
-//! steady turn, the NHTSA fishhook and a straight-line stop — and the ride figures of a run
-//! (ISO 2631 weighted heave, roll and pitch accelerations, dynamic tyre load, travel).
-use super::model::{FullInputs, FullSignals};
+//! steady turn, the NHTSA fishhook and a straight-line stop (its run and figures: [`super::ride`]).
+use super::model::FullInputs;
+use super::ride::FullCarRun;
 use super::simulator::FullCarSimulator;
 use crate::error::{ConfigError, SimError};
-use crate::iso2631::{Weighting, WeightingFilter};
 use crate::manoeuvre::{Manoeuvre, ManoeuvreKind, G};
 use crate::roads::{
     CombinedRoad, EventRoad, EventShape, Iso8608Class, Iso8608Config, Iso8608Road, RoadEvent, Track,
 };
+use crate::scenario::drive;
 
 /// The scenarios, by CLI name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -186,19 +186,30 @@ impl FullCarScenario {
         u
     }
 
-    /// Runs the scenario on `sim` (from its current state) in steps of its control step;
-    /// every step's time [s] and signals.
-    pub fn run(self, sim: &mut FullCarSimulator) -> Result<Vec<(f64, FullSignals)>, RunError> {
+    /// Runs the scenario on `sim` (from its current state) in steps of its control step, by
+    /// the scenario runner ([`crate::scenario::drive`]): every step's time [s] and signals,
+    /// and the run's metrics.
+    pub fn run(self, sim: &mut FullCarSimulator) -> Result<FullCarRun, RunError> {
         let (mut road, speed, duration) = self.road(sim.model().vehicle().wheelbase())?;
         let dt = sim.control_dt();
         let steps = (duration / dt).round() as usize;
-        let mut out = Vec::with_capacity(steps);
-        for k in 0..steps {
-            let t = k as f64 * dt;
-            let sig = sim.step(&self.inputs_at(t), &mut road, speed)?;
-            out.push((t + dt, sig.clone()));
-        }
-        Ok(out)
+        let mut rows = Vec::with_capacity(steps);
+        let metrics = drive(
+            sim,
+            &mut road,
+            speed,
+            (steps, dt),
+            |k, _| self.inputs_at(k as f64 * dt),
+            |sim| {
+                let t = rows.len() as f64 * dt;
+                rows.push((t + dt, sim.signals().clone()));
+            },
+        )?;
+        Ok(FullCarRun {
+            rows,
+            metrics,
+            static_tyre: sim.model().static_tyre_loads(),
+        })
     }
 }
 
@@ -211,73 +222,4 @@ pub enum RunError {
     /// The simulation failed.
     #[error(transparent)]
     Sim(#[from] SimError),
-}
-
-/// The ride figures of one run.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct RideFigures {
-    /// RMS of the Wk-weighted body heave acceleration at the centre of gravity [m/s²].
-    pub rms_acc_w: f64,
-    /// RMS of the We-weighted roll acceleration [rad/s²].
-    pub rms_roll_acc_w: f64,
-    /// RMS of the We-weighted pitch acceleration [rad/s²].
-    pub rms_pitch_acc_w: f64,
-    /// RMS over the four tyres of the dynamic tyre load over the static load [–].
-    pub rms_tyre_dyn: f64,
-    /// RMS over the four struts of the travel [m].
-    pub rms_travel: f64,
-}
-
-impl RideFigures {
-    /// The figures of `run` (signals every `dt` [s]) on a car of static tyre loads `f0` [N].
-    pub fn of(run: &[FullSignals], dt: f64, f0: &[f64; 4]) -> Self {
-        let fs = 1.0 / dt;
-        let rms = |v: &mut dyn Iterator<Item = f64>, n: usize| {
-            (v.map(|x| x * x).sum::<f64>() / n.max(1) as f64).sqrt()
-        };
-        let weighted = |w: Weighting, f: &dyn Fn(&FullSignals) -> f64| {
-            let mut filter = WeightingFilter::new(w, fs);
-            rms(&mut run.iter().map(|s| filter.process(f(s))), run.len())
-        };
-        Self {
-            rms_acc_w: weighted(Weighting::Wk, &|s| s.acc_heave),
-            rms_roll_acc_w: weighted(Weighting::We, &|s| s.acc_roll),
-            rms_pitch_acc_w: weighted(Weighting::We, &|s| s.acc_pitch),
-            rms_tyre_dyn: rms(
-                &mut run
-                    .iter()
-                    .flat_map(|s| (0..4).map(|i| s.tyre_load[i] / f0[i] - 1.0)),
-                4 * run.len(),
-            ),
-            rms_travel: rms(&mut run.iter().flat_map(|s| s.travel), 4 * run.len()),
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn signals(acc: f64, load: f64, travel: f64) -> FullSignals {
-        FullSignals {
-            acc_heave: acc,
-            tyre_load: [load; 4],
-            travel: [travel; 4],
-            ..FullSignals::default()
-        }
-    }
-
-    #[test]
-    fn ride_figures_are_zero_at_rest_and_the_rms_of_constant_offsets() {
-        let f0 = [3000.0; 4];
-        let rest = RideFigures::of(&vec![signals(0.0, 3000.0, 0.0); 200], 0.005, &f0);
-        assert_eq!(rest.rms_acc_w + rest.rms_tyre_dyn + rest.rms_travel, 0.0);
-        let off = RideFigures::of(&vec![signals(0.0, 3300.0, 0.02); 200], 0.005, &f0);
-        // RMS of a constant: the constant (10 % of the static load, 2 cm)
-        assert!((off.rms_tyre_dyn - 0.1).abs() < 1e-12);
-        assert!((off.rms_travel - 0.02).abs() < 1e-12);
-        // a constant acceleration is (nearly) removed by Wk's 0.4 Hz high-pass
-        let step = RideFigures::of(&vec![signals(1.0, 3000.0, 0.0); 4000], 0.005, &f0);
-        assert!(step.rms_acc_w < 0.2, "{}", step.rms_acc_w);
-    }
 }
