@@ -38,7 +38,7 @@ impl EpisodeRecord {
     pub fn body_trace(&self) -> Vec<[f64; 5]> {
         if self.full_rows.is_empty() {
             let half =
-                |r: &TrajectoryRow| [r.t, r.heave[0], r.heave[1], r.heave[3], r.signals.acc_body];
+                |r: &TrajectoryRow| [r.t, r.heave[0], r.heave[1], r.heave[3], r.signals.acc_heave];
             self.rows.iter().map(half).collect()
         } else {
             let full = |r: &FullCarRow| [r.t, r.q[0], r.q[1], r.q[4], r.signals.acc_heave];

@@ -362,7 +362,7 @@ impl<'a> RideSample<'a> {
             heave: x[0],
             roll: x[1],
             pitch: 0.0,
-            acc_heave: s.acc_body,
+            acc_heave: s.acc_heave,
             acc_roll: s.acc_roll,
             acc_pitch: None,
             roll_rate: s.roll_rate,

@@ -182,7 +182,7 @@ fn flat_episodes_are_drawn_from_the_road_seed_are_quiet_and_only_on_training_roa
             let mut peak: f64 = 0.0;
             for _ in 0..200 {
                 env.step_into(&[0.0, 0.0], &mut obs).unwrap();
-                peak = peak.max(env.simulator().unwrap().signals().acc_body.abs());
+                peak = peak.max(env.simulator().unwrap().signals().acc_heave.abs());
             }
             // a flat road leaves the car at rest (up to the 2 mm initial displacement's
             // ringing); a class-E road at 20 m/s shakes it by m/s²

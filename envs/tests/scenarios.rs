@@ -85,7 +85,7 @@ fn a_car_standing_on_a_random_road_stays_at_equilibrium_and_can_drive_off() {
     for k in 0..800 {
         let v = 30.0 * k as f64 / 800.0;
         let sig = s.step(&Inputs::default(), &mut road, v).unwrap();
-        assert!(sig.acc_body.is_finite());
+        assert!(sig.acc_heave.is_finite());
     }
     assert!((s.position() - 59.925).abs() < 1e-9, "{}", s.position());
 }

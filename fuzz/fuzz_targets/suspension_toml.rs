@@ -27,7 +27,7 @@ fuzz_target!(|data: &[u8]| {
     };
     for _ in 0..3 {
         match sim.step(&inputs, &mut EventRoad::default(), 15.0) {
-            Ok(s) => assert!(s.acc_body.is_finite() && s.acc_roll.is_finite()),
+            Ok(s) => assert!(s.acc_heave.is_finite() && s.acc_roll.is_finite()),
             Err(_) => break,
         }
     }

@@ -324,7 +324,7 @@ const FIGURES: [(&str, &str, &str, &str, Pick); 6] = [
         "road-C",
         "body heave acceleration, class-C road at 15 m/s",
         "body acceleration ẍ_s [m/s²]",
-        |r| r.signals.acc_body,
+        |r| r.signals.acc_heave,
     ),
 ];
 

@@ -45,7 +45,7 @@ pub fn write_trajectory<W: std::io::Write>(
             r.heave[3],
             s.road[0],
             s.road[1],
-            s.acc_body,
+            s.acc_heave,
             s.acc_roll,
             s.travel[0],
             s.travel[1],
@@ -100,7 +100,7 @@ pub fn charts(
             chart(
                 "body heave acceleration",
                 "ẍ_s [m/s²]",
-                vec![Series::solid("ẍ_s", series(&|r| r.signals.acc_body))],
+                vec![Series::solid("ẍ_s", series(&|r| r.signals.acc_heave))],
             ),
         ),
         (

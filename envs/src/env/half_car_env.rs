@@ -585,7 +585,7 @@ impl HalfCarEnv {
                 let s = sim.signals();
                 match cfg.observation.mode {
                     ObservationMode::Sensors => {
-                        let (mut acc_body, mut acc_roll) = (s.acc_body, s.acc_roll);
+                        let (mut acc_heave, mut acc_roll) = (s.acc_heave, s.acc_roll);
                         let mut travel_rate = s.travel_rate;
                         let mut roll_rate = x[nq + 1];
                         if let Some(n) = &cfg.observation.noise {
@@ -601,7 +601,7 @@ impl HalfCarEnv {
                                 let z: f64 = StandardNormal.sample(noise_rng);
                                 *e = b + sigma * z;
                             }
-                            acc_body += e[0];
+                            acc_heave += e[0];
                             acc_roll += (e[2] - e[1]) / track;
                             // ride-height sensors: the travel rounded to their resolution, its
                             // rate with the noise of a difference of two such readings over
@@ -621,7 +621,7 @@ impl HalfCarEnv {
                                     draw.noise_scale * n.gyro_density * (0.5 / dt).sqrt() * z;
                             }
                         }
-                        for value in [acc_body / 10.0, acc_roll / 10.0, x[nq], roll_rate] {
+                        for value in [acc_heave / 10.0, acc_roll / 10.0, x[nq], roll_rate] {
                             put(value);
                         }
                         for i in 0..2 {

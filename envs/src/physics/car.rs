@@ -143,7 +143,7 @@ impl Car for Simulator {
     corner_signals!();
     fn body_acc(&self) -> [f64; 3] {
         let s = self.signals();
-        [s.acc_body, s.acc_roll, 0.0]
+        [s.acc_heave, s.acc_roll, 0.0]
     }
     fn sample(&self) -> RideSample<'_> {
         RideSample::half_car(Simulator::state(self), self.signals())

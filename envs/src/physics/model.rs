@@ -89,7 +89,7 @@ impl StateLayout {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Signals {
     /// Body heave acceleration `ẍ_s` [m/s²].
-    pub acc_body: f64,
+    pub acc_heave: f64,
     /// Roll acceleration `θ̈` [rad/s²].
     pub acc_roll: f64,
     /// Strut compressions `s_l, s_r` [m].
@@ -327,7 +327,7 @@ impl HalfCarModel {
         let load = self.derivative(x, inputs, road, dx, sc);
         let nq = self.layout.n_q;
         let (s, sd) = self.struts(&x[..nq], &x[nq..2 * nq]);
-        out.acc_body = dx[nq];
+        out.acc_heave = dx[nq];
         out.acc_roll = dx[nq + 1];
         out.travel = s;
         out.travel_rate = sd;

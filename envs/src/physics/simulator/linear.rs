@@ -134,7 +134,7 @@ impl Simulator {
             a + lin.lin.b_lat[row] * inputs.lateral_acc
         };
         let s = &mut self.signals;
-        s.acc_body = acc(nq);
+        s.acc_heave = acc(nq);
         s.acc_roll = acc(nq + 1);
         let model = &self.model;
         let x = &self.x;
