@@ -1,7 +1,7 @@
 //! Running a controller in an environment over one episode, recording its trajectory and
 //! metrics: the loop behind `simulate --controller`, `compare` and evaluation.
 use crate::controllers::{Controller, PlantView};
-use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HalfCarEnv};
+use crate::env::{Env, EnvConfig, EnvError, EpisodeSpec, EpisodeSummary, HalfCarEnv, Plant};
 use crate::error::ConfigError;
 use crate::physics::full_car::FullSignals;
 use crate::scenario::TrajectoryRow;
@@ -127,20 +127,23 @@ pub fn held_out_specs(cfg: &EnvConfig, episodes: usize, seed: u64) -> Vec<Episod
 
 /// The row of the car now into `rows` (a half car) or `full_rows` (a full car).
 fn record_row(env: &HalfCarEnv, rows: &mut Vec<TrajectoryRow>, full_rows: &mut Vec<FullCarRow>) {
-    if let Some(sim) = env.simulator() {
-        let x = sim.state();
-        rows.push(TrajectoryRow {
-            t: sim.time(),
-            heave: [x[0], x[1], x[2], x[3]],
-            signals: sim.signals().clone(),
-        });
-    } else if let Some(sim) = env.plant().full_car() {
-        let x = sim.state();
-        full_rows.push(FullCarRow {
-            t: sim.time(),
-            q: std::array::from_fn(|k| x[k]),
-            signals: sim.signals().clone(),
-        });
+    match env.plant() {
+        Plant::Half { sim, .. } => {
+            let x = sim.state();
+            rows.push(TrajectoryRow {
+                t: sim.time(),
+                heave: [x[0], x[1], x[2], x[3]],
+                signals: sim.signals().clone(),
+            });
+        }
+        Plant::Full { sim, .. } => {
+            let x = sim.state();
+            full_rows.push(FullCarRow {
+                t: sim.time(),
+                q: std::array::from_fn(|k| x[k]),
+                signals: sim.signals().clone(),
+            });
+        }
     }
 }
 

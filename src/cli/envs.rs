@@ -1,7 +1,7 @@
 //! `hisrl envs`: the registered environment ids, or one described: spaces, observation layout
 //! in quaternion groups, action meaning, reward terms.
 use clap::Args;
-use hisrl::envs::env::{env_config, env_ids, ActionMode, Env, HalfCarEnv};
+use hisrl::envs::env::{env_config, env_ids, ActionMode, CarKind, Env, HalfCarEnv};
 
 use super::output::to_json;
 use super::CliError;
@@ -73,7 +73,7 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
     };
     let w = &cfg.reward;
     // the full car's pitch joins the roll under w_roll, with ISO 2631-1's k_ry
-    let pitch = if env.corners() == 4 {
+    let pitch = if env.plant().kind() == CarKind::FullCar {
         format!(" + {} ({} pitch_acc_w)^2", w.w_roll, hisrl::envs::env::K_RY)
     } else {
         String::new()
