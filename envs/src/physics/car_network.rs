@@ -5,6 +5,7 @@
 use super::coupling::{Coupling, Scratch};
 use super::hydraulic_network::HydraulicNetwork;
 use super::model::StateLayout;
+use crate::error::SimError;
 
 /// A car's hydraulic network placed in its state vector.
 #[derive(Clone, Debug)]
@@ -145,6 +146,26 @@ impl CarNetwork {
             }
         }
         s
+    }
+
+    /// Checks a step's valve openings: none (fully open) or one per drivable valve, each
+    /// finite.
+    pub(crate) fn check_valve_opening(&self, opening: &[f64]) -> Result<(), SimError> {
+        let nv = self.n_valves();
+        if !opening.is_empty() && opening.len() != nv {
+            return Err(SimError::WrongLength {
+                field: "valve_opening",
+                got: opening.len(),
+                expected: nv,
+            });
+        }
+        match opening.iter().find(|o| !o.is_finite()) {
+            Some(&bad) => Err(SimError::NonFiniteInput {
+                field: "valve_opening",
+                value: bad,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Scratch buffers for one right-hand-side evaluation.

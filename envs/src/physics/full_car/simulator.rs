@@ -250,21 +250,7 @@ impl FullCarSimulator {
                 value: speed,
             });
         }
-        let nv = self.model.n_valves();
-        if !inputs.valve_opening.is_empty() && inputs.valve_opening.len() != nv {
-            return Err(SimError::WrongLength {
-                field: "valve_opening",
-                got: inputs.valve_opening.len(),
-                expected: nv,
-            });
-        }
-        if let Some(&bad) = inputs.valve_opening.iter().find(|o| !o.is_finite()) {
-            return Err(SimError::NonFiniteInput {
-                field: "valve_opening",
-                value: bad,
-            });
-        }
-        Ok(())
+        self.model.check_valve_opening(&inputs.valve_opening)
     }
 
     /// Advances one control interval at constant `speed` [m/s] with `inputs` held; on a

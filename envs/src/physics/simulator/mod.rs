@@ -250,22 +250,7 @@ impl Simulator {
                 value: inputs.lateral_acc,
             });
         }
-        let nv = self.model.n_valves();
-        if !inputs.valve_opening.is_empty() && inputs.valve_opening.len() != nv {
-            return Err(SimError::WrongLength {
-                field: "valve_opening",
-                got: inputs.valve_opening.len(),
-                expected: nv,
-            });
-        }
-        for &o in &inputs.valve_opening {
-            if !o.is_finite() {
-                return Err(SimError::NonFiniteInput {
-                    field: "valve_opening",
-                    value: o,
-                });
-            }
-        }
+        self.model.check_valve_opening(&inputs.valve_opening)?;
         if self.mode == PhysicsMode::Linear && inputs.valve_opening.iter().any(|&o| o != 1.0) {
             return Err(SimError::ValvesInLinearMode);
         }
