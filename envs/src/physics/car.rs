@@ -34,6 +34,27 @@ macro_rules! corner_signals {
     };
 }
 
+/// The [`Car`] methods a simulator `$sim` has of the same name and signature.
+macro_rules! inherent {
+    ($sim:ident) => {
+        fn reset(&mut self) {
+            $sim::reset(self)
+        }
+        fn state(&self) -> &[f64] {
+            $sim::state(self)
+        }
+        fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
+            $sim::set_state(self, x)
+        }
+        fn time(&self) -> f64 {
+            $sim::time(self)
+        }
+        fn position(&self) -> f64 {
+            $sim::position(self)
+        }
+    };
+}
+
 /// What either car tells about itself and its last step.
 pub trait Car {
     /// Its hydraulic network, coupling and state layout.
@@ -125,21 +146,7 @@ impl Car for Simulator {
     fn last_substeps(&self) -> (usize, usize) {
         (self.substeps(), self.rejected_substeps())
     }
-    fn reset(&mut self) {
-        Simulator::reset(self)
-    }
-    fn state(&self) -> &[f64] {
-        Simulator::state(self)
-    }
-    fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
-        Simulator::set_state(self, x)
-    }
-    fn time(&self) -> f64 {
-        Simulator::time(self)
-    }
-    fn position(&self) -> f64 {
-        Simulator::position(self)
-    }
+    inherent!(Simulator);
     corner_signals!();
     fn body_acc(&self) -> [f64; 3] {
         let s = self.signals();
@@ -178,21 +185,7 @@ impl Car for FullCarSimulator {
     fn last_substeps(&self) -> (usize, usize) {
         FullCarSimulator::last_substeps(self)
     }
-    fn reset(&mut self) {
-        FullCarSimulator::reset(self)
-    }
-    fn state(&self) -> &[f64] {
-        FullCarSimulator::state(self)
-    }
-    fn set_state(&mut self, x: &[f64]) -> Result<(), SimError> {
-        FullCarSimulator::set_state(self, x)
-    }
-    fn time(&self) -> f64 {
-        FullCarSimulator::time(self)
-    }
-    fn position(&self) -> f64 {
-        FullCarSimulator::position(self)
-    }
+    inherent!(FullCarSimulator);
     corner_signals!();
     fn body_acc(&self) -> [f64; 3] {
         let s = self.signals();

@@ -116,7 +116,10 @@ impl FullCarRun {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::iso2631::{Weighting, WeightingFilter};
     use crate::metrics::{MetricsAccumulator, RideSample};
+    use crate::physics::full_car::{FullCarModel, FullCarScenario, FullCarSimulator};
+    use crate::presets;
 
     fn signals(acc: f64, load: f64, travel: f64) -> FullSignals {
         FullSignals {
@@ -168,5 +171,46 @@ mod tests {
         // a constant acceleration is (nearly) removed by Wk's 0.4 Hz high-pass
         let step = figures(signals(1.0, 3000.0, 0.0), 4000);
         assert!(step.rms_acc_w < 0.2, "{}", step.rms_acc_w);
+    }
+
+    #[test]
+    fn a_runs_peaks_and_weighted_figures_are_those_of_its_signals_to_the_bit() {
+        let cfg = presets::full_car("full-car-his").unwrap();
+        let mut sim = FullCarSimulator::new(FullCarModel::new(&cfg).unwrap(), 0.005).unwrap();
+        let run = FullCarScenario::BumpLeft.run(&mut sim).unwrap();
+        let summary = run.summary();
+        let peak = |f: &dyn Fn(&FullSignals) -> f64| {
+            run.signals().fold(0.0, |a: f64, s| a.max(f(s).abs()))
+        };
+        let travel = run
+            .signals()
+            .flat_map(|s| s.travel)
+            .fold(0.0, |a: f64, t| a.max(t.abs()));
+        let weighted = |w: Weighting, f: &dyn Fn(&FullSignals) -> f64| {
+            let mut filter = WeightingFilter::new(w, 1.0 / 0.005);
+            rms(run.signals().map(|s| filter.process(f(s))), run.rows.len())
+        };
+        let bits = |v: [f64; 7]| v.map(f64::to_bits);
+        assert_eq!(
+            bits([
+                summary.peak_roll_deg,
+                summary.peak_pitch_deg,
+                summary.peak_travel_mm,
+                summary.peak_heave_acc,
+                summary.ride.rms_acc_w,
+                summary.ride.rms_roll_acc_w,
+                summary.ride.rms_pitch_acc_w,
+            ]),
+            bits([
+                peak(&|s| s.roll).to_degrees(),
+                peak(&|s| s.pitch).to_degrees(),
+                1e3 * travel,
+                peak(&|s| s.acc_heave),
+                weighted(Weighting::Wk, &|s| s.acc_heave),
+                weighted(Weighting::We, &|s| s.acc_roll),
+                weighted(Weighting::We, &|s| s.acc_pitch),
+            ])
+        );
+        assert!(summary.peak_travel_mm > 1.0, "the bump moves the struts");
     }
 }
