@@ -138,7 +138,7 @@ impl FullCarSimulator {
             _ => {
                 let lin = model.linear_model()?;
                 // pipe flows at 20 cm³/s, as the half car's exponential driver
-                let mut scale = model.state_scales();
+                let mut scale = model.tangent_error_scales();
                 let lay = model.layout();
                 scale[lay.flow()..].iter_mut().for_each(|s| *s *= 2.0);
                 Some(Box::new(Exponential::new(&lin.a, &lin.b_road, &scale)))
@@ -250,21 +250,7 @@ impl FullCarSimulator {
                 value: speed,
             });
         }
-        let nv = self.model.n_valves();
-        if !inputs.valve_opening.is_empty() && inputs.valve_opening.len() != nv {
-            return Err(SimError::WrongLength {
-                field: "valve_opening",
-                got: inputs.valve_opening.len(),
-                expected: nv,
-            });
-        }
-        if let Some(&bad) = inputs.valve_opening.iter().find(|o| !o.is_finite()) {
-            return Err(SimError::NonFiniteInput {
-                field: "valve_opening",
-                value: bad,
-            });
-        }
-        Ok(())
+        self.model.check_valve_opening(&inputs.valve_opening)
     }
 
     /// Advances one control interval at constant `speed` [m/s] with `inputs` held; on a
