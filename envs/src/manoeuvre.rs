@@ -32,7 +32,7 @@ impl ManoeuvreKind {
         }
     }
 
-    /// Default peak |a_y| [g]: 0.4 g for the steady turn (the test point), 0.6 g for
+    /// Default peak |a_y| [g]: 0.4 g for the steady turn (the cornering test point), 0.6 g for
     /// the fishhook (judgement: NHTSA runs it up to two-wheel lift, ~0.7-0.9 g for cars; 0.6 g
     /// keeps this tyre model, which has no grip limit, in its linear range).
     pub const fn default_peak_g(self) -> f64 {

@@ -80,7 +80,7 @@ fn the_design_model_predicts_the_linear_plant_uncontrolled_under_h2_and_under_lq
     ];
     for (name, predicted, controller) in checks {
         let (acc, travel) = simulated(&mut env, controller);
-        // the 10 % (measured 1.4 % and 1.2 %); travel 10 % (measured 4.5 %)
+        // comfort within 10 % of the prediction (measured 1.4 % and 1.2 %); travel 10 % (measured 4.5 %)
         assert!(
             within(predicted.rms_acc_w, acc, 0.10),
             "{name}: {predicted:?} vs {acc}"

@@ -1,7 +1,8 @@
-//! hisrl-study: the studies behind `hisrl compare` and `eval`, the trainer's validation and the
-//! Python package's `hisrl.evaluate` / `hisrl.compare` — one held-out episode runner, one
-//! bootstrap, one scenario catalogue and one controller factory. No burn: the Python binding
-//! links it, and the command line only parses, calls one of these and renders the result.
+//! hisrl-study: the studies behind `hisrl compare`, `eval` and `grid` (on the half car and the
+//! full car), the trainer's validation and the Python package's `hisrl.evaluate` /
+//! `hisrl.compare` — one held-out episode runner, one bootstrap, one scenario catalogue and one
+//! controller factory. No burn: the Python binding links it, and the command line only parses,
+//! calls one of these and renders the result.
 pub mod compare;
 pub mod controllers;
 pub mod error;

@@ -39,7 +39,7 @@ fn h2_at_matched_travel_beats_the_lqr_and_the_best_skyhook_on_the_his_and_the_pa
                 "{:?}",
                 report.order
             );
-            // travel matched on validation roads: within the issue's ±10 % on the test roads
+            // travel matched on validation roads: within the matching tolerance ±10 % on the test roads
             for k in ["rms_travel_l", "rms_travel_r"] {
                 let c = change(label, k);
                 assert!(c.abs() <= 0.10, "{env} {label} {k}: {c}");

@@ -1,6 +1,7 @@
 //! hisrl-train: quaternion neural networks on burn (Flex CPU backend), their export to the
-//! frozen policy files that `hisrl-envs` runs in the step loop, and the trainers (PPO) with
-//! their logs and checkpoints. This crate owns autodiff.
+//! frozen policy files that `hisrl-envs` runs in the step loop, and the trainers (PPO and the
+//! emulator trainer) with their logs and checkpoints, on any registered env, half car or full
+//! car. This crate owns autodiff.
 pub mod adam;
 pub mod agent;
 pub mod checkpoint;

@@ -6,7 +6,7 @@ use std::path::Path;
 use hisrl_envs::policy::PolicyFile;
 use hisrl_train::checkpoint::Checkpoint;
 use hisrl_train::config::TrainConfig;
-use hisrl_train::ppo::{PpoTrainer, RunPaths};
+use hisrl_train::ppo::{LossTerms, PpoTrainer, RunPaths};
 
 /// 2 envs × 32 steps, 4 updates, 1 s episodes on the (fast) passive car; a checkpoint every
 /// 2 updates.
@@ -415,14 +415,49 @@ fn ppo_improves_the_return_it_optimises() {
     assert!(after > 0.8 * before, "return {before:.1} → {after:.1}");
 }
 
-/// Every parameter (actor, log-std, critic) at the end of `cfg`'s run, and its learning rates
-/// as logged.
-fn final_params(cfg: TrainConfig) -> (Vec<f32>, Vec<f64>) {
+/// The terms of the objective, as the trainer records them per minibatch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Term {
+    Policy,
+    Value,
+    Entropy,
+    SmoothTemporal,
+    SmoothSpatial,
+}
+
+/// `t` by term.
+fn by_term(t: &LossTerms) -> [(Term, f32); 5] {
+    [
+        (Term::Policy, t.policy),
+        (Term::Value, t.value),
+        (Term::Entropy, t.entropy),
+        (Term::SmoothTemporal, t.smooth_temporal),
+        (Term::SmoothSpatial, t.smooth_spatial),
+    ]
+}
+
+/// What one run did: each minibatch step (update, epoch, minibatch) with its loss terms before
+/// the step, every parameter (actor, log-std, critic) at the end, and the learning rates as
+/// logged.
+struct Run {
+    minibatches: Vec<((u64, usize, usize), LossTerms)>,
+    params: Vec<f32>,
+    lrs: Vec<f64>,
+}
+
+fn run_of(cfg: TrainConfig) -> Run {
     let dir = tempfile::tempdir().unwrap();
-    let out = PpoTrainer::new(cfg, paths(dir.path()), None)
-        .unwrap()
-        .run(None)
-        .unwrap();
+    let mut t = PpoTrainer::new(cfg, paths(dir.path()), None).unwrap();
+    let out = t.run(None).unwrap();
+    let minibatches = t
+        .updates()
+        .iter()
+        .flat_map(|u| {
+            u.minibatches
+                .iter()
+                .map(move |m| ((u.update, m.epoch, m.index), m.terms))
+        })
+        .collect();
     let params = hisrl_train::adam::parameter_values(
         &Checkpoint::load(&out.checkpoint.unwrap()).unwrap().agent,
     );
@@ -432,61 +467,195 @@ fn final_params(cfg: TrainConfig) -> (Vec<f32>, Vec<f64>) {
         .filter_map(|l| l.split_once(",charts/learning_rate,"))
         .map(|(_, v)| v.parse().unwrap())
         .collect();
-    (params, lrs)
+    Run {
+        minibatches,
+        params,
+        lrs,
+    }
+}
+
+/// Where a run first departs from the base run.
+#[derive(Debug, PartialEq)]
+enum Departure {
+    /// At the minibatch `at` (update, epoch, minibatch) of both, these terms differ (in bits)
+    /// and the others are equal.
+    Terms {
+        at: (u64, usize, usize),
+        moved: Vec<Term>,
+    },
+    /// Its minibatch steps fall elsewhere from the `at`-th on (every one before it equal).
+    Schedule { at: usize },
+}
+
+fn departure(base: &Run, other: &Run) -> Option<Departure> {
+    let pairs = base.minibatches.iter().zip(&other.minibatches);
+    for (k, ((key, a), (other_key, b))) in pairs.enumerate() {
+        if key != other_key {
+            return Some(Departure::Schedule { at: k });
+        }
+        let moved: Vec<Term> = by_term(a)
+            .iter()
+            .zip(by_term(b))
+            .filter(|((_, x), (_, y))| x.to_bits() != y.to_bits())
+            .map(|((t, _), _)| *t)
+            .collect();
+        if !moved.is_empty() {
+            return Some(Departure::Terms { at: *key, moved });
+        }
+    }
+    (base.minibatches.len() != other.minibatches.len()).then_some(Departure::Schedule {
+        at: base.minibatches.len().min(other.minibatches.len()),
+    })
+}
+
+/// What a setting feeds.
+enum Feeds {
+    /// These terms of the loss, from the first minibatch where the run departs: the other
+    /// terms stay bit-equal there.
+    Terms(&'static [Term]),
+    /// The step, not the loss: the loss before each update's first step is the base run's, and
+    /// after a step every network's term moves.
+    Step,
+    /// Which minibatches are stepped on: the same losses until a minibatch falls elsewhere.
+    Schedule,
 }
 
 #[test]
-fn every_ppo_setting_reaches_the_update() {
+fn every_ppo_setting_moves_the_loss_term_it_feeds_and_no_other() {
+    use Term::*;
     let with_all = |entries: &[&str]| {
         let entries: Vec<String> = entries.iter().map(|e| e.to_string()).collect();
         TrainConfig::parse(&small(1).to_toml(), "small", &entries).unwrap()
     };
-    let with = |entry: &str| with_all(&[entry]);
-    let (base, lrs) = final_params(small(1));
+    let base = run_of(small(1));
     // annealed: 1e-3 · (1 − u/4) for updates u = 0…3
     let expect = [1e-3, 7.5e-4, 5e-4, 2.5e-4];
-    assert_eq!(lrs.len(), 4);
-    for (got, want) in lrs.iter().zip(expect) {
-        assert!((got - want).abs() < 1e-9, "{lrs:?}");
+    assert_eq!(base.lrs.len(), 4);
+    for (got, want) in base.lrs.iter().zip(expect) {
+        assert!((got - want).abs() < 1e-9, "{:?}", base.lrs);
     }
-    let (_, flat) = final_params(with("ppo.anneal_lr=false"));
-    assert!(flat.iter().all(|&l| (l - 1e-3).abs() < 1e-9), "{flat:?}");
-    for entry in [
-        "ppo.anneal_lr=false",
-        "ppo.learning_rate=1e-4",
-        "ppo.gamma=0.9",
-        "ppo.gae_lambda=0.5",
-        "ppo.clip_coef=0.01",
-        "ppo.epochs=1",
-        "ppo.minibatch_size=32",
-        "ppo.ent_coef=0.1",
-        "ppo.vf_coef=2.0",
-        "ppo.max_grad_norm=0.01",
-        "ppo.target_kl=1e-6",
-        "ppo.critic_hidden=[12]",
-        "ppo.normalize_advantages=false",
-        "ppo.normalize_rewards=false",
-        "ppo.init_log_std=-2.0",
-        "network.actor_output_gain=1.0",
-        "network.he_init=true",
-        "ppo.smooth_temporal=1.0",
-    ] {
-        let (p, _) = final_params(with(entry));
-        assert_ne!(p, base, "{entry} changed nothing");
-    }
-    let (spatial, _) = final_params(with_all(&[
-        "ppo.smooth_spatial=1.0",
-        "ppo.smooth_spatial_std=0.1",
-    ]));
-    assert_ne!(spatial, base, "ppo.smooth_spatial changed nothing");
+    // 4 updates × 2 epochs × 64 samples / 16
+    assert_eq!(base.minibatches.len(), 32);
+    // the smoothness terms are off in the base run: 0 in every minibatch
+    assert!(base
+        .minibatches
+        .iter()
+        .all(|(_, t)| t.smooth_temporal == 0.0 && t.smooth_spatial == 0.0));
     // value clipping acts once a value moves more than clip_coef from the rollout's: in this
-    // short run the values move less than the default 0.2, so test it at 0.001
-    let (tight, _) = final_params(with("ppo.clip_coef=0.001"));
-    let (clipped, _) = final_params(with_all(&[
-        "ppo.clip_coef=0.001",
-        "ppo.clip_value_loss=true",
-    ]));
-    assert_ne!(clipped, tight, "ppo.clip_value_loss=true changed nothing");
+    // short run the values move less than the default 0.2, so it is tested at 0.001
+    let tight = ["ppo.clip_coef=0.001"];
+    let cases: [(&[&str], &[&str], Feeds); 20] = [
+        (&[], &["ppo.anneal_lr=false"], Feeds::Step),
+        (&[], &["ppo.learning_rate=1e-4"], Feeds::Step),
+        (&[], &["ppo.max_grad_norm=0.01"], Feeds::Step),
+        // the advantages and the value targets
+        (&[], &["ppo.gamma=0.9"], Feeds::Terms(&[Policy, Value])),
+        (&[], &["ppo.gae_lambda=0.5"], Feeds::Terms(&[Policy, Value])),
+        (
+            &[],
+            &["ppo.normalize_rewards=false"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        // the advantages alone
+        (
+            &[],
+            &["ppo.normalize_advantages=false"],
+            Feeds::Terms(&[Policy]),
+        ),
+        (&[], &["ppo.clip_coef=0.01"], Feeds::Terms(&[Policy])),
+        (
+            &tight,
+            &["ppo.clip_value_loss=true"],
+            Feeds::Terms(&[Value]),
+        ),
+        (&[], &["ppo.vf_coef=2.0"], Feeds::Terms(&[Value])),
+        (&[], &["ppo.ent_coef=0.1"], Feeds::Terms(&[Entropy])),
+        (
+            &[],
+            &["ppo.smooth_temporal=1.0"],
+            Feeds::Terms(&[SmoothTemporal]),
+        ),
+        (
+            &[],
+            &["ppo.smooth_spatial=1.0", "ppo.smooth_spatial_std=0.1"],
+            Feeds::Terms(&[SmoothSpatial]),
+        ),
+        // other samples in the first minibatch: the log-std's entropy is the same
+        (
+            &[],
+            &["ppo.minibatch_size=32"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        // the critic's values, so the advantages too
+        (
+            &[],
+            &["ppo.critic_hidden=[12]"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        // the actor that acts, so the rollout
+        (
+            &[],
+            &["network.actor_output_gain=1.0"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        (
+            &[],
+            &["network.he_init=true"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        // the acting noise and the entropy
+        (
+            &[],
+            &["ppo.init_log_std=-2.0"],
+            Feeds::Terms(&[Policy, Value, Entropy]),
+        ),
+        (&[], &["ppo.epochs=1"], Feeds::Schedule),
+        (&[], &["ppo.target_kl=1e-6"], Feeds::Schedule),
+    ];
+    let mut reference = std::collections::HashMap::new();
+    for (against, entries, feeds) in cases {
+        let base = match against {
+            [] => &base,
+            _ => reference
+                .entry(against)
+                .or_insert_with(|| run_of(with_all(against))),
+        };
+        let all: Vec<&str> = against.iter().chain(entries).copied().collect();
+        let run = run_of(with_all(&all));
+        let got = departure(base, &run);
+        let what = entries.join(" ");
+        match feeds {
+            Feeds::Terms(terms) => match got {
+                Some(Departure::Terms { moved, .. }) => assert_eq!(moved, terms, "{what}"),
+                other => panic!("{what}: {other:?}"),
+            },
+            Feeds::Step => match got {
+                Some(Departure::Terms {
+                    at: (_, epoch, index),
+                    moved,
+                }) => {
+                    assert!((epoch, index) != (0, 0), "{what} moved the loss itself");
+                    assert!(
+                        moved.contains(&Policy) && moved.contains(&Value),
+                        "{what}: {moved:?}"
+                    );
+                }
+                other => panic!("{what}: {other:?}"),
+            },
+            Feeds::Schedule => assert!(
+                matches!(got, Some(Departure::Schedule { .. })),
+                "{what}: {got:?}"
+            ),
+        }
+        assert_ne!(run.params, base.params, "{what} changed nothing");
+        if entries == ["ppo.anneal_lr=false"] {
+            assert!(
+                run.lrs.iter().all(|&l| (l - 1e-3).abs() < 1e-9),
+                "{:?}",
+                run.lrs
+            );
+        }
+    }
 }
 
 #[test]

@@ -22,8 +22,11 @@ pub struct TrackSample {
 /// Implementations are deterministic in `x` (for a given seed): the same road for every speed,
 /// time step and policy. `&mut self` lets streaming generators advance their buffers.
 pub trait Road {
-    /// Heights and slopes of both tracks at position `x` [m] (`x` ≥ 0, non-decreasing in
-    /// normal use).
+    /// Heights and slopes of both tracks at position `x` [m] (`x` ≥ 0). Positions are not
+    /// monotonic: within one step the full car samples its front axle, then its rear axle a
+    /// wheelbase behind, and the observation samples the preview points ahead, so a
+    /// streaming road keeps a window behind its furthest sample (and regenerates from its seed
+    /// for anything older) and gives the same answer for a position whatever came before.
     fn sample(&mut self, x: f64) -> TrackSample;
 }
 

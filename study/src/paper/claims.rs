@@ -8,7 +8,7 @@ use super::peaks::{value, CONFIGS, PAPER_PEAKS};
 use super::SuspensionStudy;
 
 /// How much worse than the HIS a controller's class-C `rms_acc_w` may be and still "keep" its
-/// comfort [–]: 5 %, the margin of the issue that asked for it (a judgement: about the paired
+/// comfort [–]: 5 %, the margin the comparison was asked to keep (a judgement: about the paired
 /// CI's half-width over 10 test roads).
 pub const COMFORT_MARGIN: f64 = 0.05;
 

@@ -20,93 +20,11 @@
 use burn::tensor::{Device, Int, Tensor, TensorData};
 use hisrl_envs::env::Mirror;
 use hisrl_envs::policy::{image_matrix, network_rows};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 
 use super::gaussian;
-use super::rollout::Rollout;
+use super::minibatch::Minibatch;
 use crate::adam::values;
 use crate::agent::Agent;
-
-/// One minibatch, gathered from the rollout.
-#[derive(Clone, Debug, Default)]
-pub struct Minibatch {
-    /// Samples.
-    pub size: usize,
-    /// Normalised observations `[size × obs_dim]`.
-    pub obs: Vec<f32>,
-    /// Actions `[size × act_dim]`.
-    pub actions: Vec<f32>,
-    /// Log-probabilities under the acting policy.
-    pub old_log_probs: Vec<f32>,
-    /// Advantages (normalised or not, as the config says).
-    pub advantages: Vec<f32>,
-    /// Value targets.
-    pub returns: Vec<f32>,
-    /// Values under the acting critic.
-    pub old_values: Vec<f32>,
-    /// Rows of the samples whose next observation in the same episode is in `next_obs`, for
-    /// `L_T` (empty: no temporal term).
-    pub paired: Vec<usize>,
-    /// Those next observations (normalised), `[paired.len() × obs_dim]`.
-    pub next_obs: Vec<f32>,
-    /// The observations perturbed for `L_S`, `s + ε`, `[size × obs_dim]` (empty: no spatial
-    /// term).
-    pub perturbed_obs: Vec<f32>,
-}
-
-impl Minibatch {
-    /// The samples `indices` of `r`, advantages normalised over the minibatch when
-    /// `normalize_advantages` (and it holds more than one sample).
-    pub fn gather(r: &Rollout, indices: &[usize], normalize_advantages: bool) -> Self {
-        let (d, a) = (r.obs_dim, r.act_dim);
-        let mut mb = Self {
-            size: indices.len(),
-            ..Self::default()
-        };
-        for &k in indices {
-            mb.obs.extend_from_slice(&r.obs[k * d..(k + 1) * d]);
-            mb.actions.extend_from_slice(&r.actions[k * a..(k + 1) * a]);
-            mb.old_log_probs.push(r.log_probs[k]);
-            mb.advantages.push(r.advantages[k]);
-            mb.returns.push(r.returns[k]);
-            mb.old_values.push(r.values[k]);
-        }
-        let n = indices.len();
-        if normalize_advantages && n > 1 {
-            let m = mb.advantages.iter().sum::<f32>() / n as f32;
-            let var = mb.advantages.iter().map(|x| (x - m).powi(2)).sum::<f32>() / (n - 1) as f32;
-            let s = var.sqrt() + 1e-8;
-            mb.advantages.iter_mut().for_each(|x| *x = (*x - m) / s);
-        }
-        mb
-    }
-
-    /// Adds, for `L_T`, the next observation of each of the samples `indices` (the ones it was
-    /// gathered from, in order) that has one in the same episode in `r`.
-    pub fn gather_next(&mut self, r: &Rollout, indices: &[usize]) {
-        let d = r.obs_dim;
-        for (row, &k) in indices.iter().enumerate() {
-            if let Some(next) = r.next_in_episode(k) {
-                self.paired.push(row);
-                self.next_obs
-                    .extend_from_slice(&r.obs[next * d..(next + 1) * d]);
-            }
-        }
-    }
-
-    /// Adds, for `L_S`, the observations perturbed by `ε ~ N(0, std²)` drawn from the ChaCha8
-    /// stream seeded `seed` (`seeds::spatial_noise`: one stream per minibatch).
-    pub fn perturb(&mut self, std: f32, seed: u64) {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        self.perturbed_obs = self
-            .obs
-            .iter()
-            .map(|&o| o + std * Distribution::<f32>::sample(&StandardNormal, &mut rng))
-            .collect();
-    }
-}
 
 /// Coefficients of the objective.
 #[derive(Clone, Copy, Debug)]
@@ -144,7 +62,34 @@ pub struct LossStats {
     pub smooth_spatial: f32,
 }
 
+/// The terms of `L` on one minibatch as they enter its sum, each with its weight (read back
+/// from the graph; 0 when not computed): the setting that feeds a term moves it alone.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LossTerms {
+    /// `L_π`.
+    pub policy: f32,
+    /// `c_V L_V`.
+    pub value: f32,
+    /// `−c_H H`.
+    pub entropy: f32,
+    /// `λ_T L_T`.
+    pub smooth_temporal: f32,
+    /// `λ_S L_S`.
+    pub smooth_spatial: f32,
+}
+
 impl LossStats {
+    /// The terms of `L` these diagnostics give under the coefficients `c`.
+    pub fn terms(&self, c: &LossCoefficients) -> LossTerms {
+        LossTerms {
+            policy: self.policy_loss,
+            value: c.vf * self.value_loss,
+            entropy: -c.ent * self.entropy,
+            smooth_temporal: c.smooth_temporal * self.smooth_temporal,
+            smooth_spatial: c.smooth_spatial * self.smooth_spatial,
+        }
+    }
+
     /// Adds `o` (for a mean over minibatches).
     pub fn add(&mut self, o: &Self) {
         self.policy_loss += o.policy_loss;

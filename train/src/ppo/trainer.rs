@@ -1,8 +1,8 @@
 //! The PPO training loop, in the order of CleanRL's `ppo_continuous_action.py`: per update,
 //! anneal the learning rate, collect a rollout from the `VecEnv` with the frozen actor
-//! (`acting.rs`), compute GAE (`gae.rs`), then epochs × minibatches of the clipped objective
-//! (`loss.rs`) on burn autodiff with Adam (`adam.rs`); log, evaluate on validation roads,
-//! checkpoint.
+//! (`trainer/collect.rs`, `acting.rs`), compute GAE (`gae.rs`), then epochs × minibatches of the
+//! clipped objective (`trainer/update.rs`, `minibatch.rs`, `loss.rs`) on burn autodiff with Adam
+//! (`adam.rs`); log, evaluate on validation roads, checkpoint.
 //!
 //! Reproducibility: every random number comes from the config seed (network init, the
 //! trainer's ChaCha8 stream for action noise and minibatch order, the training roads, one
@@ -16,13 +16,12 @@ use std::time::Instant;
 use burn::tensor::Device;
 use hisrl_envs::env::{env_config, Env, HalfCarEnv, Mirror, PinnedEnv, RunningMeanVar, VecEnv};
 use hisrl_envs::policy::PolicyFile;
-use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::acting::GaussianActor;
+pub use update::{MinibatchRecord, UpdateReport};
+
 use super::episodes::EpisodeStats;
-use super::loss::{ppo_loss, LossCoefficients, LossStats, Minibatch};
 use super::normalize::{ObservationNormalizer, RewardScaler};
 use super::rollout::Rollout;
 use crate::adam::Adam;
@@ -36,6 +35,9 @@ use crate::progress::Progress;
 use crate::seeds;
 use crate::TrainError;
 use hisrl_envs::ConfigError;
+
+mod collect;
+mod update;
 
 /// Where a run writes.
 #[derive(Clone, Debug)]
@@ -98,10 +100,12 @@ pub struct PpoTrainer {
     episodes: EpisodeStats,
     evaluator: Evaluator,
     last_eval: Option<EvalResult>,
+    /// The updates this process ran, in order.
+    reports: Vec<UpdateReport>,
 }
 
 /// The training device (burn's Flex CPU backend with autodiff).
-fn device() -> Device {
+pub(super) fn device() -> Device {
     Device::flex().autodiff()
 }
 
@@ -219,6 +223,7 @@ impl PpoTrainer {
             fresh_process: true,
             episodes: EpisodeStats::default(),
             last_eval: None,
+            reports: Vec::new(),
             env,
             paths,
             git_commit,
@@ -234,6 +239,12 @@ impl PpoTrainer {
     /// The resolved configuration.
     pub fn config(&self) -> &TrainConfig {
         &self.cfg
+    }
+
+    /// What each update this process ran did, in order (a resumed run's start after its
+    /// checkpoint's).
+    pub fn updates(&self) -> &[UpdateReport] {
+        &self.reports
     }
 
     /// Steps of one rollout over all environments.
@@ -310,6 +321,7 @@ impl PpoTrainer {
             self.counters.wall_seconds += elapsed;
             let sps = self.batch_size() as f64 / elapsed.max(1e-9);
             self.log_update(&mut log, &stats, sps)?;
+            self.reports.push(stats);
             let (update, last) = (self.counters.update, self.counters.update == updates);
             if update % eval_every == 0 || last {
                 let e = self.evaluate()?;
@@ -356,195 +368,10 @@ impl PpoTrainer {
         self.ppo.learning_rate * frac
     }
 
-    /// One rollout into `self.rollout`, values included. At a checkpoint boundary the
-    /// environments start new episodes from a seed derived from the update index, so that a
-    /// resumed run sees the same roads.
-    fn collect(&mut self) -> Result<(), TrainError> {
-        let (n, t_max) = (self.cfg.env.num_envs, self.ppo.rollout_steps);
-        let (d, a) = (self.envs.obs_dim(), self.envs.act_dim());
-        let ckpt_every = self.interval(self.ppo.checkpoint_every_steps);
-        if self.fresh_process || self.counters.update.is_multiple_of(ckpt_every) {
-            let roads = seeds::derive(self.cfg.seed, seeds::ROADS);
-            self.envs.reset(seeds::derive(roads, self.counters.update));
-            self.resetting.iter_mut().for_each(|r| *r = false);
-            self.reward_scale.restart();
-            self.fresh_process = false;
-        }
-        self.rest_normalised = self.rest.clone().map(|mut r| {
-            self.obs_norm.rms.normalize(&mut r);
-            r
-        });
-        let mut actor = GaussianActor::freeze(
-            &self.agent,
-            d,
-            self.mirror.clone(),
-            self.rest_normalised.clone(),
-        );
-        let mut actions = vec![0.0f32; n * a];
-        let r = &mut self.rollout;
-        for t in 0..t_max {
-            for i in 0..n {
-                let k = t * n + i;
-                let valid = !self.resetting[i];
-                let raw = &self.envs.obs[i * d..(i + 1) * d];
-                let o = &mut r.obs[k * d..(k + 1) * d];
-                self.obs_norm.observe(raw, valid, o);
-                let act = &mut actions[i * a..(i + 1) * a];
-                r.log_probs[k] = actor.sample(o, &mut self.rng, act);
-                r.actions[k * a..(k + 1) * a].copy_from_slice(act);
-                r.valid[k] = valid;
-            }
-            self.envs.step(&actions).map_err(|(i, e)| TrainError::Env {
-                index: i,
-                source: e,
-            })?;
-            for i in 0..n {
-                let k = t * n + i;
-                let (terminated, truncated) = (self.envs.terminated[i], self.envs.truncated[i]);
-                let ended = terminated || truncated;
-                r.rewards[k] = 0.0;
-                if r.valid[k] {
-                    let reward = self.envs.rewards[i];
-                    r.rewards[k] = if self.ppo.normalize_rewards {
-                        self.reward_scale.scale(i, reward, ended)
-                    } else {
-                        reward
-                    } as f32;
-                    if let Some(e) = &self.envs.infos[i].episode {
-                        self.episodes.record(e);
-                    }
-                }
-                r.terminated[k] = r.valid[k] && terminated;
-                r.truncated[k] = r.valid[k] && truncated;
-                self.resetting[i] = ended;
-            }
-            self.counters.global_step += n as u64;
-        }
-        // values of every stored observation and of the observations after the last step
-        let rows = n * t_max;
-        let mut all = r.obs.clone();
-        for i in 0..n {
-            let mut o = self.envs.obs[i * d..(i + 1) * d].to_vec();
-            self.obs_norm.rms.normalize(&mut o);
-            all.extend(o);
-        }
-        r.values
-            .copy_from_slice(&self.agent.values_of(&all, rows + n));
-        Ok(())
-    }
-
-    /// Epochs × minibatches of clipped-PPO steps on the rollout at learning rate `lr` (with
-    /// CAPS's smoothness terms where their weights are above 0); mean diagnostics.
-    fn learn(&mut self, lr: f32) -> UpdateStats {
-        let p = &self.ppo;
-        let coeffs = LossCoefficients {
-            clip: p.clip_coef,
-            vf: p.vf_coef,
-            ent: p.ent_coef,
-            clip_value: p.clip_value_loss,
-            smooth_temporal: p.smooth_temporal,
-            smooth_spatial: p.smooth_spatial,
-        };
-        let device = device();
-        let r = &self.rollout;
-        let mut idx = r.valid_indices();
-        let mut sum = LossStats::default();
-        let (mut grad_norm, mut count) = (0.0, 0usize);
-        for epoch in 0..p.epochs {
-            idx.shuffle(&mut self.rng);
-            let (mut epoch_kl, mut epoch_batches) = (0.0, 0);
-            for (i, chunk) in idx.chunks(p.minibatch_size).enumerate() {
-                let mut mb = Minibatch::gather(r, chunk, p.normalize_advantages);
-                if p.smooth_temporal > 0.0 {
-                    mb.gather_next(r, chunk);
-                }
-                if p.smooth_spatial > 0.0 {
-                    let seed = seeds::spatial_noise(self.cfg.seed, self.counters.update, epoch, i);
-                    mb.perturb(p.smooth_spatial_std, seed);
-                }
-                let (loss, stats) = ppo_loss(
-                    &self.agent,
-                    &mb,
-                    coeffs,
-                    self.mirror.as_ref(),
-                    self.rest_normalised.as_deref(),
-                    &device,
-                );
-                let grads = loss.backward();
-                let (agent, norm) = self
-                    .adam
-                    .step(self.agent.clone(), &grads, lr, p.max_grad_norm);
-                self.agent = agent;
-                grad_norm += norm;
-                sum.add(&stats);
-                count += 1;
-                epoch_kl += stats.approx_kl;
-                epoch_batches += 1;
-            }
-            if p.target_kl
-                .is_some_and(|kl| epoch_kl / epoch_batches.max(1) as f32 > kl)
-            {
-                break;
-            }
-        }
-        UpdateStats {
-            loss: sum.mean(count),
-            explained_variance: r.explained_variance(),
-            learning_rate: lr,
-            grad_norm: grad_norm / count.max(1) as f32,
-        }
-    }
-
-    fn log_update(
-        &mut self,
-        log: &mut ScalarLog,
-        s: &UpdateStats,
-        sps: f64,
-    ) -> Result<(), TrainError> {
-        let step = self.counters.global_step;
-        if let Some((ret, len)) = self.episodes.mean() {
-            log.scalar("charts/episodic_return", ret, step)?;
-            log.scalar("charts/episodic_length", len, step)?;
-        }
-        log.scalar("charts/SPS", sps, step)?;
-        log.scalar("charts/learning_rate", f64::from(s.learning_rate), step)?;
-        let log_std = self.agent.log_std_values();
-        let std =
-            log_std.iter().map(|l| f64::from(l.exp())).sum::<f64>() / log_std.len().max(1) as f64;
-        log.scalar("charts/action_std", std, step)?;
-        log.scalar("losses/policy_loss", f64::from(s.loss.policy_loss), step)?;
-        log.scalar("losses/value_loss", f64::from(s.loss.value_loss), step)?;
-        log.scalar("losses/entropy", f64::from(s.loss.entropy), step)?;
-        log.scalar("losses/approx_kl", f64::from(s.loss.approx_kl), step)?;
-        log.scalar("losses/clipfrac", f64::from(s.loss.clipfrac), step)?;
-        if self.ppo.smooth_temporal > 0.0 {
-            let l = f64::from(s.loss.smooth_temporal);
-            log.scalar("losses/smooth_temporal", l, step)?;
-        }
-        if self.ppo.smooth_spatial > 0.0 {
-            let l = f64::from(s.loss.smooth_spatial);
-            log.scalar("losses/smooth_spatial", l, step)?;
-        }
-        if let Some(ev) = s.explained_variance {
-            log.scalar("losses/explained_variance", ev, step)?;
-        }
-        log.scalar("losses/grad_norm", f64::from(s.grad_norm), step)?;
-        Ok(())
-    }
-
     /// The deterministic policy and the uncontrolled suspension (zero force on this env's) on
     /// the validation roads.
     pub fn evaluate(&mut self) -> Result<EvalResult, TrainError> {
         let policy = self.policy_file();
         Ok(self.evaluator.evaluate(policy)?)
     }
-}
-
-/// Mean diagnostics of one update.
-#[derive(Clone, Copy, Debug)]
-struct UpdateStats {
-    loss: LossStats,
-    explained_variance: Option<f64>,
-    learning_rate: f32,
-    grad_norm: f32,
 }

@@ -9,8 +9,8 @@ use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::h2::H2;
 use crate::env::HalfCarEnv;
 
-/// Largest tyre load of the matched design over the uncontrolled suspension's [–] (the issue's
-/// +10 %: road holding is not given away for comfort).
+/// Largest tyre load of the matched design over the uncontrolled suspension's [–] (+10 %, the
+/// project's cap: road holding is not given away for comfort).
 pub const TYRE_CAP: f64 = 1.10;
 
 /// The force penalty of every design: the reward's default `w_force` (a judgement; the

@@ -38,7 +38,7 @@ pub enum FullCarScenario {
 const ARTICULATION_HEIGHT: f64 = 0.15;
 
 /// Braking: ramp-in time [s] (judgement: a hard stop reaches full deceleration in 0.2–0.5 s)
-/// and the deceleration [g] of the test point.
+/// and the deceleration [g] of the braking test point (0.5 g, a firm stop).
 const BRAKING_RAMP: f64 = 0.3;
 const BRAKING_G: f64 = 0.5;
 

@@ -1,0 +1,41 @@
+//! The penalties a design trades comfort against.
+use super::DesignError;
+
+/// The penalties a design trades comfort against, in the reward's units.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Penalties {
+    /// `ρ_s` on the squared strut travels [1/m²].
+    pub travel: f64,
+    /// `ρ_t` on the squared relative dynamic tyre loads [–].
+    pub tyre: f64,
+    /// `ρ_u` on the squared relative actuator forces [–].
+    pub force: f64,
+    /// `ρ_hf` on the squared relative actuator forces above 20 Hz [–] (0: none; > 0 needs
+    /// [`DesignModel::with_chatter`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub chatter: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl Penalties {
+    /// `Ok` when every penalty is a finite number > 0 and the chatter one ≥ 0; otherwise the
+    /// error naming the first that is not.
+    pub(super) fn check(&self) -> Result<(), DesignError> {
+        for (field, value) in [
+            ("travel", self.travel),
+            ("tyre", self.tyre),
+            ("force", self.force),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(DesignError::Penalty { field, value });
+            }
+        }
+        if !(self.chatter.is_finite() && self.chatter >= 0.0) {
+            return Err(DesignError::ChatterPenalty(self.chatter));
+        }
+        Ok(())
+    }
+}
