@@ -1,6 +1,10 @@
-//! One held-out evaluation: `compare`, `eval` and the comparison `hisrl train` ends with report
-//! the same means and the same intervals for the same policy on the same roads, wherever the
-//! policy stands among the controllers.
+//! One held-out evaluation, inside the library: `evaluate` (what `hisrl eval` calls),
+//! `compare` with the spec `hisrl train` builds for its final comparison
+//! (`CompareSpec::for_policy`) and `compare` with another controller list are one `compare`
+//! underneath, and report the same means and intervals for the same policy on the same roads
+//! wherever the policy stands among the controllers. The doors themselves are tested from the
+//! outside in `tests/one_evaluation.rs` (the binary's `train`, `eval` and `compare`, and the
+//! trainer's log) and `python/tests/test_one_evaluation.py` (`hisrl.evaluate`).
 use std::path::{Path, PathBuf};
 
 use hisrl_study::compare::{compare, CompareSpec};

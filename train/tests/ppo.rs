@@ -544,7 +544,8 @@ fn every_ppo_setting_moves_the_loss_term_it_feeds_and_no_other() {
     // value clipping acts once a value moves more than clip_coef from the rollout's: in this
     // short run the values move less than the default 0.2, so it is tested at 0.001
     let tight = ["ppo.clip_coef=0.001"];
-    let cases: [(&[&str], &[&str], Feeds); 20] = [
+    let entropy = ["ppo.ent_coef=0.1"];
+    let cases: [(&[&str], &[&str], Feeds); 21] = [
         (&[], &["ppo.anneal_lr=false"], Feeds::Step),
         (&[], &["ppo.learning_rate=1e-4"], Feeds::Step),
         (&[], &["ppo.max_grad_norm=0.01"], Feeds::Step),
@@ -603,9 +604,14 @@ fn every_ppo_setting_moves_the_loss_term_it_feeds_and_no_other() {
             &["network.he_init=true"],
             Feeds::Terms(&[Policy, Value]),
         ),
-        // the acting noise and the entropy
+        // the acting noise (so the rollout) and the entropy, which enters with c_H > 0 only
         (
             &[],
+            &["ppo.init_log_std=-2.0"],
+            Feeds::Terms(&[Policy, Value]),
+        ),
+        (
+            &entropy,
             &["ppo.init_log_std=-2.0"],
             Feeds::Terms(&[Policy, Value, Entropy]),
         ),
