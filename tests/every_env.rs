@@ -107,10 +107,29 @@ fn every_env_taking_command_runs_on_every_env_from_outside_the_checkout() {
         let out = |what: &str| dir.join(what).join(id).display().to_string();
         let env = make(id, &[]).unwrap();
         let (d, a) = (env.observation_space().dim(), env.action_space().dim());
-        // a strut force per corner: two on the half car, four on the full car
-        assert_eq!(a, if id.starts_with("FullCar") { 4 } else { 2 }, "{id}");
         let describe = json_in(dir, &["envs", "--describe", id, "--json"]);
         assert_eq!(text(&describe, "id", id), id);
+        // the full car acts at its four corners, the half car on its two sides
+        let actions: Vec<&str> = describe["action"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{id}: no action names"))
+            .iter()
+            .map(|n| n.as_str().unwrap())
+            .collect();
+        let corners = ["front left", "front right", "rear left", "rear right"];
+        if id.starts_with("FullCar") {
+            assert_eq!(actions.len(), 4, "{id}: {actions:?}");
+            for (name, corner) in actions.iter().zip(corners) {
+                assert!(name.starts_with(corner), "{id}: {actions:?}");
+            }
+        } else {
+            assert!(
+                actions
+                    .iter()
+                    .all(|n| !n.contains("front") && !n.contains("rear")),
+                "{id}: {actions:?}"
+            );
+        }
         for (names, space, dim) in [
             ("observation", "observation_space", d),
             ("action", "action_space", a),

@@ -28,7 +28,7 @@ fn hisrl_json(cwd: &Path, args: &[&str]) -> Value {
 
 /// The short PPO run on the passive car: 2 envs × 32 steps, 2 updates of 1 s episodes, its
 /// validation on 3 roads and its final comparison on 3 test roads.
-const TRAIN: [&str; 24] = [
+const TRAIN: [&str; 23] = [
     "train",
     "--set",
     "name=tiny",
