@@ -14,7 +14,7 @@ mod lqr_full_car;
 mod optimal;
 
 use crate::corners::PerCorner;
-use crate::env::{HalfCarEnv, ObservationMode};
+use crate::env::{CarKind, HalfCarEnv, Quantity};
 use crate::physics::Simulator;
 
 /// A controller or study built on the roll-plane half car, asked of an environment running the
@@ -42,7 +42,8 @@ pub(crate) fn half_car<'a>(
 /// What a controller may read besides the observation: the true plant (oracles only).
 #[derive(Clone, Copy, Debug)]
 pub struct PlantView<'a> {
-    /// The simulator state (layout of `HalfCarModel::layout`).
+    /// The plant's state vector ([`crate::env::Plant::state`]: the half car's or the full
+    /// car's layout).
     pub state: &'a [f64],
     /// Road heights under the wheels [m], per corner (half car `[l, r]`, full car
     /// `[fl, fr, rl, rr]`); empty when not given (learned controllers do not read it; an
@@ -65,60 +66,78 @@ pub trait Controller: Send {
 }
 
 /// Body-corner and wheel absolute vertical velocities `(ż_i, ẋ_ui)` [m/s] from an
-/// observation of `env`'s layout, per corner.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum CornerVelocities {
-    /// The half car: its observation mode and half tracks `[left, right]` [m].
-    Half {
-        mode: ObservationMode,
-        half_track: [f64; 2],
-    },
-    /// The full car (sensors observation): corner positions `(x_i, y_i)` [m] from the centre
-    /// of gravity, x forward, y right.
-    Full { positions: [(f64, f64); 4] },
+/// observation, per corner, read at the entries the env's [`ObservationLayout`] gives:
+/// `ż_i = ż + y_i θ̇ [+ x_i φ̇]` (roll + right side up, the full car's pitch + nose up) and the
+/// wheel's either observed (the full state) or the corner's plus the strut's compression
+/// rate.
+#[derive(Clone, Debug)]
+pub(crate) struct CornerVelocities {
+    /// Entries of ż and θ̇.
+    heave_rate: usize,
+    roll_rate: usize,
+    /// Entry of φ̇ (the full car).
+    pitch_rate: Option<usize>,
+    /// Corner positions `(x_i, y_i)` [m] from the centre of gravity, x forward, y right.
+    positions: PerCorner<(f64, f64)>,
+    /// Entries of each wheel's velocity: the strut's compression rate ṡ_i, added to the
+    /// body corner's (`relative`), or ẋ_ui itself.
+    wheel: PerCorner<usize>,
+    relative: bool,
 }
 
 impl CornerVelocities {
+    /// The reader of `env`'s observation layout.
     pub fn new(env: &HalfCarEnv) -> Self {
-        if let Some(full) = env.plant().full_car() {
-            return Self::Full {
-                positions: full.model().vehicle().corner_positions(),
+        let layout = env.observation_layout();
+        let at = |q: Quantity, corner: Option<usize>| {
+            layout.find(q, corner).map(|(i, _)| i).unwrap_or_else(|| {
+                unreachable!("every layout observes {q:?} at {corner:?}")
+            })
+        };
+        let positions: Vec<(f64, f64)> = match env.plant().full_car() {
+            Some(full) => full.model().vehicle().corner_positions().to_vec(),
+            None => {
+                let [ll, lr] = env.plant().half_tracks();
+                vec![(0.0, -ll), (0.0, lr)]
+            }
+        };
+        // the full state observes the wheels, the sensors their struts
+        let relative = layout.find(Quantity::WheelRate, Some(0)).is_none();
+        let mut wheel = PerCorner::zeros(positions.len());
+        for (c, w) in wheel.iter_mut().enumerate() {
+            let q = if relative {
+                Quantity::TravelRate
+            } else {
+                Quantity::WheelRate
             };
+            *w = at(q, Some(c));
         }
-        let [ll, lr] = env.plant().half_tracks();
-        Self::Half {
-            mode: env.config().observation.mode,
-            half_track: [ll, lr],
+        Self {
+            heave_rate: at(Quantity::HeaveRate, None),
+            roll_rate: at(Quantity::RollRate, None),
+            pitch_rate: (env.kind() == CarKind::FullCar).then(|| at(Quantity::PitchRate, None)),
+            positions: PerCorner::from_slice(&positions),
+            wheel,
+            relative,
         }
     }
 
     /// `(body, wheel)`: half car `[l, r]`, full car `[fl, fr, rl, rr]`.
     pub fn read(&self, obs: &[f32]) -> (PerCorner<f64>, PerCorner<f64>) {
         let o = |i: usize| f64::from(obs[i]);
-        match *self {
-            Self::Half { mode, half_track } => {
-                let [ll, lr] = half_track;
-                let (body, wheel) = match mode {
-                    ObservationMode::Sensors => {
-                        let body = [o(2) - ll * o(3), o(2) + lr * o(3)];
-                        (body, [body[0] + o(5), body[1] + o(9)])
-                    }
-                    ObservationMode::FullState => {
-                        ([o(4) - ll * o(5), o(4) + lr * o(5)], [o(6), o(7)])
-                    }
-                };
-                (PerCorner::from_slice(&body), PerCorner::from_slice(&wheel))
+        let n = self.positions.len();
+        let (mut body, mut wheel) = (PerCorner::zeros(n), PerCorner::zeros(n));
+        for (i, &(x, y)) in self.positions.iter().enumerate() {
+            body[i] = o(self.heave_rate) + y * o(self.roll_rate);
+            if let Some(p) = self.pitch_rate {
+                body[i] += x * o(p);
             }
-            Self::Full { positions } => {
-                // ż_i = ż + y_i θ̇ + x_i φ̇ (roll + right side up, pitch + nose up); the wheel's
-                // is the corner's plus the strut's compression rate
-                let (mut body, mut wheel) = (PerCorner::zeros(4), PerCorner::zeros(4));
-                for (i, (x, y)) in positions.iter().enumerate() {
-                    body[i] = o(3) + y * o(4) + x * o(5);
-                    wheel[i] = body[i] + o(8 + 4 * i + 1);
-                }
-                (body, wheel)
-            }
+            wheel[i] = if self.relative {
+                body[i] + o(self.wheel[i])
+            } else {
+                o(self.wheel[i])
+            };
         }
+        (body, wheel)
     }
 }

@@ -2,6 +2,7 @@
 //! road and its per-episode randomisation, observations, actions, reward weights, episode end.
 use serde::{Deserialize, Serialize};
 
+use super::plant::CarKind;
 use crate::error::{non_negative, positive, ConfigError};
 use crate::limits::{
     positive_at_most, within, BUMP_HEIGHT_RANGE, BUMP_LENGTH, BUMP_LENGTH_RANGE, CONTROL_DT,
@@ -472,7 +473,36 @@ fn validate_random_bumps(b: &RandomBumps) -> Result<(), ConfigError> {
 }
 
 impl EnvConfig {
-    /// Checks every field; the error names the first bad one.
+    /// [`EnvConfig::validate`], then what the car `car` does not have, refused by name: the
+    /// full car has no full-state observation, sensor noise or randomised plant yet.
+    pub fn validate_for(&self, car: CarKind) -> Result<(), ConfigError> {
+        self.validate()?;
+        if car != CarKind::FullCar {
+            return Ok(());
+        }
+        let refuse = |field: &str, needs: &'static str| ConfigError::Needs {
+            field: field.into(),
+            needs,
+        };
+        if self.observation.mode != ObservationMode::Sensors {
+            return Err(refuse(
+                "observation.mode = \"full_state\"",
+                "the half car (the full car has the sensors observation only)",
+            ));
+        }
+        if self.observation.noise.is_some() {
+            return Err(refuse(
+                "observation.noise",
+                "the half car (the full car has no sensor-noise model yet)",
+            ));
+        }
+        if self.randomize.as_ref().is_some_and(|d| d.changes_plant()) {
+            return Err(super::randomize::full_car_plant_randomization());
+        }
+        Ok(())
+    }
+
+    /// Checks every field whatever the car; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let r = &self.road;
         if r.kind == RoadKind::Road && r.classes.is_empty() {

@@ -1,15 +1,16 @@
 //! The left–right mirror image of an environment's observation and action vectors: signed
-//! permutations read off the entry names, for policies that act the same on a car and its
+//! permutations read off the observation layout, for policies that act the same on a car and its
 //! mirror image (a symmetric state then gets a symmetric action: no roll moment at rest).
 //!
 //! Mirroring the car about its longitudinal vertical plane swaps left and right and negates
-//! every roll-signed quantity: `y_i = s_i x_{π(i)}` with `π` swapping each `left` entry with the
-//! `right` entry of the same name and `s_i = −1` for roll angles, rates and accelerations, the
+//! every roll-signed quantity: `y_i = s_i x_{π(i)}` with `π` swapping each left entry with the
+//! right entry of the same group and quantity and `s_i = −1` for roll angles, rates and accelerations, the
 //! lateral acceleration and its rate, and the left−right travel difference. Active forces swap
 //! sides and keep their sign (both push the body up from the wheel).
 use serde::{Deserialize, Serialize};
 
 use super::config::ActionMode;
+use super::observation_layout::ObservationLayout;
 use crate::error::ConfigError;
 
 /// A signed permutation `y_i = sign_i · x_{source_i}` that is its own inverse.
@@ -84,49 +85,16 @@ pub struct Mirror {
     pub action: SignedPermutation,
 }
 
-/// Words of an observation name that make it roll-signed (negated in the mirror).
-const ROLL_SIGNED: [&str; 3] = ["roll", "a_y", "difference"];
-
-/// The mirror of the observation entries `names`: `left` ↔ `right` by name, roll-signed ones
-/// negated in place; `None` names the entry without a partner.
-fn observation_mirror(names: &[String]) -> Result<SignedPermutation, String> {
-    let mut source = Vec::with_capacity(names.len());
-    let mut sign = Vec::with_capacity(names.len());
-    for name in names {
-        let partner = if name.contains("left") {
-            name.replace("left", "right")
-        } else if name.contains("right") {
-            name.replace("right", "left")
-        } else {
-            name.clone()
-        };
-        let s = names
-            .iter()
-            .position(|n| *n == partner)
-            .ok_or_else(|| format!("observation {name:?} has no mirror entry {partner:?}"))?;
-        let negated = ROLL_SIGNED.iter().any(|w| name.contains(w));
-        if negated && s != source.len() {
-            return Err(format!(
-                "observation {name:?} is both sided and roll-signed"
-            ));
-        }
-        source.push(s);
-        sign.push(if negated { -1.0 } else { 1.0 });
-    }
-    Ok(SignedPermutation { source, sign })
-}
-
-/// The mirror of an environment with observation entries `names`, actions of `mode`, half
-/// tracks `half_tracks` [m] (left, right) and `corners` struts (their forces in corner order,
-/// left at the even indices); `env` names it in the error. Semi-active
-/// valve openings have no mirror map (their valves' sides are the layout's), and a car whose
-/// half tracks differ has no mirror image.
+/// The mirror of an environment with observation layout `layout`, actions of `mode` and half
+/// tracks `half_tracks` [m] (left, right); `env` names it in the error. Each entry is read
+/// from its layout's mirror partner with its sign, and each strut's force from its partner's
+/// (left at the even corners). Semi-active valve openings have no mirror map (their valves'
+/// sides are the layout's), and a car whose half tracks differ has no mirror image.
 pub fn mirror_of(
     env: &str,
-    names: &[String],
+    layout: &ObservationLayout,
     mode: ActionMode,
     half_tracks: [f64; 2],
-    corners: usize,
 ) -> Result<Mirror, ConfigError> {
     let refuse = |reason: String| ConfigError::NoMirror {
         env: env.into(),
@@ -138,6 +106,7 @@ pub fn mirror_of(
             half_tracks[0], half_tracks[1]
         )));
     }
+    let corners = layout.car().corners();
     let action = match mode {
         ActionMode::Active => SignedPermutation {
             source: (0..corners).map(|i| i ^ 1).collect(),
@@ -150,8 +119,12 @@ pub fn mirror_of(
             ))
         }
     };
+    let entries = layout.entries();
     Ok(Mirror {
-        observation: observation_mirror(names).map_err(refuse)?,
+        observation: SignedPermutation {
+            source: entries.iter().map(|e| e.mirror).collect(),
+            sign: entries.iter().map(|e| e.mirror_sign).collect(),
+        },
         action,
     })
 }
@@ -159,19 +132,17 @@ pub fn mirror_of(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::{env_config, observation_names};
+    use crate::env::{env_config, CarKind};
 
-    fn mirror_for(id: &str, set: &[&str]) -> Mirror {
+    fn layout_for(id: &str, set: &[&str]) -> (ObservationLayout, ActionMode) {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let cfg = env_config(id, &set).expect("env");
-        mirror_of(
-            id,
-            &observation_names(&cfg, 2),
-            cfg.action.mode,
-            [1.0, 1.0],
-            2,
-        )
-        .expect("mirror")
+        (ObservationLayout::new(&cfg, CarKind::HalfCar), cfg.action.mode)
+    }
+
+    fn mirror_for(id: &str, set: &[&str]) -> Mirror {
+        let (layout, mode) = layout_for(id, set);
+        mirror_of(id, &layout, mode, [1.0, 1.0]).expect("mirror")
     }
 
     #[test]
@@ -210,14 +181,11 @@ mod tests {
 
     #[test]
     fn an_asymmetric_car_or_valve_actions_have_no_mirror() {
-        let names = vec!["body: heave acc /10 [m/s2]".to_string()];
-        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 0.9], 2).unwrap_err();
+        let (layout, _) = layout_for("HisClassic-Active-v0", &[]);
+        let e = mirror_of("X", &layout, ActionMode::Active, [1.0, 0.9]).unwrap_err();
         assert!(e.to_string().contains("half tracks"), "{e}");
-        let e = mirror_of("X", &names, ActionMode::SemiActive, [1.0, 1.0], 2).unwrap_err();
+        let e = mirror_of("X", &layout, ActionMode::SemiActive, [1.0, 1.0]).unwrap_err();
         assert!(e.to_string().contains("semi-active"), "{e}");
-        let names = vec!["left: travel".to_string()];
-        let e = mirror_of("X", &names, ActionMode::Active, [1.0, 1.0], 2).unwrap_err();
-        assert!(e.to_string().contains("no mirror entry"), "{e}");
     }
 
     #[test]

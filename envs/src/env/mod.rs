@@ -1,13 +1,18 @@
-//! The Gymnasium-shaped environment: the [`Env`] contract, box spaces, the half-car environment,
-//! the registry of ids, the vectorised environment, wrappers and the environment checker.
+//! The Gymnasium-shaped environment: the [`Env`] contract, box spaces, the suspension
+//! environment (half car or full car) and its observation layout, the registry of ids, the
+//! vectorised environment, wrappers and the environment checker.
 pub use check::{check_env, CheckError};
 pub use config::{
     ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
     ObservationNoise, RandomBumps, RewardConfig, RoadKind, RoadSpec, GYRO_DENSITY,
     TRAVEL_RESOLUTION,
 };
-pub use half_car_env::{observation_names, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
+pub use episode_draw::{EpisodeSpec, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
+pub use observation::OBS_BOUND;
+pub use observation_layout::{
+    Entry, Group, GroupKind, ObservationLayout, Quantity, MPA_PER_PA,
+};
 pub use pinned::PinnedEnv;
 pub use plant::{CarKind, Plant, PlantConfig, K_RY};
 pub use randomize::{
@@ -16,18 +21,25 @@ pub use randomize::{
 };
 pub use registry::{env_config, env_ids, make, parse_with_overrides};
 pub use spaces::BoxSpace;
+pub use suspension_env::{HalfCarEnv, SuspensionEnv};
 pub use vector::VecEnv;
 pub use wrappers::{ClipAction, RunningMeanVar, TimeLimit};
 
+mod actuator;
 mod check;
 mod config;
-mod half_car_env;
+mod episode;
+mod episode_draw;
 mod mirror;
+mod observation;
+mod observation_layout;
 mod pinned;
 mod plant;
 mod randomize;
 mod registry;
+mod reward;
 mod spaces;
+mod suspension_env;
 mod vector;
 mod wrappers;
 
@@ -48,6 +60,23 @@ pub trait Env {
     /// Advances one control step and writes the next observation into `obs`. NaN/inf or a
     /// wrong length is an error with the state untouched.
     fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError>;
+
+    /// The error [`Env::step_into`] would return for `action` now, without stepping
+    /// (`Ok`: it would step): by default a wrong length, then the first NaN/inf entry. A
+    /// batch is checked with it before any of its environments steps.
+    fn check_action(&self, action: &[f32]) -> Result<(), EnvError> {
+        let expected = self.action_space().dim();
+        if action.len() != expected {
+            return Err(EnvError::ActionLength {
+                got: action.len(),
+                expected,
+            });
+        }
+        match action.iter().enumerate().find(|(_, a)| !a.is_finite()) {
+            Some((index, &value)) => Err(EnvError::InvalidAction { index, value }),
+            None => Ok(()),
+        }
+    }
 
     /// [`Env::reset_into`] returning a fresh observation vector.
     fn reset(&mut self, seed: Option<u64>) -> (Vec<f32>, Info) {

@@ -2,7 +2,7 @@
 //! the binary, and `make(id, overrides)` with `key=value` overrides on the preset's fields;
 //! the parse-override-validate pipeline they go through, shared with training configs.
 use super::config::EnvConfig;
-use super::half_car_env::HalfCarEnv;
+use super::suspension_env::SuspensionEnv;
 use crate::error::ConfigError;
 
 /// The registered environments: id and TOML source.
@@ -123,6 +123,6 @@ fn apply_override(table: &mut toml::Table, entry: &str) -> Result<(), ConfigErro
 }
 
 /// Builds the environment `id` with `overrides`.
-pub fn make(id: &str, overrides: &[String]) -> Result<HalfCarEnv, ConfigError> {
-    HalfCarEnv::new(env_config(id, overrides)?)
+pub fn make(id: &str, overrides: &[String]) -> Result<SuspensionEnv, ConfigError> {
+    SuspensionEnv::new(env_config(id, overrides)?)
 }

@@ -1,7 +1,8 @@
 //! `VecEnv`: N environments stepped in batch into preallocated structure-of-arrays buffers,
 //! with next-step autoreset (Gymnasium 1.x / EnvPool): the step after an episode ends resets
 //! that environment and returns its first observation with reward 0. Environment i is seeded
-//! `seed + i`; each owns its streams, so results do not depend on the thread count.
+//! `seed + i`; each owns its streams, so results do not depend on the thread count. A step is
+//! all or nothing: the whole action batch is checked before any environment steps.
 //!
 //! Parallelism: the environments are split into contiguous blocks, one per thread; the first
 //! block is stepped on the caller's thread, each other block lives on a persistent worker
@@ -60,6 +61,20 @@ impl<E: Env> Block<E> {
             command: Command::Step,
             result: Ok(()),
         }
+    }
+
+    /// The first of the block's environments that would reject its row of `actions` (the
+    /// block's rows, `[k × act_dim]`) on the next step; those due for their autoreset ignore
+    /// their action.
+    fn check_actions(&self, actions: &[f32], act_dim: usize) -> Result<(), (usize, EnvError)> {
+        for (j, env) in self.envs.iter().enumerate() {
+            if self.needs_reset[j] {
+                continue;
+            }
+            env.check_action(&actions[j * act_dim..(j + 1) * act_dim])
+                .map_err(|e| (self.first + j, e))?;
+        }
+        Ok(())
     }
 
     /// Runs the pending command on every environment of the block.
@@ -359,6 +374,10 @@ impl<E: Env + Send + 'static> VecEnv<E> {
 
     /// Steps every environment with its row of `actions` (`[n × act_dim]`); an environment
     /// whose episode ended on the previous step is reset instead (reward 0).
+    ///
+    /// All or nothing: the whole batch is checked first ([`Env::check_action`]), and a
+    /// rejected one (the first offending environment's index and error) leaves every
+    /// environment and buffer as it was, whatever the thread count.
     pub fn step(&mut self, actions: &[f32]) -> Result<(), (usize, EnvError)> {
         if actions.len() != self.n * self.act_dim {
             return Err((
@@ -369,7 +388,22 @@ impl<E: Env + Send + 'static> VecEnv<E> {
                 },
             ));
         }
+        self.check_actions(actions)?;
         self.dispatch(Command::Step, actions, None)
+    }
+
+    /// The first environment that would reject its row of `actions`, in index order (the
+    /// workers are idle between commands: their blocks are read under their locks).
+    fn check_actions(&self, actions: &[f32]) -> Result<(), (usize, EnvError)> {
+        let a = self.act_dim;
+        let rows = |b: &Block<E>| &actions[b.first * a..(b.first + b.envs.len()) * a];
+        self.local.check_actions(rows(&self.local), a)?;
+        for ch in &self.remote {
+            if let Ok(b) = ch.block.lock() {
+                b.check_actions(rows(&b), a)?;
+            }
+        }
+        Ok(())
     }
 }
 

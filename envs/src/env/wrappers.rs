@@ -41,6 +41,9 @@ impl<E: Env> Env for TimeLimit<E> {
         self.steps = 0;
         self.env.reset_into(seed, obs)
     }
+    fn check_action(&self, action: &[f32]) -> Result<(), EnvError> {
+        self.env.check_action(action)
+    }
     fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError> {
         let mut t = self.env.step_into(action, obs)?;
         self.steps += 1;
@@ -80,19 +83,31 @@ impl<E: Env> Env for ClipAction<E> {
     fn reset_into(&mut self, seed: Option<u64>, obs: &mut [f32]) -> Info {
         self.env.reset_into(seed, obs)
     }
+    fn check_action(&self, action: &[f32]) -> Result<(), EnvError> {
+        if action.len() != self.buf.len() {
+            return self.env.check_action(action);
+        }
+        let mut clipped = self.buf.clone();
+        clip_into(self.env.action_space(), action, &mut clipped);
+        self.env.check_action(&clipped)
+    }
     fn step_into(&mut self, action: &[f32], obs: &mut [f32]) -> Result<Transition, EnvError> {
         if action.len() != self.buf.len() {
             return self.env.step_into(action, obs);
         }
-        let space = self.env.action_space();
-        for (i, a) in action.iter().enumerate() {
-            self.buf[i] = if a.is_nan() {
-                *a
-            } else {
-                a.clamp(space.low[i], space.high[i])
-            };
-        }
+        clip_into(self.env.action_space(), action, &mut self.buf);
         self.env.step_into(&self.buf, obs)
+    }
+}
+
+/// `out_i = clamp(a_i, low_i, high_i)`, NaN kept (for the wrapped env to refuse).
+fn clip_into(space: &BoxSpace, action: &[f32], out: &mut [f32]) {
+    for (i, a) in action.iter().enumerate() {
+        out[i] = if a.is_nan() {
+            *a
+        } else {
+            a.clamp(space.low[i], space.high[i])
+        };
     }
 }
 

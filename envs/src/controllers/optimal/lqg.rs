@@ -19,7 +19,7 @@ use nalgebra::DMatrix;
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
 use crate::controllers::{half_car, Controller, HalfCarOnly, PlantView};
-use crate::env::{HalfCarEnv, ObservationMode};
+use crate::env::{GroupKind, HalfCarEnv, ObservationMode, Quantity, MPA_PER_PA};
 
 /// Sensor noise of the observation entries, per sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -168,7 +168,7 @@ fn observation_model(
     let pressure = |node: usize| {
         let mut r = vec![0.0; m];
         for k in 0..n {
-            r[k] = lin.pressure[(node, k)] * 1e-6;
+            r[k] = lin.pressure[(node, k)] * MPA_PER_PA;
         }
         r
     };
@@ -179,82 +179,112 @@ fn observation_model(
         }
         r
     };
+    // the entries and their gains 1/scale from the layout; the rows in this order
+    let layout = env.observation_layout();
+    let at = |q: Quantity, corner: Option<usize>| {
+        layout
+            .find(q, corner)
+            .map(|(i, e)| (i, e.scale, e.gain()))
+            .unwrap_or_else(|| unreachable!("the half car's layout observes {q:?} at {corner:?}"))
+    };
     match env.config().observation.mode {
         ObservationMode::Sensors => {
-            for (entry, row, s) in [
-                (0, nq, sigma_acc),
-                (1, nq + 1, std::f64::consts::SQRT_2 * sigma_acc / track),
+            for (q, row, s) in [
+                (Quantity::HeaveAcc, nq, sigma_acc),
+                (
+                    Quantity::RollAcc,
+                    nq + 1,
+                    std::f64::consts::SQRT_2 * sigma_acc / track,
+                ),
             ] {
+                let (entry, scale, _) = at(q, None);
                 let mut c = vec![0.0; m];
                 for (k, v) in cont.a.row(row).iter().enumerate() {
-                    c[k] = v / 10.0;
+                    c[k] = v / scale;
                 }
-                let d = [cont.b[(row, 0)] / 10.0, cont.b[(row, 1)] / 10.0];
-                push(entry, c, d, s / 10.0);
+                let d = [cont.b[(row, 0)] / scale, cont.b[(row, 1)] / scale];
+                push(entry, c, d, s / scale);
             }
-            push(2, unit(nq, 1.0), [0.0; 2], noise.heave_rate);
-            push(3, unit(nq + 1, 1.0), [0.0; 2], white(noise.gyro_density));
+            let (entry, _, gain) = at(Quantity::HeaveRate, None);
+            push(entry, unit(nq, gain), [0.0; 2], noise.heave_rate);
+            let (entry, _, gain) = at(Quantity::RollRate, None);
+            push(entry, unit(nq + 1, gain), [0.0; 2], white(noise.gyro_density));
             for i in 0..2 {
-                let base = 4 + 4 * i;
-                push(base, strut(i, 0, 10.0), [0.0; 2], noise.travel * 10.0);
-                push(base + 1, strut(i, nq, 1.0), [0.0; 2], noise.travel_rate);
+                let (entry, _, gain) = at(Quantity::Travel, Some(i));
+                push(entry, strut(i, 0, gain), [0.0; 2], noise.travel * gain);
+                let (entry, _, gain) = at(Quantity::TravelRate, Some(i));
+                push(entry, strut(i, nq, gain), [0.0; 2], noise.travel_rate);
                 if let Some(nodes) = nodes {
-                    for k in 0..2 {
+                    for (k, q) in [Quantity::LowerChamberDp, Quantity::UpperChamberDp]
+                        .into_iter()
+                        .enumerate()
+                    {
+                        let (entry, _, _) = at(q, Some(i));
                         push(
-                            base + 2 + k,
+                            entry,
                             pressure(nodes[2 * i + k]),
                             [0.0; 2],
-                            noise.pressure * 1e-6,
+                            noise.pressure * MPA_PER_PA,
                         );
                     }
                 }
             }
         }
         ObservationMode::FullState => {
-            for k in 0..4 {
-                push(k, unit(k, 10.0), [0.0; 2], noise.travel * 10.0);
-                push(4 + k, unit(nq + k, 1.0), [0.0; 2], noise.travel_rate);
+            // positions and velocities of body heave, roll and each wheel, pairwise
+            let coordinates = [
+                (Quantity::Heave, Quantity::HeaveRate, None),
+                (Quantity::Roll, Quantity::RollRate, None),
+                (Quantity::WheelHeave, Quantity::WheelRate, Some(0)),
+                (Quantity::WheelHeave, Quantity::WheelRate, Some(1)),
+            ];
+            for (k, (position, rate, corner)) in coordinates.into_iter().enumerate() {
+                let (entry, _, gain) = at(position, corner);
+                push(entry, unit(k, gain), [0.0; 2], noise.travel * gain);
+                let (entry, _, gain) = at(rate, corner);
+                push(entry, unit(nq + k, gain), [0.0; 2], noise.travel_rate);
             }
             for t in 0..2 {
+                let (entry, _, gain) = at(Quantity::RoadHeight { ahead: 0.0 }, Some(t));
                 push(
-                    8 + t,
-                    road_row(&design.road.height, t, 10.0),
+                    entry,
+                    road_row(&design.road.height, t, gain),
                     [0.0; 2],
-                    noise.travel * 10.0,
+                    noise.travel * gain,
                 );
+                let (entry, _, gain) = at(Quantity::RoadRate, Some(t));
                 push(
-                    10 + t,
-                    road_row(&design.road.rate, t, 1.0),
+                    entry,
+                    road_row(&design.road.rate, t, gain),
                     [0.0; 2],
                     noise.travel_rate,
                 );
             }
             if let Some(nodes) = nodes {
                 for (k, node) in nodes.iter().enumerate() {
-                    push(12 + k, pressure(*node), [0.0; 2], noise.pressure * 1e-6);
+                    let q = [Quantity::LowerChamberDp, Quantity::UpperChamberDp][k % 2];
+                    let (entry, _, _) = at(q, Some(k / 2));
+                    push(entry, pressure(*node), [0.0; 2], noise.pressure * MPA_PER_PA);
                 }
             }
         }
     }
     let cfg = env.config();
     if let (true, Some(l)) = (cfg.observation.lateral, design.blocks.lateral) {
-        // the lateral group follows the base layout: a_y /10, its rate /10, θ /0.1, s_l − s_r /0.2
-        let base = match cfg.observation.mode {
-            ObservationMode::Sensors => 12,
-            ObservationMode::FullState => 16,
-        };
-        push(base, unit(l, 0.1), [0.0; 2], sigma_acc / 10.0);
-        push(
-            base + 2,
-            unit(1, 10.0),
-            [0.0; 2],
-            noise.travel * 10.0 / track,
-        );
-        let mut diff = strut(0, 0, 5.0);
-        for (k, v) in strut(1, 0, 5.0).iter().enumerate() {
+        // the lateral group's a_y, θ and s_l − s_r (its a_y rate left out)
+        let (entry, scale, gain) = at(Quantity::LateralAcc, None);
+        push(entry, unit(l, gain), [0.0; 2], sigma_acc / scale);
+        let (entry, gain) = layout
+            .find_in(GroupKind::Lateral, Quantity::Roll, None)
+            .map(|(i, e)| (i, e.gain()))
+            .unwrap_or_else(|| unreachable!("the lateral group observes θ"));
+        push(entry, unit(1, gain), [0.0; 2], noise.travel * gain / track);
+        let (entry, _, gain) = at(Quantity::TravelDifference, None);
+        let mut diff = strut(0, 0, gain);
+        for (k, v) in strut(1, 0, gain).iter().enumerate() {
             diff[k] -= v;
         }
-        push(base + 3, diff, [0.0; 2], noise.travel * 5.0);
+        push(entry, diff, [0.0; 2], noise.travel * gain);
     }
     let p = c_rows.len();
     let measurement = Measurement {
