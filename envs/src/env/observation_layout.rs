@@ -424,15 +424,14 @@ impl Builder {
         for (i, &(g, q, corner)) in self.entries.iter().enumerate() {
             let group = &self.groups[g];
             let scale = scale_of(q, max_force);
-            // left and right swap within the group (left at the even corners)
-            let mirror = match corner {
-                Some(c) => self
-                    .entries
-                    .iter()
-                    .position(|&(g2, q2, c2)| g2 == g && q2 == q && c2 == Some(c ^ 1))
-                    .unwrap_or(i),
-                None => i,
+            // left and right swap (left at the even corners): within the group, or a corner
+            // group's entry with the mirrored corner group's
+            let partner = |&(g2, q2, c2): &(usize, Quantity, Option<usize>)| {
+                let other = &self.groups[g2];
+                let same_group = g2 == g || (group.corner.is_some() && other.kind == group.kind);
+                same_group && q2 == q && c2.is_some() && c2 == corner.map(|c| c ^ 1)
             };
+            let mirror = self.entries.iter().position(partner).unwrap_or(i);
             entries.push(Entry {
                 group: g,
                 corner,
