@@ -2,14 +2,14 @@
 //! the domain randomisation of training episodes (`[randomize]`): each does what its
 //! documentation states, exactly, and changes nothing when it is off.
 use hisrl_envs::env::{
-    make, mirror_of, observation_names, Env, EpisodeSpec, HalfCarEnv, GYRO_DENSITY,
-    TRAINING_SEED_BIT, TRAVEL_RESOLUTION,
+    make, mirror_of, Env, EpisodeSpec, SuspensionEnv, GYRO_DENSITY, TRAINING_SEED_BIT,
+    TRAVEL_RESOLUTION,
 };
 use hisrl_envs::roads::Iso8608Class;
 
 const ID: &str = "HisClassic-Active-v0";
 
-fn env(set: &[&str]) -> HalfCarEnv {
+fn env(set: &[&str]) -> SuspensionEnv {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     make(ID, &set).unwrap()
 }
@@ -66,7 +66,7 @@ fn the_actuator_group_observes_the_acting_force_and_the_last_command() {
         "observation.actuator=true",
     ];
     let mut e = env(&set);
-    let names = observation_names(e.config(), 2);
+    let names = e.observation_names().to_vec();
     let at = names
         .iter()
         .position(|n| n.starts_with("actuator:"))
@@ -81,9 +81,9 @@ fn the_actuator_group_observes_the_acting_force_and_the_last_command() {
         assert_eq!(&s.obs[at..at + 2], f);
         assert_eq!(&s.obs[at + 2..], a);
     }
-    // the group mirrors by its names: left and right swap, no sign changes
+    // the group mirrors by its layout: left and right swap, no sign changes
     let cfg = e.config();
-    let m = mirror_of(ID, &names, cfg.action.mode, [0.75, 0.75], 2).unwrap();
+    let m = mirror_of(ID, e.observation_layout(), cfg.action.mode, [0.75, 0.75]).unwrap();
     assert_eq!(m.observation.source[at..], [at + 1, at, at + 3, at + 2]);
     assert!(m.observation.sign[at..].iter().all(|s| *s == 1.0));
 }

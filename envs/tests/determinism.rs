@@ -1,9 +1,9 @@
 //! Same seed ⇒ identical bits (across runs and across 1 vs 2 threads in `VecEnv`); another
 //! seed differs; observations stay in bounds.
-use hisrl_envs::env::{make, HalfCarEnv, VecEnv};
+use hisrl_envs::env::{make, SuspensionEnv, VecEnv};
 
 fn run_vec(threads: usize, seed: u64) -> (Vec<u32>, Vec<u64>) {
-    let envs: Vec<HalfCarEnv> = (0..4)
+    let envs: Vec<SuspensionEnv> = (0..4)
         .map(|_| make("HisPaper-Active-v0", &["episode.seconds=0.5".to_string()]).unwrap())
         .collect();
     let mut v = VecEnv::new(envs, threads).unwrap();
@@ -36,7 +36,7 @@ fn vec_env_is_bit_identical_across_thread_counts_and_runs() {
 fn vec_env_autoresets_on_the_step_after_an_episode_ends() {
     use hisrl_envs::env::Env;
     let set = ["episode.seconds=0.05".to_string()];
-    let envs: Vec<HalfCarEnv> = (0..2)
+    let envs: Vec<SuspensionEnv> = (0..2)
         .map(|_| make("Passive-Active-v0", &set).unwrap())
         .collect();
     let mut v = VecEnv::new(envs, 2).unwrap();
@@ -73,7 +73,7 @@ fn vec_env_autoresets_on_the_step_after_an_episode_ends() {
 fn a_masked_reset_resets_only_the_masked_envs_and_can_continue_their_streams() {
     use hisrl_envs::env::{Env, EnvError};
     let set = ["episode.seconds=0.05".to_string()];
-    let envs: Vec<HalfCarEnv> = (0..3)
+    let envs: Vec<SuspensionEnv> = (0..3)
         .map(|_| make("Passive-Active-v0", &set).unwrap())
         .collect();
     let mut v = VecEnv::new(envs, 2).unwrap();

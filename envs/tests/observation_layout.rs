@@ -13,8 +13,16 @@ use hisrl_envs::env::{
 fn variants(id: &str) -> Vec<Vec<String>> {
     let sets: [&[&str]; 6] = [
         &[],
-        &["observation.lateral=true", "road.kind=\"cornering\"", "road.bump_time=0.0"],
-        &["observation.actuator=true", "action.latency_steps=1", "action.lag=0.01"],
+        &[
+            "observation.lateral=true",
+            "road.kind=\"cornering\"",
+            "road.bump_time=0.0",
+        ],
+        &[
+            "observation.actuator=true",
+            "action.latency_steps=1",
+            "action.lag=0.01",
+        ],
         &["observation.preview=[1.0, 2.5]"],
         &["observation.mode=\"full_state\""],
         &[
@@ -55,7 +63,10 @@ fn the_names_are_those_of_the_old_hand_written_list() {
             legacy_names(&cfg, env.corners()),
             "{id} {set:?}"
         );
-        assert_eq!(env.observation_layout().len(), env.observation_space().dim());
+        assert_eq!(
+            env.observation_layout().len(),
+            env.observation_space().dim()
+        );
     }
 }
 
@@ -65,11 +76,19 @@ fn the_mirror_is_the_one_the_old_name_matching_gave() {
     for (id, set, cfg) in cases() {
         let env = SuspensionEnv::new(cfg).unwrap();
         let Ok(m) = env.mirror() else {
-            assert_eq!(env.config().action.mode, ActionMode::SemiActive, "{id} {set:?}");
+            assert_eq!(
+                env.config().action.mode,
+                ActionMode::SemiActive,
+                "{id} {set:?}"
+            );
             continue;
         };
         let names: Vec<String> = env.observation_names().to_vec();
-        assert_eq!(m.observation, legacy_mirror(&names).unwrap(), "{id} {set:?}");
+        assert_eq!(
+            m.observation,
+            legacy_mirror(&names).unwrap(),
+            "{id} {set:?}"
+        );
         checked += 1;
     }
     assert!(checked > 10, "{checked} mirrors");
@@ -145,7 +164,8 @@ fn every_written_entry_is_its_quantity_over_its_scale() {
     let mut checked = 0usize;
     for (id, set, cfg) in cases() {
         let mut env = SuspensionEnv::new(cfg.clone()).unwrap();
-        let noise = cfg.observation.noise.is_some() && cfg.observation.mode == ObservationMode::Sensors;
+        let noise =
+            cfg.observation.noise.is_some() && cfg.observation.mode == ObservationMode::Sensors;
         let fmax = cfg.action.max_force;
         let n = env.action_space().dim();
         let (mut obs, _) = env.reset(Some(7));
@@ -285,7 +305,6 @@ fn legacy_names(cfg: &EnvConfig, corners: usize) -> Vec<String> {
     names
 }
 
-
 /// Words of an observation name that make it roll-signed (negated in the mirror).
 const ROLL_SIGNED: [&str; 3] = ["roll", "a_y", "difference"];
 
@@ -317,4 +336,3 @@ fn legacy_mirror(names: &[String]) -> Result<SignedPermutation, String> {
     }
     Ok(SignedPermutation { source, sign })
 }
-

@@ -1,13 +1,13 @@
 //! `VecEnv::step` used to half-apply a rejected batch: when env j got a non-finite action, the
 //! envs before it in its block had already stepped, so which envs advanced depended on the
 //! thread count. A rejected batch now leaves every env and buffer as it was.
-use hisrl_envs::env::{make, EnvError, HalfCarEnv, VecEnv};
+use hisrl_envs::env::{make, EnvError, SuspensionEnv, VecEnv};
 
 const N: usize = 4;
 
-fn vec_env(threads: usize, seconds: &str) -> VecEnv<HalfCarEnv> {
+fn vec_env(threads: usize, seconds: &str) -> VecEnv<SuspensionEnv> {
     let set = [format!("episode.seconds={seconds}")];
-    let envs: Vec<HalfCarEnv> = (0..N)
+    let envs: Vec<SuspensionEnv> = (0..N)
         .map(|_| make("HisPaper-Active-v0", &set).unwrap())
         .collect();
     let mut v = VecEnv::new(envs, threads).unwrap();
@@ -15,14 +15,14 @@ fn vec_env(threads: usize, seconds: &str) -> VecEnv<HalfCarEnv> {
     v
 }
 
-fn actions(v: &VecEnv<HalfCarEnv>, k: usize) -> Vec<f32> {
+fn actions(v: &VecEnv<SuspensionEnv>, k: usize) -> Vec<f32> {
     (0..v.len() * v.act_dim())
         .map(|i| ((k * 5 + i * 3) % 9) as f32 / 4.0 - 1.0)
         .collect()
 }
 
 /// Every buffer of the batch, as bits.
-fn buffers(v: &VecEnv<HalfCarEnv>) -> (Vec<u32>, Vec<u64>, Vec<bool>, Vec<bool>) {
+fn buffers(v: &VecEnv<SuspensionEnv>) -> (Vec<u32>, Vec<u64>, Vec<bool>, Vec<bool>) {
     (
         v.obs.iter().map(|x| x.to_bits()).collect(),
         v.rewards.iter().map(|x| x.to_bits()).collect(),
@@ -57,7 +57,10 @@ fn a_rejected_batch_steps_no_env_on_one_or_two_threads() {
             ),
             "{threads} threads"
         );
-        assert!(buffers(&tried) == before, "{threads} threads: a buffer changed");
+        assert!(
+            buffers(&tried) == before,
+            "{threads} threads: a buffer changed"
+        );
         // and the envs themselves did not advance: the next steps are those of a batch that
         // never saw the rejected one
         for k in 5..8 {

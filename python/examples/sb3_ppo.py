@@ -1,6 +1,6 @@
 """Stable-Baselines3 PPO on hisrl's native vector env, then a comparison on test roads.
 
-Runs SB3's own env checker on ``hisrl.HalfCarEnv``, trains PPO (MLP policy) on
+Runs SB3's own env checker on ``hisrl.SuspensionEnv``, trains PPO (MLP policy) on
 ``hisrl.sb3.VecEnv`` with ``VecMonitor`` and ``VecNormalize``, and evaluates the
 deterministic policy against the uncontrolled car (zero force) on the test roads
 (``hisrl.TEST_SEEDS``, never used for training or tuning), with paired bootstrap 95 %
@@ -42,7 +42,7 @@ def main() -> None:
     )
     args = parser.parse_args()
 
-    check_env(hisrl.HalfCarEnv(args.env, OVERRIDES))
+    check_env(hisrl.SuspensionEnv(args.env, OVERRIDES))
     print("SB3 check_env: passed")
 
     raw = VecEnv(args.env, num_envs=args.num_envs, overrides=OVERRIDES)

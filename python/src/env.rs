@@ -1,6 +1,6 @@
-//! `NativeEnv`: one half-car environment (`hisrl_envs::env::HalfCarEnv`) for the Python
-//! `hisrl.HalfCarEnv`, which owns the Gymnasium contract (spaces, seeding, checks).
-use hisrl_envs::env::{make, Env, HalfCarEnv};
+//! `NativeEnv`: one environment, half car or full car (`hisrl_envs::env::SuspensionEnv`), for the Python
+//! `hisrl.SuspensionEnv`, which owns the Gymnasium contract (spaces, seeding, checks).
+use hisrl_envs::env::{make, Env, SuspensionEnv};
 use hisrl_envs::evaluate::held_out_specs;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -12,7 +12,7 @@ use crate::{errors, info};
 /// One environment of a registered id with `key=value` overrides.
 #[pyclass(module = "hisrl._native")]
 pub struct NativeEnv {
-    env: HalfCarEnv,
+    env: SuspensionEnv,
     obs: Vec<f32>,
 }
 

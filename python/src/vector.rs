@@ -1,7 +1,7 @@
 //! `NativeVecEnv`: the Rust `VecEnv` (persistent worker threads, next-step autoreset, env i
-//! seeded `seed + i`) for the Python `hisrl.HalfCarVectorEnv`; the GIL is released while the
-//! environments step.
-use hisrl_envs::env::{make, HalfCarEnv, VecEnv};
+//! seeded `seed + i`, all-or-nothing steps) for the Python `hisrl.SuspensionVectorEnv`; the GIL
+//! is released while the environments step.
+use hisrl_envs::env::{make, SuspensionEnv, VecEnv};
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
@@ -14,7 +14,7 @@ use crate::{errors, info};
 /// `num_envs` environments of one id stepped in batch on `threads` threads.
 #[pyclass(module = "hisrl._native")]
 pub struct NativeVecEnv {
-    inner: VecEnv<HalfCarEnv>,
+    inner: VecEnv<SuspensionEnv>,
     control_dt: f64,
 }
 
@@ -134,7 +134,8 @@ impl NativeVecEnv {
 
     /// Steps every environment with its row of `actions` `[n × a]` (an environment whose
     /// episode ended on the previous step resets instead, reward 0): `(obs, rewards,
-    /// terminated, truncated, infos)`. A NaN action raises `ValueError` naming the env.
+    /// terminated, truncated, infos)`. A NaN/inf action raises `ValueError` naming the first
+    /// such env, and no env steps (the whole batch is checked first).
     fn step<'py>(
         &mut self,
         py: Python<'py>,

@@ -10,18 +10,18 @@ import hisrl
 
 @pytest.mark.parametrize("env_id", hisrl.env_ids())
 def test_check_env_passes_on_a_direct_instance(env_id: str) -> None:
-    check_env(hisrl.HalfCarEnv(env_id), skip_render_check=True)
+    check_env(hisrl.SuspensionEnv(env_id), skip_render_check=True)
 
 
 @pytest.mark.parametrize("env_id", hisrl.env_ids())
 def test_check_env_passes_through_gym_make(env_id: str) -> None:
     env = gym.make(f"hisrl/{env_id}")
-    assert isinstance(env.unwrapped, hisrl.HalfCarEnv)
+    assert isinstance(env.unwrapped, hisrl.SuspensionEnv)
     check_env(env.unwrapped, skip_render_check=True)
 
 
 def test_spaces_are_finite_float32_and_actions_unit() -> None:
-    env = hisrl.HalfCarEnv("HisClassic-Active-v0")
+    env = hisrl.SuspensionEnv("HisClassic-Active-v0")
     obs_space, act_space = env.observation_space, env.action_space
     assert obs_space.dtype == np.float32 and act_space.dtype == np.float32
     assert np.all(np.isfinite(obs_space.low)) and np.all(np.isfinite(obs_space.high))
@@ -30,7 +30,7 @@ def test_spaces_are_finite_float32_and_actions_unit() -> None:
 
 
 def test_step_returns_python_scalars_and_physical_info() -> None:
-    env = hisrl.HalfCarEnv("HisClassic-Active-v0")
+    env = hisrl.SuspensionEnv("HisClassic-Active-v0")
     obs, info = env.reset(seed=3)
     assert obs.dtype == np.float32
     obs, reward, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
@@ -40,14 +40,14 @@ def test_step_returns_python_scalars_and_physical_info() -> None:
     assert info["travel"].shape == (2,) and info["corner_pressure"].shape == (4,)
 
 
-def rollout(env: hisrl.HalfCarEnv, seed: int | None) -> np.ndarray:
+def rollout(env: hisrl.SuspensionEnv, seed: int | None) -> np.ndarray:
     """Observations of 50 zero-action steps after a reset (the first one is equilibrium)."""
     env.reset(seed=seed)
     return np.stack([env.step(np.zeros(2, dtype=np.float32))[0] for _ in range(50)])
 
 
 def test_same_seed_same_episode_and_none_continues() -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0")
+    env = hisrl.SuspensionEnv("Passive-Active-v0")
     a = rollout(env, 11)
     assert np.array_equal(a, rollout(env, 11))
     assert not np.array_equal(a, rollout(env, None)), "no seed: the stream continues"
@@ -55,7 +55,7 @@ def test_same_seed_same_episode_and_none_continues() -> None:
 
 
 def test_the_episode_ends_truncated_with_its_summary(short: list[str]) -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0", short)
+    env = hisrl.SuspensionEnv("Passive-Active-v0", short)
     env.reset(seed=0)
     for k in range(100):
         _, _, terminated, truncated, info = env.step(np.zeros(2, dtype=np.float32))
@@ -65,20 +65,20 @@ def test_the_episode_ends_truncated_with_its_summary(short: list[str]) -> None:
 
 
 def test_overrides_as_strings_mapping_and_keywords_agree() -> None:
-    a = hisrl.HalfCarEnv("Passive-Active-v0", ["reward.w_acc=2.0", "road.classes=['D']"])
-    b = hisrl.HalfCarEnv("Passive-Active-v0", {"reward.w_acc": 2.0, "road.classes": ["D"]})
-    c = hisrl.HalfCarEnv("Passive-Active-v0", reward__w_acc=2.0, road__classes=["D"])
+    a = hisrl.SuspensionEnv("Passive-Active-v0", ["reward.w_acc=2.0", "road.classes=['D']"])
+    b = hisrl.SuspensionEnv("Passive-Active-v0", {"reward.w_acc": 2.0, "road.classes": ["D"]})
+    c = hisrl.SuspensionEnv("Passive-Active-v0", reward__w_acc=2.0, road__classes=["D"])
     assert a.config == b.config == c.config
     assert a.config["reward"]["w_acc"] == 2.0 and a.config["road"]["classes"] == ["D"]
 
 
 def test_the_gymnasium_name_of_an_id_works_wherever_an_id_does() -> None:
     # `hisrl/<Id>` is how Gymnasium's registry (and rl_zoo3, and SB3 scripts) name the envs
-    single = hisrl.HalfCarEnv("hisrl/Passive-Active-v0")
-    vector = hisrl.HalfCarVectorEnv("hisrl/Passive-Active-v0", 2)
+    single = hisrl.SuspensionEnv("hisrl/Passive-Active-v0")
+    vector = hisrl.SuspensionVectorEnv("hisrl/Passive-Active-v0", 2)
     assert single.env_id == vector.env_id == "Passive-Active-v0"
     a, _ = single.reset(seed=3)
-    b, _ = hisrl.HalfCarEnv("Passive-Active-v0").reset(seed=3)
+    b, _ = hisrl.SuspensionEnv("Passive-Active-v0").reset(seed=3)
     assert np.array_equal(a, b)
     episodes = hisrl.evaluate("hisrl/Passive-Active-v0", None, 1, overrides=["episode.seconds=0.1"])
     assert episodes[0]["l"] == 20

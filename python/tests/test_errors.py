@@ -8,7 +8,7 @@ import hisrl
 
 
 def test_a_nan_action_is_refused_and_the_state_kept() -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0")
+    env = hisrl.SuspensionEnv("Passive-Active-v0")
     env.reset(seed=0)
     with pytest.raises(ValueError, match=r"action\[1\] is not finite"):
         env.step(np.array([0.0, np.nan], dtype=np.float32))
@@ -17,7 +17,7 @@ def test_a_nan_action_is_refused_and_the_state_kept() -> None:
 
 
 def test_a_wrong_action_shape_is_refused() -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0")
+    env = hisrl.SuspensionEnv("Passive-Active-v0")
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action has shape"):
         env.step(np.zeros(3, dtype=np.float32))
@@ -25,33 +25,33 @@ def test_a_wrong_action_shape_is_refused() -> None:
 
 def test_an_unknown_id_is_named() -> None:
     with pytest.raises(ValueError, match="NoSuchEnv-v0"):
-        hisrl.HalfCarEnv("NoSuchEnv-v0")
+        hisrl.SuspensionEnv("NoSuchEnv-v0")
 
 
 def test_an_unknown_override_key_is_named() -> None:
     with pytest.raises(ValueError, match="w_nothing"):
-        hisrl.HalfCarEnv("Passive-Active-v0", ["reward.w_nothing=1.0"])
+        hisrl.SuspensionEnv("Passive-Active-v0", ["reward.w_nothing=1.0"])
 
 
 def test_an_out_of_range_value_is_named() -> None:
     with pytest.raises(ValueError, match="episode.seconds"):
-        hisrl.HalfCarEnv("Passive-Active-v0", ["episode.seconds=-1"])
+        hisrl.SuspensionEnv("Passive-Active-v0", ["episode.seconds=-1"])
 
 
 def test_an_unsupported_option_value_is_named() -> None:
     with pytest.raises(TypeError, match="is not a bool, number, string or list"):
-        hisrl.HalfCarEnv("Passive-Active-v0", reward__w_acc=object())
+        hisrl.SuspensionEnv("Passive-Active-v0", reward__w_acc=object())
 
 
 @pytest.mark.parametrize("seed", [-1, 2**64])
 def test_a_seed_outside_u64_is_refused(seed: int) -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0")
+    env = hisrl.SuspensionEnv("Passive-Active-v0")
     with pytest.raises(ValueError, match=r"seed must be in \[0, 2\*\*64\)"):
         env.reset(seed=seed)
 
 
 def test_a_step_after_the_end_asks_for_a_reset() -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0", ["episode.seconds=0.01"])
+    env = hisrl.SuspensionEnv("Passive-Active-v0", ["episode.seconds=0.01"])
     env.reset(seed=0)
     env.step(np.zeros(2, dtype=np.float32))
     env.step(np.zeros(2, dtype=np.float32))
@@ -60,7 +60,7 @@ def test_a_step_after_the_end_asks_for_a_reset() -> None:
 
 
 def test_vector_env_bad_input_is_named() -> None:
-    venv = hisrl.HalfCarVectorEnv("Passive-Active-v0", 3)
+    venv = hisrl.SuspensionVectorEnv("Passive-Active-v0", 3)
     venv.reset(seed=0)
     bad = np.zeros((3, 2), dtype=np.float32)
     bad[2, 0] = np.inf
@@ -73,7 +73,7 @@ def test_vector_env_bad_input_is_named() -> None:
     with pytest.raises(ValueError, match=r"must have shape \(3,\)"):
         venv.reset(options={"reset_mask": np.ones(2, dtype=np.bool_)})
     with pytest.raises(ValueError, match="num_envs must be an int >= 1"):
-        hisrl.HalfCarVectorEnv("Passive-Active-v0", 0)
+        hisrl.SuspensionVectorEnv("Passive-Active-v0", 0)
     with pytest.raises(ValueError, match="unknown reset options"):
         venv.reset(options={"what": 1})
 

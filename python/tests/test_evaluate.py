@@ -54,11 +54,11 @@ def test_a_python_policy_that_raises_raises_from_evaluate() -> None:
 
 
 def test_a_held_out_reset_leaves_the_random_streams_alone() -> None:
-    env = hisrl.HalfCarEnv("Passive-Active-v0")
+    env = hisrl.SuspensionEnv("Passive-Active-v0")
     env.reset(seed=4)
     env.reset(options={"held_out": {"first_seed": hisrl.TEST_SEEDS[0], "episodes": 3, "index": 1}})
     a, _ = env.reset()
-    other = hisrl.HalfCarEnv("Passive-Active-v0")
+    other = hisrl.SuspensionEnv("Passive-Active-v0")
     other.reset(seed=4)
     b, _ = other.reset()
     assert np.array_equal(a, b)

@@ -21,7 +21,7 @@ SHIPPED = Path(__file__).resolve().parents[2] / "checkpoints" / "ppo-default"
 def random_policy(env_id: str, path: Path, seed: int = 0) -> Path:
     """An untrained policy file for ``env_id``: random weights, normaliser and action scaling,
     no mirror."""
-    env = hisrl.HalfCarEnv(env_id)
+    env = hisrl.SuspensionEnv(env_id)
     d, a = env.observation_space.shape[0], env.action_space.shape[0]
     rng = np.random.default_rng(seed)
     widths = [d, 32, 4 * -(-a // 4)]
@@ -61,7 +61,7 @@ def random_policy(env_id: str, path: Path, seed: int = 0) -> Path:
 def observations(policy: hisrl.Policy, seed: int) -> np.ndarray:
     """1000 observations: 500 of the policy driving its env on a random road, 500 random
     vectors (far enough out that the normaliser clips some)."""
-    venv = hisrl.HalfCarVectorEnv(policy.env_id, 10, policy.env_overrides)
+    venv = hisrl.SuspensionVectorEnv(policy.env_id, 10, policy.env_overrides)
     obs, _ = venv.reset(seed=seed)
     rows = []
     for _ in range(50):

@@ -11,9 +11,9 @@ SHIPPED = Path(__file__).resolve().parents[2] / "checkpoints" / "ppo-default"
 
 def test_the_shipped_policy_acts_in_batch_within_bounds() -> None:
     policy = hisrl.Policy.load(SHIPPED)
-    env = hisrl.HalfCarEnv(policy.env_id, policy.env_overrides)
+    env = hisrl.SuspensionEnv(policy.env_id, policy.env_overrides)
     assert policy.obs_dim == env.observation_space.shape[0]
-    venv = hisrl.HalfCarVectorEnv(policy.env_id, 5, policy.env_overrides)
+    venv = hisrl.SuspensionVectorEnv(policy.env_id, 5, policy.env_overrides)
     obs, _ = venv.reset(seed=0)
     for _ in range(50):
         act = policy.act(obs)

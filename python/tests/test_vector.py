@@ -29,7 +29,7 @@ def test_make_vec_gives_the_native_vector_env() -> None:
     venv = gym.make_vec(
         "hisrl/Passive-Active-v0", num_envs=4, vectorization_mode="vector_entry_point"
     )
-    assert isinstance(venv.unwrapped, hisrl.HalfCarVectorEnv)
+    assert isinstance(venv.unwrapped, hisrl.SuspensionVectorEnv)
     assert venv.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     assert venv.observation_space.shape == (4, venv.single_observation_space.shape[0])
 
@@ -37,8 +37,8 @@ def test_make_vec_gives_the_native_vector_env() -> None:
 @pytest.mark.parametrize("env_id", ["HisClassic-Active-v0", "Passive-Active-v0"])
 def test_it_matches_sync_vector_env_bit_for_bit_with_autoresets(env_id: str, short) -> None:
     n = 3
-    native = hisrl.HalfCarVectorEnv(env_id, n, short, threads=2)
-    sync = SyncVectorEnv([lambda: hisrl.HalfCarEnv(env_id, short) for _ in range(n)])
+    native = hisrl.SuspensionVectorEnv(env_id, n, short, threads=2)
+    sync = SyncVectorEnv([lambda: hisrl.SuspensionEnv(env_id, short) for _ in range(n)])
     assert sync.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     o1, i1 = native.reset(seed=42)
     o2, i2 = sync.reset(seed=42)
@@ -59,7 +59,7 @@ def test_it_matches_sync_vector_env_bit_for_bit_with_autoresets(env_id: str, sho
 
 
 def test_next_step_autoreset_ignores_the_action_and_pays_zero(short) -> None:
-    venv = hisrl.HalfCarVectorEnv("Passive-Active-v0", 2, short)
+    venv = hisrl.SuspensionVectorEnv("Passive-Active-v0", 2, short)
     venv.reset(seed=1)
     zero = np.zeros((2, 2), dtype=np.float32)
     for _ in range(100):
@@ -69,7 +69,7 @@ def test_next_step_autoreset_ignores_the_action_and_pays_zero(short) -> None:
     obs_a, rew, terminated, truncated, _ = venv.step(np.ones((2, 2), dtype=np.float32))
     assert np.array_equal(rew, np.zeros(2)) and not (terminated | truncated).any()
     # the same reset with another (ignored) action gives the same first observation
-    other = hisrl.HalfCarVectorEnv("Passive-Active-v0", 2, short)
+    other = hisrl.SuspensionVectorEnv("Passive-Active-v0", 2, short)
     other.reset(seed=1)
     for _ in range(100):
         other.step(zero)
@@ -78,7 +78,7 @@ def test_next_step_autoreset_ignores_the_action_and_pays_zero(short) -> None:
 
 
 def test_reset_mask_resets_only_the_masked_envs() -> None:
-    venv = hisrl.HalfCarVectorEnv("Passive-Active-v0", 3)
+    venv = hisrl.SuspensionVectorEnv("Passive-Active-v0", 3)
     venv.reset(seed=5)
     obs, *_ = venv.step(np.full((3, 2), 0.5, dtype=np.float32))
     mask = np.array([False, True, False])
@@ -91,7 +91,7 @@ def test_reset_mask_resets_only_the_masked_envs() -> None:
 def test_results_do_not_depend_on_the_thread_count(short) -> None:
     runs = []
     for threads in [1, 2]:
-        venv = hisrl.HalfCarVectorEnv("HisClassic-Active-v0", 4, short, threads=threads)
+        venv = hisrl.SuspensionVectorEnv("HisClassic-Active-v0", 4, short, threads=threads)
         obs, _ = venv.reset(seed=9)
         rng = np.random.default_rng(1)
         for _ in range(150):
@@ -101,7 +101,43 @@ def test_results_do_not_depend_on_the_thread_count(short) -> None:
 
 
 def test_a_list_of_seeds_seeds_each_env() -> None:
-    venv = hisrl.HalfCarVectorEnv("Passive-Active-v0", 2)
+    venv = hisrl.SuspensionVectorEnv("Passive-Active-v0", 2)
     by_list, _ = venv.reset(seed=[7, 3])
-    single = [hisrl.HalfCarEnv("Passive-Active-v0").reset(seed=s)[0] for s in (7, 3)]
+    single = [hisrl.SuspensionEnv("Passive-Active-v0").reset(seed=s)[0] for s in (7, 3)]
     assert np.array_equal(by_list, np.stack(single))
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_rejected_batch_steps_no_env(threads: int) -> None:
+    def make() -> hisrl.SuspensionVectorEnv:
+        venv = hisrl.SuspensionVectorEnv("HisPaper-Active-v0", 4, threads=threads)
+        venv.reset(seed=5)
+        return venv
+
+    tried, clean = make(), make()
+    actions = np.linspace(-0.8, 0.8, 8, dtype=np.float32).reshape(4, 2)
+    before = [np.copy(x) for x in tried.step(actions)[:4]]
+    clean.step(actions)
+    bad = actions.copy()
+    # the last env's: on either thread count an env before it shares its block
+    bad[3, 1] = np.nan
+    with pytest.raises(ValueError, match="env 3"):
+        tried.step(bad)
+    # no env advanced: the next step is the one of a batch that never saw the rejected one
+    after = tried.step(-actions)
+    again = clean.step(-actions)
+    for a, b in zip(after[:4], again[:4]):
+        np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(after[0], before[0]), "the valid step moved the envs"
+
+
+def test_the_old_names_warn_and_still_hold_as_types() -> None:
+    with pytest.warns(DeprecationWarning, match="SuspensionEnv"):
+        old = hisrl.HalfCarEnv("Passive-Active-v0")
+    with pytest.warns(DeprecationWarning, match="SuspensionVectorEnv"):
+        old_vec = hisrl.HalfCarVectorEnv("Passive-Active-v0", 2)
+    assert isinstance(old, hisrl.SuspensionEnv) and isinstance(old_vec, hisrl.SuspensionVectorEnv)
+    new = hisrl.SuspensionEnv("Passive-Active-v0")
+    assert isinstance(new, hisrl.HalfCarEnv) and issubclass(hisrl.SuspensionEnv, hisrl.HalfCarEnv)
+    assert isinstance(hisrl.SuspensionVectorEnv("Passive-Active-v0", 2), hisrl.HalfCarVectorEnv)
+    np.testing.assert_array_equal(old.reset(seed=3)[0], new.reset(seed=3)[0])

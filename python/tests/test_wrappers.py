@@ -56,7 +56,7 @@ def wrapped_vec(env_id: str, num_envs: int) -> gym.vector.VectorEnv:
     venv = gym.make_vec(
         env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", overrides=SHORT
     )
-    assert isinstance(venv.unwrapped, hisrl.HalfCarVectorEnv)
+    assert isinstance(venv.unwrapped, hisrl.SuspensionVectorEnv)
     venv = vw.FlattenObservation(venv)
     venv = vw.RecordEpisodeStatistics(venv)
     venv = vw.RescaleAction(venv, min_action=-TWO, max_action=TWO)

@@ -13,7 +13,7 @@
 //! `ż_i = ż + y_i θ̇ + x_i φ̇` read from the body's rates (the same gains: the full car's
 //! dampers, 1 400 / 1 600 N·s/m, are the half car's within 7 %).
 use super::{Controller, CornerVelocities, PlantView};
-use crate::env::{ActionMode, HalfCarEnv};
+use crate::env::{ActionMode, SuspensionEnv};
 
 /// The env's suspension alone (`uncontrolled`).
 #[derive(Clone, Debug, Default)]
@@ -23,7 +23,7 @@ pub struct Uncontrolled {
 
 impl Uncontrolled {
     /// Zero force for active environments, fully open valves for semi-active ones.
-    pub fn new(env: &HalfCarEnv) -> Self {
+    pub fn new(env: &SuspensionEnv) -> Self {
         Self {
             value: match env.config().action.mode {
                 ActionMode::Active => 0.0,
@@ -96,7 +96,7 @@ pub struct Skyhook(HookLaw);
 
 impl Skyhook {
     /// Skyhook for `env` with gain `c_sky` [N·s/m] (default 3 000), at every strut.
-    pub fn new(env: &HalfCarEnv, c_sky: f64) -> Self {
+    pub fn new(env: &SuspensionEnv, c_sky: f64) -> Self {
         Self(HookLaw {
             hook: Hook::Sky,
             gain: c_sky,
@@ -123,7 +123,7 @@ pub struct Groundhook(HookLaw);
 
 impl Groundhook {
     /// Groundhook for `env` with gain `c_gnd` [N·s/m] (default 1 500), at every strut.
-    pub fn new(env: &HalfCarEnv, c_gnd: f64) -> Self {
+    pub fn new(env: &SuspensionEnv, c_gnd: f64) -> Self {
         Self(HookLaw {
             hook: Hook::Ground,
             gain: c_gnd,

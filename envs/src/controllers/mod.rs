@@ -14,7 +14,7 @@ mod lqr_full_car;
 mod optimal;
 
 use crate::corners::PerCorner;
-use crate::env::{CarKind, HalfCarEnv, Quantity};
+use crate::env::{CarKind, Quantity, SuspensionEnv};
 use crate::physics::Simulator;
 
 /// A controller or study built on the roll-plane half car, asked of an environment running the
@@ -30,7 +30,7 @@ pub struct HalfCarOnly {
 
 /// The half car's simulator of `env`, or the error that `controller` needs one.
 pub(crate) fn half_car<'a>(
-    env: &'a HalfCarEnv,
+    env: &'a SuspensionEnv,
     controller: &'static str,
 ) -> Result<&'a Simulator, HalfCarOnly> {
     env.simulator().ok_or_else(|| HalfCarOnly {
@@ -87,12 +87,13 @@ pub(crate) struct CornerVelocities {
 
 impl CornerVelocities {
     /// The reader of `env`'s observation layout.
-    pub fn new(env: &HalfCarEnv) -> Self {
+    pub fn new(env: &SuspensionEnv) -> Self {
         let layout = env.observation_layout();
         let at = |q: Quantity, corner: Option<usize>| {
-            layout.find(q, corner).map(|(i, _)| i).unwrap_or_else(|| {
-                unreachable!("every layout observes {q:?} at {corner:?}")
-            })
+            layout
+                .find(q, corner)
+                .map(|(i, _)| i)
+                .unwrap_or_else(|| unreachable!("every layout observes {q:?} at {corner:?}"))
         };
         let positions: Vec<(f64, f64)> = match env.plant().full_car() {
             Some(full) => full.model().vehicle().corner_positions().to_vec(),

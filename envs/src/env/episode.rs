@@ -4,9 +4,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use super::episode_draw::{
-    self, EpisodeSpec, INITIAL_STATE_SALT, SENSOR_NOISE_SALT,
-};
+use super::episode_draw::{self, EpisodeSpec, INITIAL_STATE_SALT, SENSOR_NOISE_SALT};
 use super::observation::initial_pressures;
 use super::plant::{Plant, PlantConfig};
 use super::randomize::EpisodeDraw;

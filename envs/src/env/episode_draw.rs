@@ -139,7 +139,10 @@ pub(super) fn random_bump(cfg: &EnvConfig, spec: &EpisodeSpec) -> Option<(BumpSc
 
 /// The road of episode `spec`: its random bump, the env's bump, a flat road (manoeuvres, flat
 /// envs, flat training episodes) or an ISO 8608 profile.
-pub(super) fn episode_road(cfg: &EnvConfig, spec: &EpisodeSpec) -> Result<CombinedRoad, ConfigError> {
+pub(super) fn episode_road(
+    cfg: &EnvConfig,
+    spec: &EpisodeSpec,
+) -> Result<CombinedRoad, ConfigError> {
     let r = &cfg.road;
     let flat = || CombinedRoad {
         random: None,

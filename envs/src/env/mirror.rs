@@ -137,7 +137,10 @@ mod tests {
     fn layout_for(id: &str, set: &[&str]) -> (ObservationLayout, ActionMode) {
         let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
         let cfg = env_config(id, &set).expect("env");
-        (ObservationLayout::new(&cfg, CarKind::HalfCar), cfg.action.mode)
+        (
+            ObservationLayout::new(&cfg, CarKind::HalfCar),
+            cfg.action.mode,
+        )
     }
 
     fn mirror_for(id: &str, set: &[&str]) -> Mirror {

@@ -257,7 +257,12 @@ impl ObservationLayout {
                 b.group(
                     GroupKind::Position,
                     None,
-                    &[(Q::Heave, None), (Q::Roll, None), (Q::WheelHeave, l), (Q::WheelHeave, r)],
+                    &[
+                        (Q::Heave, None),
+                        (Q::Roll, None),
+                        (Q::WheelHeave, l),
+                        (Q::WheelHeave, r),
+                    ],
                 );
                 b.group(
                     GroupKind::Velocity,
@@ -308,7 +313,11 @@ impl ObservationLayout {
         }
         for &ahead in &cfg.observation.preview {
             let h = Q::RoadHeight { ahead };
-            b.group(GroupKind::Preview { ahead }, None, &[(h, Some(0)), (h, Some(1))]);
+            b.group(
+                GroupKind::Preview { ahead },
+                None,
+                &[(h, Some(0)), (h, Some(1))],
+            );
         }
         b.finish(car, cfg.action.max_force)
     }

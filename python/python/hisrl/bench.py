@@ -1,7 +1,7 @@
 """``python -m hisrl.bench``: throughput from Python against the same envs stepped in Rust.
 
 Prints steps/s of (1) the native vector env stepped from Python and the Rust ``VecEnv``
-alone, same env, size and threads, and (2) one ``HalfCarEnv`` stepped from Python and one
+alone, same env, size and threads, and (2) one ``SuspensionEnv`` stepped from Python and one
 Rust env, with the per-step overhead that Python adds.
 """
 
@@ -13,13 +13,13 @@ import time
 import numpy as np
 
 from hisrl._native import rust_single_steps_per_second, rust_vector_steps_per_second
-from hisrl.env import HalfCarEnv
-from hisrl.vector import HalfCarVectorEnv
+from hisrl.env import SuspensionEnv
+from hisrl.vector import SuspensionVectorEnv
 
 
 def python_vector_steps_per_second(env_id: str, num_envs: int, threads: int, seconds: float) -> float:
-    """Steps/s of ``HalfCarVectorEnv`` stepped from Python with zero actions."""
-    venv = HalfCarVectorEnv(env_id, num_envs, threads=threads)
+    """Steps/s of ``SuspensionVectorEnv`` stepped from Python with zero actions."""
+    venv = SuspensionVectorEnv(env_id, num_envs, threads=threads)
     venv.reset(seed=0)
     actions = venv.action_space.sample() * 0.0
     steps, start = 0, time.perf_counter()
@@ -30,8 +30,8 @@ def python_vector_steps_per_second(env_id: str, num_envs: int, threads: int, sec
 
 
 def python_single_steps_per_second(env_id: str, seconds: float) -> float:
-    """Steps/s of one ``HalfCarEnv`` stepped from Python with zero actions."""
-    env = HalfCarEnv(env_id)
+    """Steps/s of one ``SuspensionEnv`` stepped from Python with zero actions."""
+    env = SuspensionEnv(env_id)
     env.reset(seed=0)
     action = env.action_space.sample() * 0.0
     steps, start = 0, time.perf_counter()
@@ -74,9 +74,9 @@ def main() -> None:
         return
     print(f"{args.env}, {args.num_envs} envs on {args.threads} threads:")
     print(f"  Rust VecEnv                      {rust_vec:12.0f} steps/s")
-    print(f"  HalfCarVectorEnv from Python     {py_vec:12.0f} steps/s ({py_vec / rust_vec:.2f}x)")
+    print(f"  SuspensionVectorEnv from Python     {py_vec:12.0f} steps/s ({py_vec / rust_vec:.2f}x)")
     print(f"  one Rust env                     {rust_one:12.0f} steps/s")
-    print(f"  one HalfCarEnv from Python       {py_one:12.0f} steps/s")
+    print(f"  one SuspensionEnv from Python       {py_one:12.0f} steps/s")
     print(f"  Python overhead per single step  {figures['python_overhead_us_per_step']:12.1f} us")
 
 

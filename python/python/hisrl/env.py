@@ -1,4 +1,5 @@
-"""``HalfCarEnv``: one hisrl environment as a ``gymnasium.Env``."""
+"""``SuspensionEnv``: one hisrl environment (half car or full car) as a ``gymnasium.Env``;
+``HalfCarEnv`` is its deprecated old name."""
 
 from collections.abc import Iterable, Mapping
 from typing import Any
@@ -8,6 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hisrl._native import NativeEnv
+from hisrl._renamed import RenamedClass, warn_renamed
 from hisrl.overrides import native_id, to_overrides
 
 SEED_LIMIT = 2**64
@@ -30,7 +32,7 @@ def entropy_seed(rng: np.random.Generator) -> int:
     return int(rng.integers(0, SEED_LIMIT, dtype=np.uint64))
 
 
-class HalfCarEnv(gymnasium.Env):
+class SuspensionEnv(gymnasium.Env):
     """A registered hisrl environment (``hisrl.env_ids()``) with optional overrides.
 
     Observations are float32 in finite bounds, actions float32 in ``[-1, 1]`` (scaled to
@@ -119,3 +121,12 @@ class HalfCarEnv(gymnasium.Env):
         import json
 
         return json.loads(self._native.config_json)
+
+
+class HalfCarEnv(SuspensionEnv, metaclass=RenamedClass):
+    """Deprecated: the old name of :class:`SuspensionEnv` (a ``DeprecationWarning`` when
+    built; ``isinstance(env, HalfCarEnv)`` holds for every ``SuspensionEnv``)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        warn_renamed("HalfCarEnv", "SuspensionEnv")
+        super().__init__(*args, **kwargs)

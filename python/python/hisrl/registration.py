@@ -13,7 +13,7 @@ def register_envs() -> None:
             continue
         gymnasium.register(
             id=name,
-            entry_point="hisrl.env:HalfCarEnv",
-            vector_entry_point="hisrl.vector:HalfCarVectorEnv",
+            entry_point="hisrl.env:SuspensionEnv",
+            vector_entry_point="hisrl.vector:SuspensionVectorEnv",
             kwargs={"env_id": env_id},
         )

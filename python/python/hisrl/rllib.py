@@ -2,9 +2,9 @@
 
 ``register()`` registers ``"hisrl"`` with Ray Tune; an RLlib config then names it with
 ``config.environment("hisrl", env_config={"env_id": "Passive-Active-v0", ...})``. Without
-``num_envs`` in the env config the creator returns one :class:`hisrl.HalfCarEnv` (RLlib's
+``num_envs`` in the env config the creator returns one :class:`hisrl.SuspensionEnv` (RLlib's
 env runners vectorise it themselves); with ``num_envs`` it returns the native
-:class:`hisrl.HalfCarVectorEnv`. Other entries are environment options (overrides).
+:class:`hisrl.SuspensionVectorEnv`. Other entries are environment options (overrides).
 See ``python/examples/rllib_ppo.py``. Needs ``ray[rllib]``.
 """
 
@@ -12,8 +12,8 @@ from typing import Any
 
 import gymnasium
 
-from hisrl.env import HalfCarEnv
-from hisrl.vector import HalfCarVectorEnv
+from hisrl.env import SuspensionEnv
+from hisrl.vector import SuspensionVectorEnv
 
 DEFAULT_ENV_ID = "HisClassic-Active-v0"
 
@@ -24,8 +24,8 @@ def env_creator(config: dict[str, Any] | None = None) -> gymnasium.Env | gymnasi
     env_id = options.pop("env_id", DEFAULT_ENV_ID)
     num_envs = options.pop("num_envs", None)
     if num_envs is not None:
-        return HalfCarVectorEnv(env_id, int(num_envs), **options)
-    return HalfCarEnv(env_id, **options)
+        return SuspensionVectorEnv(env_id, int(num_envs), **options)
+    return SuspensionEnv(env_id, **options)
 
 
 def register(name: str = "hisrl") -> str:

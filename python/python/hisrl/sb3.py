@@ -17,15 +17,15 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv as Sb3VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices
 
 from hisrl.infos import unbatch
-from hisrl.vector import HalfCarVectorEnv
+from hisrl.vector import SuspensionVectorEnv
 
 
 class VecEnv(Sb3VecEnv):
     """``num_envs`` hisrl environments of ``env_id`` for SB3; ``options`` as
-    :class:`hisrl.HalfCarVectorEnv` takes them (``threads``, overrides)."""
+    :class:`hisrl.SuspensionVectorEnv` takes them (``threads``, overrides)."""
 
     def __init__(self, env_id: str = "HisClassic-Active-v0", num_envs: int = 8, **options: Any):
-        self.venv = HalfCarVectorEnv(env_id, num_envs, **options)
+        self.venv = SuspensionVectorEnv(env_id, num_envs, **options)
         super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
         self.metadata = self.venv.metadata
         self._actions: np.ndarray | None = None

@@ -1,4 +1,5 @@
-"""``HalfCarVectorEnv``: N hisrl environments stepped in Rust as a ``gymnasium.vector.VectorEnv``."""
+"""``SuspensionVectorEnv``: N hisrl environments stepped in Rust as a ``gymnasium.vector.VectorEnv``;
+``HalfCarVectorEnv`` is its deprecated old name."""
 
 from collections.abc import Iterable, Mapping
 from typing import Any
@@ -11,10 +12,11 @@ from gymnasium.vector.utils import batch_space
 
 from hisrl._native import NativeVecEnv
 from hisrl.env import check_seed, entropy_seed
+from hisrl._renamed import RenamedClass, warn_renamed
 from hisrl.overrides import native_id, to_overrides
 
 
-class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
+class SuspensionVectorEnv(gymnasium.vector.VectorEnv):
     """``num_envs`` copies of one environment stepped by the Rust vector env.
 
     Its persistent worker threads step the environments with the GIL released. Autoreset is
@@ -127,13 +129,25 @@ class HalfCarVectorEnv(gymnasium.vector.VectorEnv):
     def step(
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        """Steps all environments with ``actions`` ``[num_envs, act_dim]``."""
+        """Steps all environments with ``actions`` ``[num_envs, act_dim]``: all or nothing, a
+        ``ValueError`` (a wrong shape, or naming the first env with a NaN/inf action) leaves
+        every environment as it was."""
         a = np.ascontiguousarray(actions, dtype=np.float32)
         if a.shape != self.action_space.shape:
             raise ValueError(
                 f"actions have shape {a.shape}, the action space has {self.action_space.shape}"
             )
         return self._native.step(a)
+
+
+
+class HalfCarVectorEnv(SuspensionVectorEnv, metaclass=RenamedClass):
+    """Deprecated: the old name of :class:`SuspensionVectorEnv` (a ``DeprecationWarning`` when
+    built; ``isinstance(venv, HalfCarVectorEnv)`` holds for every ``SuspensionVectorEnv``)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        warn_renamed("HalfCarVectorEnv", "SuspensionVectorEnv")
+        super().__init__(*args, **kwargs)
 
 
 def _merge(into: dict[str, Any], info: dict[str, Any], i: int) -> dict[str, Any]:

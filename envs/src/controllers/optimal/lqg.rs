@@ -19,7 +19,7 @@ use nalgebra::DMatrix;
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
 use crate::controllers::{half_car, Controller, HalfCarOnly, PlantView};
-use crate::env::{GroupKind, HalfCarEnv, ObservationMode, Quantity, MPA_PER_PA};
+use crate::env::{GroupKind, ObservationMode, Quantity, SuspensionEnv, MPA_PER_PA};
 
 /// Sensor noise of the observation entries, per sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,7 +44,7 @@ impl SensorNoise {
     /// density and travel rounding (`q/√12`, its rate `q/(√6 Δt)`) where they exceed the
     /// defaults; the defaults otherwise. (An accelerometer's constant offset is not white noise: the
     /// filter does not model it, so a biased car is an off-nominal plant to it.)
-    pub fn for_env(env: &HalfCarEnv) -> Self {
+    pub fn for_env(env: &SuspensionEnv) -> Self {
         let mut noise = Self::default();
         if let Some(n) = &env.config().observation.noise {
             let dt = env.config().episode.control_dt;
@@ -92,7 +92,7 @@ pub struct Lqg {
 impl Lqg {
     /// `lqg` for `env`: the `h2` gain for `penalties` on a filter with `noise`.
     pub fn new(
-        env: &HalfCarEnv,
+        env: &SuspensionEnv,
         penalties: Penalties,
         noise: SensorNoise,
     ) -> Result<Self, DesignError> {
@@ -103,7 +103,7 @@ impl Lqg {
 
     /// `lqg` with a gain designed on `design`.
     pub fn from_design(
-        env: &HalfCarEnv,
+        env: &SuspensionEnv,
         design: &DesignModel,
         gain: DMatrix<f64>,
         noise: SensorNoise,
@@ -118,7 +118,7 @@ impl Lqg {
 
 /// The filters' process noise for the nonlinear plant's departure from the design model:
 /// [`MODEL_ERROR_ACC`] over one step on every plant velocity `(state, σ)`.
-pub(crate) fn model_error(env: &HalfCarEnv) -> Result<Vec<(usize, f64)>, HalfCarOnly> {
+pub(crate) fn model_error(env: &SuspensionEnv) -> Result<Vec<(usize, f64)>, HalfCarOnly> {
     let nq = half_car(env, "a Kalman filter")?.model().layout().n_q;
     let dt = env.config().episode.control_dt;
     Ok((nq..2 * nq).map(|i| (i, MODEL_ERROR_ACC * dt)).collect())
@@ -128,7 +128,7 @@ pub(crate) fn model_error(env: &HalfCarEnv) -> Result<Vec<(usize, f64)>, HalfCar
 /// sensors or full-state layout (`docs/env.md#observations`) and of the lateral group (its
 /// `a_y` rate left out); road preview is left out (the design model has none).
 fn observation_model(
-    env: &HalfCarEnv,
+    env: &SuspensionEnv,
     design: &DesignModel,
     noise: SensorNoise,
 ) -> Result<(Vec<usize>, Measurement), HalfCarOnly> {
@@ -208,7 +208,12 @@ fn observation_model(
             let (entry, _, gain) = at(Quantity::HeaveRate, None);
             push(entry, unit(nq, gain), [0.0; 2], noise.heave_rate);
             let (entry, _, gain) = at(Quantity::RollRate, None);
-            push(entry, unit(nq + 1, gain), [0.0; 2], white(noise.gyro_density));
+            push(
+                entry,
+                unit(nq + 1, gain),
+                [0.0; 2],
+                white(noise.gyro_density),
+            );
             for i in 0..2 {
                 let (entry, _, gain) = at(Quantity::Travel, Some(i));
                 push(entry, strut(i, 0, gain), [0.0; 2], noise.travel * gain);
@@ -264,7 +269,12 @@ fn observation_model(
                 for (k, node) in nodes.iter().enumerate() {
                     let q = [Quantity::LowerChamberDp, Quantity::UpperChamberDp][k % 2];
                     let (entry, _, _) = at(q, Some(k / 2));
-                    push(entry, pressure(*node), [0.0; 2], noise.pressure * MPA_PER_PA);
+                    push(
+                        entry,
+                        pressure(*node),
+                        [0.0; 2],
+                        noise.pressure * MPA_PER_PA,
+                    );
                 }
             }
         }
