@@ -10,7 +10,9 @@ pub use config::{
 pub use episode_draw::{EpisodeSpec, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
 pub use observation::OBS_BOUND;
-pub use observation_layout::{Entry, Group, GroupKind, ObservationLayout, Quantity, MPA_PER_PA};
+pub use observation_layout::{
+    GroupKind, ObservationEntry, ObservationGroup, ObservationLayout, Quantity, MPA_PER_PA,
+};
 pub use pinned::PinnedEnv;
 pub use plant::{CarKind, Plant, PlantConfig, K_RY};
 pub use randomize::{

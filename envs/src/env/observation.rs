@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::config::{EnvConfig, ObservationMode, ObservationNoise};
-use super::observation_layout::{Entry, ObservationLayout, Quantity, MPA_PER_PA};
+use super::observation_layout::{ObservationEntry, ObservationLayout, Quantity, MPA_PER_PA};
 use super::plant::{CarKind, Plant};
 use crate::corners::PerCorner;
 use crate::manoeuvre::Manoeuvre;
@@ -135,7 +135,7 @@ impl<'a> Readings<'a> {
     }
 
     /// The quantity of entry `e`, unscaled.
-    fn value(&mut self, e: &Entry) -> f64 {
+    fn value(&mut self, e: &ObservationEntry) -> f64 {
         use Quantity as Q;
         let plant = self.src.plant;
         let (x, nq) = (plant.state(), plant.n_q());

@@ -163,7 +163,7 @@ pub enum GroupKind {
 
 /// A named run of entries.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Group {
+pub struct ObservationGroup {
     /// What it holds.
     pub kind: GroupKind,
     /// Its corner (a [`GroupKind::Corner`] group).
@@ -176,7 +176,7 @@ pub struct Group {
 
 /// One observation entry: `obs = clamp(quantity / scale, ±10)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Entry {
+pub struct ObservationEntry {
     /// Index of its group in [`ObservationLayout::groups`].
     pub group: usize,
     /// Its corner (strut, left at the even indices) or, for road quantities, its track
@@ -192,7 +192,7 @@ pub struct Entry {
     pub mirror_sign: f32,
 }
 
-impl Entry {
+impl ObservationEntry {
     /// `1 / scale`: what a linear measurement model multiplies the quantity by (exactly the
     /// constants 10, 5, 1 and 0.1 of the scales 0.1, 0.2, 1 and 10).
     pub fn gain(&self) -> f64 {
@@ -209,8 +209,8 @@ const FULL_CAR_CORNERS: [&str; 4] = ["front left", "front right", "rear left", "
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObservationLayout {
     car: CarKind,
-    groups: Vec<Group>,
-    entries: Vec<Entry>,
+    groups: Vec<ObservationGroup>,
+    entries: Vec<ObservationEntry>,
     names: Vec<String>,
 }
 
@@ -328,12 +328,12 @@ impl ObservationLayout {
     }
 
     /// Its named groups, in order.
-    pub fn groups(&self) -> &[Group] {
+    pub fn groups(&self) -> &[ObservationGroup] {
         &self.groups
     }
 
     /// Its entries, in observation order.
-    pub fn entries(&self) -> &[Entry] {
+    pub fn entries(&self) -> &[ObservationEntry] {
         &self.entries
     }
 
@@ -354,7 +354,11 @@ impl ObservationLayout {
 
     /// The first entry of `quantity` at `corner`, with its index (groups in order: the body's
     /// roll before the lateral group's).
-    pub fn find(&self, quantity: Quantity, corner: Option<usize>) -> Option<(usize, &Entry)> {
+    pub fn find(
+        &self,
+        quantity: Quantity,
+        corner: Option<usize>,
+    ) -> Option<(usize, &ObservationEntry)> {
         self.entries
             .iter()
             .enumerate()
@@ -367,7 +371,7 @@ impl ObservationLayout {
         group: GroupKind,
         quantity: Quantity,
         corner: Option<usize>,
-    ) -> Option<(usize, &Entry)> {
+    ) -> Option<(usize, &ObservationEntry)> {
         self.entries.iter().enumerate().find(|(_, e)| {
             self.groups[e.group].kind == group && e.quantity == quantity && e.corner == corner
         })
@@ -377,7 +381,7 @@ impl ObservationLayout {
 /// Collects the groups, then derives scales, names and mirror partners.
 #[derive(Default)]
 struct Builder {
-    groups: Vec<Group>,
+    groups: Vec<ObservationGroup>,
     entries: Vec<(usize, Quantity, Option<usize>)>,
 }
 
@@ -389,7 +393,7 @@ impl Builder {
         entries: &[(Quantity, Option<usize>)],
     ) {
         let g = self.groups.len();
-        self.groups.push(Group {
+        self.groups.push(ObservationGroup {
             kind,
             corner,
             start: self.entries.len(),
@@ -441,7 +445,7 @@ impl Builder {
                 same_group && q2 == q && c2.is_some() && c2 == corner.map(|c| c ^ 1)
             };
             let mirror = self.entries.iter().position(partner).unwrap_or(i);
-            entries.push(Entry {
+            entries.push(ObservationEntry {
                 group: g,
                 corner,
                 quantity: q,
@@ -513,7 +517,7 @@ mod tests {
     #[test]
     fn the_gains_are_exactly_the_constants_the_models_spelled_out() {
         for (scale, gain) in [(0.1, 10.0), (0.2, 5.0), (1.0, 1.0), (10.0, 0.1)] {
-            let e = Entry {
+            let e = ObservationEntry {
                 group: 0,
                 corner: None,
                 quantity: Quantity::Roll,
@@ -527,9 +531,8 @@ mod tests {
 
     #[test]
     fn every_entry_of_a_full_car_mirrors_front_left_onto_front_right() {
-        let mut cfg = EnvConfig::default();
-        cfg.observation.actuator = true;
-        cfg.observation.lateral = true;
+        let set = ["observation.actuator=true", "observation.lateral=true"].map(String::from);
+        let cfg = crate::env::env_config("FullCar-HisClassic-Active-v0", &set).unwrap();
         let l = ObservationLayout::new(&cfg, CarKind::FullCar);
         let (fl, _) = l.find(Quantity::Travel, Some(0)).unwrap();
         let (fr, _) = l.find(Quantity::Travel, Some(1)).unwrap();

@@ -5,11 +5,11 @@ use super::config::{ActionConfig, ActionMode, EpisodeConfig, RewardConfig};
 use super::plant::{CarKind, Plant, K_RY};
 use crate::metrics::Weighted;
 
-/// The step's cost `w_acc a_w² + w_roll (k_rx θ̈_w)² [+ w_roll (k_ry φ̈_w)²] + w_roll_angle θ²
-/// + Σ_i (w_travel s_i² + w_tyre (F_dyn,i/F_t0,i)² [+ w_force (u_i/F_max)² + w_rate
-/// (Δu_i/F_max)²])` [–], the bracketed force terms for active actions only; `weighted` are the
-/// step's ISO-weighted accelerations, `static_load` the static tyre loads [N] and
-/// `previous_force` the acting forces before the step [N].
+/// The step's cost [–]: `w_acc a_w² + w_roll (k_rx θ̈_w)² [+ w_roll (k_ry φ̈_w)²] +
+/// w_roll_angle θ²` plus, per strut, `w_travel s_i² + w_tyre (F_dyn,i/F_t0,i)²` and, for active
+/// actions only, `w_force (u_i/F_max)² + w_rate (Δu_i/F_max)²`; `weighted` are the step's
+/// ISO-weighted accelerations, `static_load` the static tyre loads [N] and `previous_force`
+/// the acting forces before the step [N].
 pub(super) fn step_cost(
     w: &RewardConfig,
     action: &ActionConfig,
