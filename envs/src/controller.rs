@@ -6,7 +6,8 @@ use crate::corners::PerCorner;
 /// What a controller may read besides the observation: the true plant (oracles only).
 #[derive(Clone, Copy, Debug)]
 pub struct PlantView<'a> {
-    /// The simulator state (layout of `HalfCarModel::layout`).
+    /// The plant's state vector ([`crate::env::Plant::state`]: the half car's or the full
+    /// car's layout).
     pub state: &'a [f64],
     /// Road heights under the wheels [m], per corner (half car `[l, r]`, full car
     /// `[fl, fr, rl, rr]`); empty when not given (learned controllers do not read it; an
