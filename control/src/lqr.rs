@@ -16,9 +16,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::{half_car, Controller, HalfCarOnly, PlantView};
-use hisrl_envs::env::{ActionMode, HalfCarEnv};
-use hisrl_linalg::{lq_gain, spectral_radius, RiccatiError};
+use hisrl_envs::env::{ActionMode, SuspensionEnv};
 use hisrl_envs::physics::StateLayout;
+use hisrl_linalg::{lq_gain, spectral_radius, RiccatiError};
 
 /// Why an LQR could not be designed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -62,7 +62,7 @@ const ROAD_DECAY: f64 = 2.0 * std::f64::consts::PI * 0.05;
 
 impl Lqr {
     /// Designs the LQR for `env` (its suspension, reward weights and control interval).
-    pub fn new(env: &HalfCarEnv) -> Result<Self, LqrError> {
+    pub fn new(env: &SuspensionEnv) -> Result<Self, LqrError> {
         let cfg = env.config();
         if cfg.action.mode != ActionMode::Active {
             return Err(LqrError::NotActive);
@@ -100,7 +100,7 @@ impl Lqr {
     /// Cost outputs `y = C ξ̃ + D u`, in this order: the body accelerations (the physical rows
     /// `n_q..` of F and G, the row scaling undone), each strut's travel `s_i`, each tyre's
     /// deflection `k_t (x_gi − x_ui)/F_t0,i` and the roll angle θ = q_1, all scaled.
-    pub(super) fn design(env: &HalfCarEnv, car: CarDesign) -> Result<Self, LqrError> {
+    pub(super) fn design(env: &SuspensionEnv, car: CarDesign) -> Result<Self, LqrError> {
         let cfg = env.config();
         let (a_lin, b_heights, b_u) = car.linear;
         let n = a_lin.nrows();

@@ -13,12 +13,12 @@
 //! with `s_i = x_ui − z − y_i θ − x_i φ` at the corner `(x_i, y_i)` — the full car's reward
 //! without its ISO weighting filters, tyre damping and force-rate term, as on the half car.
 use super::lqr::{CarDesign, Lqr, LqrError};
-use hisrl_envs::env::{HalfCarEnv, K_RY};
+use hisrl_envs::env::{SuspensionEnv, K_RY};
 use hisrl_envs::physics::full_car::FullCarModel;
 
 impl Lqr {
     /// The LQR of `env`'s full car `model` (its reward weights and control interval).
-    pub(super) fn full_car(env: &HalfCarEnv, model: &FullCarModel) -> Result<Self, LqrError> {
+    pub(super) fn full_car(env: &SuspensionEnv, model: &FullCarModel) -> Result<Self, LqrError> {
         let lin = model
             .linear_model()
             .map_err(|e| LqrError::Model(e.to_string()))?;

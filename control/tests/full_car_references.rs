@@ -52,7 +52,7 @@ fn skyhook_damps_each_body_corner_of_the_full_car() {
 #[test]
 fn the_full_cars_lqr_is_stable_and_rides_better_than_the_uncontrolled_his() {
     use hisrl_control::{Lqr, Uncontrolled};
-    use hisrl_envs::evaluate::run_episode;
+    use hisrl_envs::runner::run_episode;
     let mut env = make(HIS, &set(&["episode.seconds=4.0"])).unwrap();
     let mut lqr = Lqr::new(&env).unwrap();
     let mut none = Uncontrolled::new(&env);

@@ -5,11 +5,11 @@ use hisrl_control::{
     DesignError, DesignModel, Lqg, Penalties, Predicted, SensorNoise, Uncontrolled, H2,
 };
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{make, EpisodeSpec, HalfCarEnv};
-use hisrl_envs::evaluate::run_episode;
+use hisrl_envs::env::{make, EpisodeSpec, SuspensionEnv};
 use hisrl_envs::iso2631::{Weighting, WeightingFilter};
 use hisrl_envs::metrics::Metrics;
 use hisrl_envs::roads::Iso8608Class;
+use hisrl_envs::runner::run_episode;
 
 /// The reward's penalties: one point of the front.
 const PENALTIES: Penalties = Penalties {
@@ -22,7 +22,7 @@ const PENALTIES: Penalties = Penalties {
 /// RMS over 8 class-C roads at 15 m/s of the two mean squares `squares` picks from each
 /// episode's metrics.
 fn rms_over_roads(
-    env: &mut HalfCarEnv,
+    env: &mut SuspensionEnv,
     c: &mut dyn Controller,
     squares: impl Fn(&Metrics) -> [f64; 2],
 ) -> (f64, f64) {
@@ -42,7 +42,7 @@ fn rms_over_roads(
 }
 
 /// RMS over 8 class-C roads at 15 m/s of `rms_acc_w` and of the strut travel.
-fn simulated(env: &mut HalfCarEnv, c: &mut dyn Controller) -> (f64, f64) {
+fn simulated(env: &mut SuspensionEnv, c: &mut dyn Controller) -> (f64, f64) {
     rms_over_roads(env, c, |m| {
         [
             m.rms_acc_w.powi(2),
@@ -51,7 +51,7 @@ fn simulated(env: &mut HalfCarEnv, c: &mut dyn Controller) -> (f64, f64) {
     })
 }
 
-fn linear_passive_car() -> HalfCarEnv {
+fn linear_passive_car() -> SuspensionEnv {
     make("Passive-Active-v0", &["physics=linear".into()]).unwrap()
 }
 
@@ -132,7 +132,7 @@ fn optimal_controllers_need_active_forces_and_positive_penalties() {
 
 /// The linear passive car with active forces through a 20 Hz lag acting one step late, under a
 /// force-rate weight of 0.2.
-fn lagged_late_env() -> HalfCarEnv {
+fn lagged_late_env() -> SuspensionEnv {
     make(
         "Passive-Active-v0",
         &[
@@ -184,7 +184,7 @@ fn with_a_lagged_late_actuator_the_design_predicts_the_plant_and_costs_comfort()
 }
 
 /// RMS over 8 class-C roads at 15 m/s of `rms_acc_w` and of `rms_force_hf`.
-fn comfort_and_chatter(env: &mut HalfCarEnv, c: &mut dyn Controller) -> (f64, f64) {
+fn comfort_and_chatter(env: &mut SuspensionEnv, c: &mut dyn Controller) -> (f64, f64) {
     rms_over_roads(env, c, |m| [m.rms_acc_w.powi(2), m.rms_force_hf.powi(2)])
 }
 

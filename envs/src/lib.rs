@@ -12,7 +12,6 @@ pub mod controller;
 pub mod corners;
 pub mod env;
 pub mod error;
-pub mod evaluate;
 pub mod iso2631;
 pub mod limits;
 pub mod manoeuvre;
@@ -21,6 +20,8 @@ pub mod physics;
 pub mod policy;
 pub mod presets;
 pub mod roads;
+pub mod runner;
 pub mod scenario;
+pub mod seed_sets;
 
 pub use error::{ConfigError, SimError};

@@ -165,10 +165,10 @@ fn ending_early_never_pays() {
 
 #[test]
 fn flat_episodes_are_drawn_from_the_road_seed_are_quiet_and_only_on_training_roads() {
-    use hisrl_envs::env::{env_config, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
+    use hisrl_envs::env::{env_config, EpisodeSpec, SuspensionEnv, TRAINING_SEED_BIT};
     use hisrl_envs::roads::Iso8608Class;
     let cfg = env_config("Passive-Active-v0", &["road.flat_probability=0.5".into()]).unwrap();
-    let mut env = HalfCarEnv::new(cfg).unwrap();
+    let mut env = SuspensionEnv::new(cfg).unwrap();
     let mut obs = vec![0.0; env.observation_space().dim()];
     let mut quiet_among = |seeds: &mut dyn Iterator<Item = u64>| {
         let mut quiet = 0;
@@ -202,7 +202,7 @@ fn flat_episodes_are_drawn_from_the_road_seed_are_quiet_and_only_on_training_roa
 
 #[test]
 fn random_bumps_are_drawn_from_the_road_seed_within_their_ranges_and_only_on_training_roads() {
-    use hisrl_envs::env::{env_config, EpisodeSpec, HalfCarEnv, TRAINING_SEED_BIT};
+    use hisrl_envs::env::{env_config, EpisodeSpec, SuspensionEnv, TRAINING_SEED_BIT};
     use hisrl_envs::roads::Iso8608Class;
     use hisrl_envs::scenario::BumpScenario;
     let overrides = [
@@ -212,7 +212,7 @@ fn random_bumps_are_drawn_from_the_road_seed_within_their_ranges_and_only_on_tra
         "episode.seconds=5.0".to_string(),
     ];
     let cfg = env_config("Passive-Active-v0", &overrides).unwrap();
-    let mut env = HalfCarEnv::new(cfg).unwrap();
+    let mut env = SuspensionEnv::new(cfg).unwrap();
     let mut obs = vec![0.0; env.observation_space().dim()];
     let (mut bumps, mut sides) = (0, Vec::new());
     for s in 0..40u64 {
@@ -277,7 +277,7 @@ fn random_bumps_are_drawn_from_the_road_seed_within_their_ranges_and_only_on_tra
     // inert on a road of another kind: its road is the fixed one
     let mut bump = overrides.to_vec();
     bump.push("road.kind=\"bump-right\"".into());
-    let fixed = HalfCarEnv::new(env_config("Passive-Active-v0", &bump).unwrap()).unwrap();
+    let fixed = SuspensionEnv::new(env_config("Passive-Active-v0", &bump).unwrap()).unwrap();
     let spec = EpisodeSpec {
         class: Iso8608Class::C,
         speed: 12.0,

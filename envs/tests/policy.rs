@@ -1,9 +1,9 @@
 //! The frozen quaternion policy: Hamilton-product layers, parameter count, file round trip,
 //! pinned environments, and bad files as errors (not panics).
 use hisrl_envs::controller::{Controller, PlantView};
-use hisrl_envs::env::{make, HalfCarEnv, PlantConfig};
-use hisrl_envs::evaluate::run_episode;
+use hisrl_envs::env::{make, PlantConfig, SuspensionEnv};
 use hisrl_envs::policy::{PolicyError, PolicyFile, QnnPolicy};
+use hisrl_envs::runner::run_episode;
 
 /// A 4 → 4 policy with one quaternion weight `w` and zero bias.
 fn single(w: [f32; 4]) -> QnnPolicy {
@@ -173,7 +173,7 @@ fn a_pinned_env_rebuilds_exactly_and_names_what_differs() {
     // rebuilt from the pinned contents even when no preset of that name exists any more
     let mut renamed = pinned.clone();
     renamed.config.suspension = "a-preset-removed-since".into();
-    let rebuilt = HalfCarEnv::from_pinned(&renamed).unwrap();
+    let rebuilt = SuspensionEnv::from_pinned(&renamed).unwrap();
     assert_eq!(rebuilt.suspension(), env.suspension());
     assert_eq!(pinned.first_difference(&pinned.clone()), None);
     // a change of the suspension's contents (same preset name) changes the hash and is named
@@ -211,7 +211,7 @@ fn a_pinned_env_from_before_a_new_config_field_still_matches() {
 
 /// A 16 → 16 → 4 policy of distinct weights for `HisClassic-Active-v0` with the lateral group,
 /// mirror-symmetric under its env's mirror, with a symmetrised normaliser.
-fn mirrored_policy() -> (HalfCarEnv, PolicyFile) {
+fn mirrored_policy() -> (SuspensionEnv, PolicyFile) {
     let env = make("HisClassic-Active-v0", &["observation.lateral=true".into()]).unwrap();
     let mirror = env.mirror().unwrap();
     let mut f = PolicyFile::zeros(&env.config().id, &env.config_hash(), 16, 2, &[16]);

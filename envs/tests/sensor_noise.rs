@@ -2,17 +2,17 @@
 //! the body-acceleration entries carry white noise of `σ = density · √(f_s/2)` (heave: one
 //! accelerometer; roll: two at the half tracks) and a per-episode offset, from a stream of the road seed
 //! alone (same seed ⇒ same bits, the plant untouched).
-use hisrl_envs::env::{make, Env, HalfCarEnv};
+use hisrl_envs::env::{make, Env, SuspensionEnv};
 
 const ID: &str = "HisClassic-Active-v0";
 
-fn env(set: &[&str]) -> HalfCarEnv {
+fn env(set: &[&str]) -> SuspensionEnv {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     make(ID, &set).unwrap()
 }
 
 /// Observations of `episodes` episodes from `seed` under a fixed action pattern.
-fn rollout(env: &mut HalfCarEnv, seed: u64, episodes: usize) -> Vec<Vec<f32>> {
+fn rollout(env: &mut SuspensionEnv, seed: u64, episodes: usize) -> Vec<Vec<f32>> {
     let mut rows = Vec::new();
     for e in 0..episodes {
         let (obs, _) = env.reset(Some(seed + e as u64));

@@ -1,7 +1,7 @@
 //! An environment preset from arbitrary text: parse, validate, build, reset and step it;
 //! errors are fine, panics and non-finite observations or rewards are not.
 #![no_main]
-use hisrl_envs::env::{Env, EnvConfig, HalfCarEnv};
+use hisrl_envs::env::{Env, EnvConfig, SuspensionEnv};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -14,7 +14,7 @@ fuzz_target!(|data: &[u8]| {
     if cfg.validate().is_err() {
         return;
     }
-    let Ok(mut env) = HalfCarEnv::new(cfg) else {
+    let Ok(mut env) = SuspensionEnv::new(cfg) else {
         return;
     };
     let (obs, _) = env.reset(Some(1));

@@ -1,7 +1,7 @@
 //! `NativeEnv`: one environment, half car or full car (`hisrl_envs::env::SuspensionEnv`), for the Python
 //! `hisrl.SuspensionEnv`, which owns the Gymnasium contract (spaces, seeding, checks).
 use hisrl_envs::env::{make, Env, SuspensionEnv};
-use hisrl_envs::evaluate::held_out_specs;
+use hisrl_envs::seed_sets::held_out_specs;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;

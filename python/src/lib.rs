@@ -30,8 +30,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<vector::NativeVecEnv>()?;
     m.add_class::<policy::NativePolicy>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    let test = hisrl_envs::evaluate::TEST_SEEDS;
-    let validation = hisrl_envs::evaluate::VALIDATION_SEEDS;
+    let test = hisrl_envs::seed_sets::TEST_SEEDS;
+    let validation = hisrl_envs::seed_sets::VALIDATION_SEEDS;
     m.add("TEST_SEEDS", (test.start, test.end))?;
     m.add("VALIDATION_SEEDS", (validation.start, validation.end))?;
     Ok(())

@@ -23,7 +23,7 @@ impl NativePolicy {
     #[new]
     fn new(path: PathBuf) -> PyResult<Self> {
         // a checkpoint directory's latest step, or a shipped `checkpoints/…` path from anywhere
-        let file = hisrl_study::controllers::policy_path(&path)
+        let file = hisrl_study::factory::policy_path(&path)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let policy = QnnPolicy::load(&file).map_err(errors::policy)?;
         Ok(Self { policy })

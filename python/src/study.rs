@@ -4,12 +4,12 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_control::Uncontrolled;
-use hisrl_envs::env::{env_config, HalfCarEnv};
+use hisrl_envs::controller::{Controller, PlantView};
+use hisrl_envs::env::{env_config, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::{compare as run_compare, CompareSpec};
-use hisrl_study::controllers::ControllerName;
+use hisrl_study::factory::ControllerName;
 use hisrl_study::held_out::{run_roads, HeldOutRoads};
 use hisrl_study::stats;
 use hisrl_study::StudyError;
@@ -93,12 +93,7 @@ impl Controller for PyController {
 
 /// One episode summary per held-out road, as `{"r", "l", "metrics", "terminated_by"}` dicts'
 /// parts: `(return, length, metrics, reason)`.
-type EpisodeRow = (
-    f64,
-    usize,
-    BTreeMap<String, f64>,
-    Option<String>,
-);
+type EpisodeRow = (f64, usize, BTreeMap<String, f64>, Option<String>);
 
 /// One road's metrics keyed by their names (a Python dict in name order).
 fn by_name(metrics: BTreeMap<Metric, f64>) -> BTreeMap<String, f64> {
@@ -122,7 +117,7 @@ pub fn evaluate(
     let roads = HeldOutRoads::named(episodes, first_seed, ["episodes", "first_seed"])
         .map_err(errors::config)?;
     let cfg = env_config(env_id, &overrides).map_err(errors::config)?;
-    let mut env = HalfCarEnv::new(cfg).map_err(errors::config)?;
+    let mut env = SuspensionEnv::new(cfg).map_err(errors::config)?;
     let specs = roads.specs(env.config());
     let mut uncontrolled = Uncontrolled::new(&env);
     let mut python = act.map(|act| PyController { act, error: None });

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use hisrl::render;
 use hisrl::study::compare::{compare, CompareReport, CompareSpec, DEFAULT_BASELINES};
-use hisrl::study::controllers::ControllerName;
+use hisrl::study::factory::ControllerName;
 use hisrl::study::held_out::{HeldOutRoads, TEST_SEEDS};
 use hisrl::study::pareto::pareto;
 

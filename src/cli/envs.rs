@@ -1,7 +1,7 @@
 //! `hisrl envs`: the registered environment ids, or one described: spaces, observation layout
 //! in quaternion groups, action meaning, reward terms.
 use clap::Args;
-use hisrl::envs::env::{env_config, env_ids, ActionMode, CarKind, Env, HalfCarEnv};
+use hisrl::envs::env::{env_config, env_ids, ActionMode, CarKind, Env, SuspensionEnv};
 
 use super::output::to_json;
 use super::CliError;
@@ -46,7 +46,7 @@ pub fn run(args: EnvsArgs) -> Result<(), CliError> {
         return Ok(());
     };
     let cfg = env_config(&id, &[])?;
-    let env = HalfCarEnv::new(cfg.clone())?;
+    let env = SuspensionEnv::new(cfg.clone())?;
     let names = env.observation_names().to_vec();
     let actions: Vec<String> = match cfg.action.mode {
         ActionMode::Active => {

@@ -1,10 +1,10 @@
 //! `hisrl eval`: a checkpoint (run or step directory) or policy file against the uncontrolled
-//! suspension on held-out roads (`hisrl_study::evaluate`); `eval.json` and a table on stdout.
+//! suspension on held-out roads (`hisrl_study::eval`); `eval.json` and a table on stdout.
 use std::path::PathBuf;
 
 use clap::Args;
 use hisrl::render;
-use hisrl::study::evaluate::{evaluate, EvalSpec};
+use hisrl::study::eval::{evaluate, EvalSpec};
 use hisrl::study::held_out::{HeldOutRoads, TEST_SEEDS};
 
 use super::output::{create_dir, to_json, write_json, Written};

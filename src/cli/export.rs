@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use hisrl::envs::policy::{
     OnnxPolicy, PolicyError, QnnPolicy, ACTION, FORCE, IR_VERSION, OBS, OPSET,
 };
-use hisrl::study::controllers::policy_path;
+use hisrl::study::factory::policy_path;
 
 use super::output::{create_dir, Written};
 use super::CliError;

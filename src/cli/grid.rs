@@ -8,7 +8,7 @@ use clap::Args;
 use hisrl::envs::roads::Iso8608Class;
 use hisrl::envs::ConfigError;
 use hisrl::render;
-use hisrl::study::controllers::ControllerName;
+use hisrl::study::factory::ControllerName;
 use hisrl::study::grid::{
     default_controllers, grid, perturbations_named, GridSpec, DEFAULT_GRID_EPISODES,
 };

@@ -132,7 +132,7 @@ pub enum CliError {
     Policy(hisrl::envs::policy::PolicyError),
     /// A controller could not be run.
     #[error(transparent)]
-    Evaluate(hisrl::envs::evaluate::EvaluateError),
+    Evaluate(hisrl::envs::runner::EvaluateError),
     /// Training failed.
     #[error(transparent)]
     Train(Box<hisrl::train::TrainError>),
@@ -156,11 +156,11 @@ pub enum CliError {
     },
 }
 
-impl From<hisrl::envs::evaluate::EvaluateError> for CliError {
+impl From<hisrl::envs::runner::EvaluateError> for CliError {
     /// A bad road configuration is bad input; a refused action is the controller's failure.
-    fn from(e: hisrl::envs::evaluate::EvaluateError) -> Self {
+    fn from(e: hisrl::envs::runner::EvaluateError) -> Self {
         match e {
-            hisrl::envs::evaluate::EvaluateError::Config(c) => Self::Config(c),
+            hisrl::envs::runner::EvaluateError::Config(c) => Self::Config(c),
             other => Self::Evaluate(other),
         }
     }

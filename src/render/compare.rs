@@ -7,8 +7,8 @@ use hisrl_study::compare::{CompareReport, KEY_METRICS};
 
 /// The full car's We-weighted pitch, reported after the key metrics where it exists.
 const PITCH_METRIC: Metric = Metric::RmsPitchAccW;
-use hisrl_study::controllers::PASSIVE_CAR;
-use hisrl_study::scenarios::SCENARIOS;
+use hisrl_study::factory::PASSIVE_CAR;
+use hisrl_study::fixed_scenarios::SCENARIOS;
 use hisrl_study::stats::Stat;
 
 use crate::plot::{bar_chart, line_chart, Chart, PlotError, Series};

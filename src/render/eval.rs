@@ -1,7 +1,7 @@
 //! The table `hisrl eval` prints for an [`EvalReport`].
 use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::KEY_METRICS;
-use hisrl_study::evaluate::EvalReport;
+use hisrl_study::eval::EvalReport;
 
 /// The actuator's chatter, shown after the first six key metrics: the force above 20 Hz and
 /// the CAPS smoothness score of the commanded action.

@@ -1,7 +1,7 @@
 //! The files of `hisrl simulate`: `trajectory.csv`, the PNG charts and the summary in words of
 //! one run, of the half car or the full car.
-use hisrl_envs::evaluate::FullCarRow;
 use hisrl_envs::metrics::Metrics;
+use hisrl_envs::runner::FullCarRow;
 use hisrl_envs::scenario::{Scenario, Trajectory, TrajectoryRow};
 
 use crate::plot::{Chart, Series};

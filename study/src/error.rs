@@ -1,8 +1,8 @@
 //! What a study can fail with.
 use std::path::PathBuf;
 
-use hisrl_envs::evaluate::EvaluateError;
 use hisrl_envs::policy::PolicyError;
+use hisrl_envs::runner::EvaluateError;
 use hisrl_envs::ConfigError;
 
 /// Why a study could not be run.

@@ -4,11 +4,12 @@
 use std::collections::BTreeMap;
 
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
-use hisrl_envs::evaluate::{held_out_specs, run_episode, EpisodeRecord, EvaluateError};
-pub use hisrl_envs::evaluate::{SeedSet, TEST_SEEDS, VALIDATION_SEEDS};
+use hisrl_envs::env::{EnvConfig, EpisodeSpec, SuspensionEnv};
 use hisrl_envs::limits::{count, EPISODES_RANGE, MAX_EPISODES};
 use hisrl_envs::metrics::Metric;
+use hisrl_envs::runner::{run_episode, EpisodeRecord, EvaluateError};
+use hisrl_envs::seed_sets::held_out_specs;
+pub use hisrl_envs::seed_sets::{SeedSet, TEST_SEEDS, VALIDATION_SEEDS};
 use hisrl_envs::ConfigError;
 use serde::Serialize;
 
@@ -139,7 +140,7 @@ pub struct RoadRuns {
 /// Runs `ctl` on `env` over every road of `specs`, in order; `record_first` keeps the first
 /// road's trajectory.
 pub fn run_roads(
-    env: &mut HalfCarEnv,
+    env: &mut SuspensionEnv,
     ctl: &mut dyn Controller,
     specs: &[EpisodeSpec],
     record_first: bool,

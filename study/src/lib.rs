@@ -4,14 +4,14 @@
 //! controller factory. No burn: the Python binding links it, and the command line only parses,
 //! calls one of these and renders the result.
 pub mod compare;
-pub mod controllers;
 pub mod error;
-pub mod evaluate;
+pub mod eval;
+pub mod factory;
+pub mod fixed_scenarios;
 pub mod grid;
 pub mod held_out;
 pub mod paper;
 pub mod pareto;
-pub mod scenarios;
 pub mod shipped;
 pub mod simulate;
 pub mod soak;

@@ -4,14 +4,14 @@
 //! each simulated on the same held-out roads as the compared controllers, whose own figures
 //! stand beside them as points. Comfort is read with its travel, tyre load and chatter: comfort
 //! bought with tyre load costs road holding, comfort bought with chatter costs the actuator.
-use hisrl_envs::controller::Controller;
 use hisrl_control::{DesignError, DesignModel, EnvelopePoint, Penalties, Predicted, Skyhook, H2};
-use hisrl_envs::env::{ActionMode, CarKind, EpisodeSpec, HalfCarEnv};
+use hisrl_envs::controller::Controller;
+use hisrl_envs::env::{ActionMode, CarKind, EpisodeSpec, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 use crate::compare::{study_env, CompareReport, CompareSpec};
-use crate::controllers::{matched_design, ControllerName, MATCH_ROADS};
+use crate::factory::{matched_design, ControllerName, MATCH_ROADS};
 use crate::held_out::{run_roads, RoadRuns, VALIDATION_SEEDS};
 use crate::StudyError;
 
@@ -114,7 +114,7 @@ fn design_failed(e: DesignError) -> StudyError {
 /// `h2` designed on `design` at `penalties`: the probe whose estimator every point of a front
 /// reuses with its own gain.
 fn probe_at(
-    env: &HalfCarEnv,
+    env: &SuspensionEnv,
     design: &DesignModel,
     penalties: Penalties,
 ) -> Result<H2, StudyError> {
@@ -125,7 +125,7 @@ fn probe_at(
 /// One `h2` point of a front: the gain for `penalties` on `design`, its prediction, and its runs
 /// on `specs` with `probe`'s estimator, labelled `label`.
 fn h2_point(
-    env: &mut HalfCarEnv,
+    env: &mut SuspensionEnv,
     design: &DesignModel,
     probe: &H2,
     penalties: Penalties,

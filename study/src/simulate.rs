@@ -3,16 +3,16 @@
 //! `uncontrolled` controller). A policy runs on its pinned env's observation, actions and
 //! control period, on the scenario's road and the asked-for suspension.
 use hisrl_envs::env::{
-    env_config, ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, HalfCarEnv, ObservationConfig,
-    PlantConfig, RewardConfig, RoadKind, RoadSpec,
+    env_config, ActionConfig, EnvConfig, EpisodeConfig, EpisodeSpec, ObservationConfig,
+    PlantConfig, RewardConfig, RoadKind, RoadSpec, SuspensionEnv,
 };
-use hisrl_envs::evaluate::{run_episode, FullCarRow};
 use hisrl_envs::manoeuvre::{ManoeuvreKind, G};
 use hisrl_envs::physics::PhysicsMode;
 use hisrl_envs::roads::{Coherence, Iso8608Class};
+use hisrl_envs::runner::{run_episode, FullCarRow};
 use hisrl_envs::scenario::{BumpScenario, Scenario, Trajectory, PAPER_BUMP};
 
-use crate::controllers::{self, ControllerName};
+use crate::factory::{self, ControllerName};
 use crate::StudyError;
 
 /// What to simulate.
@@ -143,7 +143,7 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
     let mut notes = Vec::new();
     let base = match &spec.controller {
         ControllerName::Policy(p) => {
-            let file = controllers::load_policy_file(p)?;
+            let file = factory::load_policy_file(p)?;
             match file.env {
                 Some(pinned) => Some((pinned.config, pinned.suspension)),
                 None => {
@@ -170,8 +170,8 @@ pub fn simulate(spec: &SimulateSpec) -> Result<Simulated, StudyError> {
         .clone()
         .unwrap_or_else(|| plant.name().to_string());
     let (cfg, episode) = scenario_config(spec, &name, base.as_ref().map(|(c, _)| c));
-    let mut env = HalfCarEnv::with_plant(cfg, plant.clone())?;
-    let mut c = controllers::build(&spec.controller, &env, None)?;
+    let mut env = SuspensionEnv::with_plant(cfg, plant.clone())?;
+    let mut c = factory::build(&spec.controller, &env, None)?;
     let rec = run_episode(&mut env, c.as_mut(), episode, true)?;
     Ok(Simulated {
         trajectory: Trajectory {

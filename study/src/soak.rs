@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use hisrl_envs::env::{make, Env, HalfCarEnv, Info};
+use hisrl_envs::env::{make, Env, Info, SuspensionEnv};
 use hisrl_envs::limits::count;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -78,7 +78,7 @@ fn all_finite(obs: &[f32], reward: f64, info: &Info) -> bool {
 fn soak_env(id: &str, steps: usize, seed: u64) -> Result<EnvReport, StudyError> {
     let set: Vec<String> = WIDE.iter().map(|s| s.to_string()).collect();
     let fresh = || make(id, &set);
-    let mut env: HalfCarEnv = fresh()?;
+    let mut env: SuspensionEnv = fresh()?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut report = EnvReport::default();
     let mut obs = vec![0.0f32; env.observation_space().dim()];

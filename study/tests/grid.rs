@@ -5,7 +5,7 @@ use hisrl_envs::env::{make, Env};
 use hisrl_envs::policy::{initial_layers, InitScheme, PolicyFile};
 use hisrl_envs::roads::Iso8608Class;
 use hisrl_study::compare::{compare, CompareSpec};
-use hisrl_study::controllers::ControllerName;
+use hisrl_study::factory::ControllerName;
 use hisrl_study::grid::{grid, perturbations_named, GridCell, GridReport, GridSpec};
 use hisrl_study::held_out::HeldOutRoads;
 

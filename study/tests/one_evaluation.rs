@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 
 use hisrl_study::compare::{compare, CompareSpec};
-use hisrl_study::controllers::ControllerName;
-use hisrl_study::evaluate::{evaluate, EvalSpec};
+use hisrl_study::eval::{evaluate, EvalSpec};
+use hisrl_study::factory::ControllerName;
 use hisrl_study::held_out::HeldOutRoads;
 
 fn shipped() -> PathBuf {

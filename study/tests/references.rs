@@ -1,7 +1,7 @@
 //! The optimal references in a comparison: `h2` and `lqg` rows at matched travel, and the
 //! Pareto study beside it; `h2-smooth` held to the chatter cap.
 use hisrl_study::compare::{compare, CompareSpec};
-use hisrl_study::controllers::{ControllerName, SMOOTH_CAP};
+use hisrl_study::factory::{ControllerName, SMOOTH_CAP};
 use hisrl_study::held_out::HeldOutRoads;
 use hisrl_study::pareto::{pareto, CHATTER_PENALTIES, SKYHOOK_GAINS, TRAVEL_FACTORS, TYRE_FACTORS};
 

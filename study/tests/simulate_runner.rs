@@ -3,7 +3,7 @@
 use hisrl_envs::physics::{HalfCarModel, PhysicsMode, Simulator, StepSettings};
 use hisrl_envs::presets;
 use hisrl_envs::scenario::{record, BumpScenario, Scenario, PAPER_BUMP};
-use hisrl_study::controllers::ControllerName;
+use hisrl_study::factory::ControllerName;
 use hisrl_study::simulate::{simulate, SimulateSpec};
 
 #[test]

@@ -11,7 +11,7 @@ use hisrl_envs::policy::{InitScheme, LayerFile};
 use crate::adam::values;
 use crate::config::{PpoSection, TrainConfig};
 use crate::quaternion::{QuaternionMlp, QuaternionMlpConfig};
-use crate::seeds;
+use crate::stream_seeds;
 
 /// Widths and initialisation of an [`Agent`].
 #[derive(Config, Debug)]
@@ -24,7 +24,7 @@ pub struct AgentConfig {
     pub actor_hidden: Vec<usize>,
     /// Critic hidden widths (multiples of 4).
     pub critic_hidden: Vec<usize>,
-    /// Master seed: the actor is drawn from it, the critic from its [`seeds::CRITIC`] stream.
+    /// Master seed: the actor is drawn from it, the critic from its [`stream_seeds::CRITIC`] stream.
     pub seed: u64,
     /// Fan rule of both networks' initialisation.
     #[config(default = "InitScheme::Glorot")]
@@ -76,7 +76,7 @@ impl AgentConfig {
     /// The agent at its initialisation on `device`.
     pub fn init(&self, device: &Device) -> Agent {
         let critic = QuaternionMlpConfig::new(self.obs_dim, self.critic_hidden.clone(), 1)
-            .with_seed(seeds::derive(self.seed, seeds::CRITIC))
+            .with_seed(stream_seeds::derive(self.seed, stream_seeds::CRITIC))
             .with_scheme(self.scheme);
         Agent {
             actor: self.actor().init(device),

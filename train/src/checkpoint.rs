@@ -13,7 +13,7 @@ use burn::module::Module;
 use burn::tensor::Device;
 use hisrl_envs::env::RunningMeanVar;
 use hisrl_envs::policy::PolicyFile;
-use hisrl_study::controllers::checkpoint_step;
+use hisrl_study::factory::checkpoint_step;
 use hisrl_study::StudyError;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

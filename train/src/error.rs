@@ -2,8 +2,8 @@
 use std::path::PathBuf;
 
 use hisrl_envs::env::EnvError;
-use hisrl_envs::evaluate::EvaluateError;
 use hisrl_envs::policy::PolicyError;
+use hisrl_envs::runner::EvaluateError;
 use hisrl_envs::ConfigError;
 
 use crate::checkpoint::CheckpointError;

@@ -8,7 +8,6 @@ pub mod checkpoint;
 pub mod config;
 pub mod emulator;
 mod error;
-pub mod evaluation;
 pub mod export;
 pub mod logging;
 pub mod ppo;
@@ -16,6 +15,7 @@ pub mod progress;
 pub mod quaternion;
 pub mod run;
 pub mod run_lock;
-pub mod seeds;
+pub mod stream_seeds;
+pub mod validation;
 
 pub use error::TrainError;

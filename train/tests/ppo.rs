@@ -368,10 +368,11 @@ fn ratio_one_before_any_update(mirror: Option<hisrl_envs::env::Mirror>, rest: Op
 
 /// Mean return of `policy` (deterministic) on `n` validation roads of `cfg`'s env.
 fn validation_return(cfg: &TrainConfig, policy: PolicyFile, n: usize) -> f64 {
-    use hisrl_envs::env::{env_config, HalfCarEnv};
-    use hisrl_envs::evaluate::{held_out_specs, run_episode};
+    use hisrl_envs::env::{env_config, SuspensionEnv};
+    use hisrl_envs::runner::run_episode;
+    use hisrl_envs::seed_sets::held_out_specs;
     let env_cfg = env_config(&cfg.env.id, &cfg.env.set).unwrap();
-    let mut env = HalfCarEnv::new(env_cfg.clone()).unwrap();
+    let mut env = SuspensionEnv::new(env_cfg.clone()).unwrap();
     let mut ctl = hisrl_envs::policy::QnnPolicy::from_file(policy, "p");
     let specs = held_out_specs(&env_cfg, n, cfg.eval.seed);
     specs

@@ -40,13 +40,13 @@ pub use error::DesignError;
 pub use penalties::Penalties;
 pub use predict::Predicted;
 
-use hisrl_envs::env::{ActionMode, HalfCarEnv};
-use hisrl_envs::iso2631::{HighPass, Weighting, WeightingFilter};
-use hisrl_linalg::{dlyap, lq_gain, spectral_radius, StateSpace};
-use hisrl_envs::metrics::CHATTER_HZ;
-use hisrl_envs::roads::RoadShaping;
 use augment::{augment_chatter, Actuator, Augmented};
 use continuous::Continuous;
+use hisrl_envs::env::{ActionMode, SuspensionEnv};
+use hisrl_envs::iso2631::{HighPass, Weighting, WeightingFilter};
+use hisrl_envs::metrics::CHATTER_HZ;
+use hisrl_envs::roads::RoadShaping;
+use hisrl_linalg::{dlyap, lq_gain, spectral_radius, StateSpace};
 
 mod augment;
 mod continuous;
@@ -113,28 +113,28 @@ pub struct DesignModel {
 
 impl DesignModel {
     /// The design model of `env` with the metrics' weightings (Wk heave, We roll).
-    pub fn new(env: &HalfCarEnv) -> Result<Self, DesignError> {
+    pub fn new(env: &SuspensionEnv) -> Result<Self, DesignError> {
         Self::build(env, Self::weightings(env), false)
     }
 
     /// The design model of `env` with the metrics' weightings and the chatter filter: the
     /// high-pass `rms_force_hf` reads the acting force through ([`CHATTER_HZ`]), so a design can
     /// penalise and predict the force above 20 Hz.
-    pub fn with_chatter(env: &HalfCarEnv) -> Result<Self, DesignError> {
+    pub fn with_chatter(env: &SuspensionEnv) -> Result<Self, DesignError> {
         Self::build(env, Self::weightings(env), true)
     }
 
     /// The design model with the given discrete heave and roll weighting filters (a test can
     /// hand it a wrong one).
     pub fn with_weightings(
-        env: &HalfCarEnv,
+        env: &SuspensionEnv,
         weightings: [StateSpace; 2],
     ) -> Result<Self, DesignError> {
         Self::build(env, weightings, false)
     }
 
     /// The metrics' Wk heave and We roll weightings at the env's control rate.
-    fn weightings(env: &HalfCarEnv) -> [StateSpace; 2] {
+    fn weightings(env: &SuspensionEnv) -> [StateSpace; 2] {
         let fs = 1.0 / env.config().episode.control_dt;
         [
             WeightingFilter::new(Weighting::Wk, fs).state_space(),
@@ -145,7 +145,7 @@ impl DesignModel {
     /// The continuous model sampled, the weighting filters, the actuator's and (with
     /// `chatter`) the chatter filter's states appended, then balanced.
     fn build(
-        env: &HalfCarEnv,
+        env: &SuspensionEnv,
         [wk, we]: [StateSpace; 2],
         chatter: bool,
     ) -> Result<Self, DesignError> {

@@ -7,7 +7,7 @@
 //! on validation roads (the nonlinear HIS travels ~10 % less than its linear model).
 use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::h2::H2;
-use hisrl_envs::env::HalfCarEnv;
+use hisrl_envs::env::SuspensionEnv;
 
 /// Largest tyre load of the matched design over the uncontrolled suspension's [–] (+10 %, the
 /// project's cap: road holding is not given away for comfort).
@@ -51,7 +51,7 @@ pub struct Envelope<'a> {
 
 impl<'a> Envelope<'a> {
     /// The envelope of `design` (built from `env`).
-    pub fn new(env: &HalfCarEnv, design: &'a DesignModel) -> Result<Self, DesignError> {
+    pub fn new(env: &SuspensionEnv, design: &'a DesignModel) -> Result<Self, DesignError> {
         let start = Penalties {
             travel: 1e3,
             tyre: 1.0,

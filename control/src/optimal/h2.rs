@@ -16,7 +16,7 @@ use super::design::{DesignError, DesignModel, Penalties, Predicted};
 use super::feedback::{Feedback, Measurement};
 use super::lqg::model_error;
 use crate::{Controller, PlantView};
-use hisrl_envs::env::HalfCarEnv;
+use hisrl_envs::env::SuspensionEnv;
 
 /// Mechanical-state measurement noise of the oracle, per natural state scale (1 mm, 1 cm/s)
 /// [–]: 0.1 mm and 1 mm/s, a precise sensor (a judgement). Near-exact (1e-3), with every node's
@@ -40,7 +40,7 @@ pub struct H2 {
 
 impl H2 {
     /// Designs `h2` for `env` with `penalties`.
-    pub fn new(env: &HalfCarEnv, penalties: Penalties) -> Result<Self, DesignError> {
+    pub fn new(env: &SuspensionEnv, penalties: Penalties) -> Result<Self, DesignError> {
         let design = DesignModel::new(env)?;
         let gain = design.gain(&penalties)?;
         Self::from_design(env, &design, gain, penalties)
@@ -48,7 +48,7 @@ impl H2 {
 
     /// `h2` with a gain already designed on `design` (a sweep designs many on one model).
     pub fn from_design(
-        env: &HalfCarEnv,
+        env: &SuspensionEnv,
         design: &DesignModel,
         gain: DMatrix<f64>,
         penalties: Penalties,

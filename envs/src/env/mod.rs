@@ -21,7 +21,9 @@ pub use randomize::{
 };
 pub use registry::{env_config, env_ids, make, parse_with_overrides};
 pub use spaces::BoxSpace;
-pub use suspension_env::{HalfCarEnv, SuspensionEnv};
+#[allow(deprecated)]
+pub use suspension_env::HalfCarEnv;
+pub use suspension_env::SuspensionEnv;
 pub use vector::VecEnv;
 pub use wrappers::{ClipAction, RunningMeanVar, TimeLimit};
 

@@ -138,6 +138,7 @@ pub struct SuspensionEnv {
 }
 
 /// The old name of [`SuspensionEnv`] (from when it ran the half car only).
+#[deprecated(note = "renamed SuspensionEnv: it runs the half car and the full car")]
 pub type HalfCarEnv = SuspensionEnv;
 
 impl SuspensionEnv {

@@ -7,7 +7,7 @@ use super::file::{NormalizerFile, PolicyFile};
 use super::symmetry::symmetrize;
 use super::PolicyError;
 use crate::controller::{Controller, PlantView};
-use crate::env::{Env, HalfCarEnv};
+use crate::env::{Env, SuspensionEnv};
 
 /// One layer, component matrices row-major `[n_in][n_out]` (quaternion units).
 #[derive(Clone, Debug)]
@@ -126,7 +126,7 @@ impl QnnPolicy {
 
     /// Loads `path` and checks it fits `env`: the same observation layout (entry names, when
     /// the file records them) and sizes, and the same number of actions.
-    pub fn load_for(path: &Path, env: &HalfCarEnv) -> Result<Self, PolicyError> {
+    pub fn load_for(path: &Path, env: &SuspensionEnv) -> Result<Self, PolicyError> {
         let p = Self::load(path)?;
         let (obs, act) = (env.observation_space().dim(), env.action_space().dim());
         let names = env.observation_names();

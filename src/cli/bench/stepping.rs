@@ -2,7 +2,7 @@
 //! alone, and a `VecEnv` of 8 on a number of threads.
 use std::time::Instant;
 
-use hisrl::envs::env::{make, CarKind, Env, HalfCarEnv, VecEnv};
+use hisrl::envs::env::{make, CarKind, Env, SuspensionEnv, VecEnv};
 use hisrl::envs::physics::full_car::{FullCarModel, FullCarSimulator, FullInputs};
 use hisrl::envs::presets;
 use hisrl::envs::roads::{Iso8608Config, Iso8608Road};
@@ -22,7 +22,7 @@ pub(super) struct Stepping {
 }
 
 /// Steps `env` with a fixed action pattern for about `seconds`.
-pub(super) fn single(env: &mut HalfCarEnv, seconds: f64) -> Stepping {
+pub(super) fn single(env: &mut SuspensionEnv, seconds: f64) -> Stepping {
     let n = env.action_space().dim();
     let mut obs = vec![0.0; env.observation_space().dim()];
     env.reset_into(Some(0), &mut obs);
@@ -57,7 +57,7 @@ pub(super) fn single(env: &mut HalfCarEnv, seconds: f64) -> Stepping {
 
 /// Steps per second of `env`'s id under linear physics, for about `seconds` (`None`: a full
 /// car, which has no linear mode).
-pub(super) fn linear_figure(env: &HalfCarEnv, seconds: f64) -> Result<Option<f64>, CliError> {
+pub(super) fn linear_figure(env: &SuspensionEnv, seconds: f64) -> Result<Option<f64>, CliError> {
     if env.plant().kind() == CarKind::FullCar {
         return Ok(None);
     }

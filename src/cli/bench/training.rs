@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use burn::tensor::{Device, Tensor, TensorData};
 use hisrl::envs::controller::{Controller, PlantView};
-use hisrl::envs::env::{CarKind, HalfCarEnv};
+use hisrl::envs::env::{CarKind, SuspensionEnv};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::train::config::TrainConfig;
 use hisrl::train::ppo::{PpoTrainer, RunPaths};
@@ -45,7 +45,7 @@ pub(super) fn policy_figures(seconds: f64) -> (f64, f64) {
 /// The overrides that put the default training recipe on env `id`: an env without a
 /// left–right mirror of its actions (semi-active valves) trains without the mirror-symmetric
 /// actor.
-pub(super) fn recipe_on(env: &HalfCarEnv) -> Vec<String> {
+pub(super) fn recipe_on(env: &SuspensionEnv) -> Vec<String> {
     let mut set = vec![format!("env.id={}", env.config().id)];
     if env.plant().kind() == CarKind::FullCar {
         // the default recipe's plant randomisation and noise are the half car's

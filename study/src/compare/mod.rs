@@ -6,14 +6,14 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use hisrl_envs::env::CarKind;
-use hisrl_envs::evaluate::EpisodeRecord;
 use hisrl_envs::metrics::Metric;
+use hisrl_envs::runner::EpisodeRecord;
 use serde::Serialize;
 
 pub(crate) use plants::study_env;
 pub use plants::{ideal_plant, passive_car};
 
-use crate::controllers::{self, ControllerName};
+use crate::factory::{self, ControllerName};
 use crate::held_out::{run_roads, HeldOutRoads, RoadRuns, RoadsReport};
 use crate::stats::Stat;
 use crate::StudyError;
@@ -157,7 +157,7 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
     let mut car_env = car_runs.then(|| passive_car(&cfg)).transpose()?;
     let mut ctls = names
         .iter()
-        .map(|n| controllers::build(n, &env, reference.as_ref()))
+        .map(|n| factory::build(n, &env, reference.as_ref()))
         .collect::<Result<Vec<_>, _>>()?;
     let labels: Vec<String> = names
         .iter()

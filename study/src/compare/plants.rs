@@ -1,20 +1,20 @@
 //! The plants a comparison runs on: the study's env (a policy's pinned env, or the one asked
 //! for; its ideal plant on request) and the passive car of Table 1 beside it.
-use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv};
+use hisrl_envs::env::{env_config, ActionMode, EnvConfig, SuspensionEnv};
 use hisrl_envs::policy::PolicyFile;
 use hisrl_envs::presets;
 
 use super::{CompareSpec, DEFAULT_ENV};
-use crate::controllers;
+use crate::factory;
 use crate::StudyError;
 
 /// The passive car of Table 1 under `cfg`'s roads, episodes and actuators (active: a car
 /// without valves has nothing to drive semi-actively).
-pub fn passive_car(cfg: &EnvConfig) -> Result<HalfCarEnv, StudyError> {
+pub fn passive_car(cfg: &EnvConfig) -> Result<SuspensionEnv, StudyError> {
     let mut car = cfg.clone();
     car.suspension = "passive".into();
     car.action.mode = ActionMode::Active;
-    Ok(HalfCarEnv::with_suspension(
+    Ok(SuspensionEnv::with_suspension(
         car,
         presets::suspension("passive")?,
     )?)
@@ -24,7 +24,7 @@ pub fn passive_car(cfg: &EnvConfig) -> Result<HalfCarEnv, StudyError> {
 /// `action.latency_steps`, `observation.noise` and `[randomize]` removed (the observation
 /// layout, the suspension and the reward kept, so a policy runs on it unchanged); `None` when
 /// it has none of them.
-pub fn ideal_plant(env: &HalfCarEnv) -> Result<Option<HalfCarEnv>, StudyError> {
+pub fn ideal_plant(env: &SuspensionEnv) -> Result<Option<SuspensionEnv>, StudyError> {
     let mut cfg = env.config().clone();
     let real = cfg.action.lag.is_some()
         || cfg.action.rate_limit.is_some()
@@ -38,7 +38,7 @@ pub fn ideal_plant(env: &HalfCarEnv) -> Result<Option<HalfCarEnv>, StudyError> {
     cfg.action.latency_steps = 0;
     cfg.observation.noise = None;
     cfg.randomize = None;
-    Ok(Some(HalfCarEnv::with_plant(
+    Ok(Some(SuspensionEnv::with_plant(
         cfg,
         env.plant_config().clone(),
     )?))
@@ -49,7 +49,7 @@ pub fn ideal_plant(env: &HalfCarEnv) -> Result<Option<HalfCarEnv>, StudyError> {
 pub(crate) fn study_env(
     spec: &CompareSpec,
     notes: &mut Vec<String>,
-) -> Result<(HalfCarEnv, Option<PolicyFile>), StudyError> {
+) -> Result<(SuspensionEnv, Option<PolicyFile>), StudyError> {
     let (env, file) = pinned_study_env(spec, notes)?;
     if !spec.ideal {
         return Ok((env, file));
@@ -78,16 +78,16 @@ pub(crate) fn study_env(
 fn pinned_study_env(
     spec: &CompareSpec,
     notes: &mut Vec<String>,
-) -> Result<(HalfCarEnv, Option<PolicyFile>), StudyError> {
+) -> Result<(SuspensionEnv, Option<PolicyFile>), StudyError> {
     let mut policies = spec.policies();
     let Some(first) = policies.next() else {
         let id = spec.env.as_deref().unwrap_or(DEFAULT_ENV);
-        return Ok((HalfCarEnv::new(env_config(id, &spec.set)?)?, None));
+        return Ok((SuspensionEnv::new(env_config(id, &spec.set)?)?, None));
     };
-    let file = controllers::load_policy_file(first)?;
-    let env = controllers::policy_env(
+    let file = factory::load_policy_file(first)?;
+    let env = factory::policy_env(
         &file,
-        &controllers::policy_path(first)?,
+        &factory::policy_path(first)?,
         spec.env.as_deref(),
         &spec.set,
         spec.allow_env_mismatch,
@@ -95,7 +95,7 @@ fn pinned_study_env(
     )?;
     let here = env.pinned(&[]);
     for p in policies {
-        let other = controllers::load_policy_file(p)?;
+        let other = factory::load_policy_file(p)?;
         let difference = other.env.as_ref().and_then(|e| e.first_difference(&here));
         if let Some(difference) = difference.filter(|_| !spec.allow_env_mismatch) {
             return Err(StudyError::EnvMismatch {

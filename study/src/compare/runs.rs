@@ -3,13 +3,13 @@
 use std::collections::BTreeMap;
 
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{ActionMode, EnvConfig, HalfCarEnv, RoadKind};
-use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl_envs::env::{ActionMode, EnvConfig, RoadKind, SuspensionEnv};
+use hisrl_envs::runner::{run_episode, EpisodeRecord};
 
 use super::{passive_car, CompareSpec, ScenarioTable};
-use crate::controllers::{ControllerName, PASSIVE_CAR};
+use crate::factory::{ControllerName, PASSIVE_CAR};
+use crate::fixed_scenarios::SCENARIOS;
 use crate::held_out::RoadRuns;
-use crate::scenarios::SCENARIOS;
 use crate::StudyError;
 
 /// The controllers to run, with `uncontrolled` first and those that cannot run here dropped
@@ -93,7 +93,7 @@ pub(super) fn high_band_ratios(
 /// Every controller on every fixed scenario, on the same suspension and actuators.
 pub(super) fn run_scenarios(
     spec: &CompareSpec,
-    env: &HalfCarEnv,
+    env: &SuspensionEnv,
     ctls: &mut [Box<dyn Controller>],
     labels: &[String],
     on_car: &[bool],
@@ -106,7 +106,7 @@ pub(super) fn run_scenarios(
             .contains(&true)
             .then(|| passive_car(&scfg))
             .transpose()?;
-        let mut senv = HalfCarEnv::with_plant(scfg, env.plant_config().clone())?;
+        let mut senv = SuspensionEnv::with_plant(scfg, env.plant_config().clone())?;
         let episode = sc.spec(env.config(), spec.roads.first_seed());
         for ((c, label), &car) in ctls.iter_mut().zip(labels).zip(on_car) {
             let plant = match (&mut car_senv, car) {

@@ -1,6 +1,6 @@
 //! The cells of the grid and their envs: the plan of cells in report order, the checks of its
 //! axes, the nominal env every controller is designed on, and each cell's env.
-use hisrl_envs::env::{env_config, HalfCarEnv, PlantConfig, RoadKind};
+use hisrl_envs::env::{env_config, PlantConfig, RoadKind, SuspensionEnv};
 use hisrl_envs::policy::PolicyFile;
 use hisrl_envs::presets;
 use hisrl_envs::roads::Iso8608Class;
@@ -8,7 +8,7 @@ use hisrl_envs::ConfigError;
 
 use super::{GridSpec, NamedPerturbation, NOMINAL};
 use crate::compare::DEFAULT_ENV;
-use crate::controllers::{self, ControllerName};
+use crate::factory::{self, ControllerName};
 use crate::StudyError;
 
 /// The env a study designs on, with the first policy's file, and its overrides.
@@ -22,17 +22,17 @@ pub(super) struct CellPlan {
 pub(super) fn nominal_env(
     spec: &GridSpec,
     notes: &mut Vec<String>,
-) -> Result<(HalfCarEnv, Option<PolicyFile>, Vec<String>), StudyError> {
+) -> Result<(SuspensionEnv, Option<PolicyFile>, Vec<String>), StudyError> {
     let mut policies = spec.controllers.iter().filter_map(|c| match c {
         ControllerName::Policy(p) => Some(p),
         _ => None,
     });
     let Some(first) = policies.next() else {
         let id = spec.env.as_deref().unwrap_or(DEFAULT_ENV);
-        return Ok((HalfCarEnv::new(env_config(id, &[])?)?, None, Vec::new()));
+        return Ok((SuspensionEnv::new(env_config(id, &[])?)?, None, Vec::new()));
     };
-    let path = controllers::policy_path(first)?;
-    let file = controllers::load_policy_file(first)?;
+    let path = factory::policy_path(first)?;
+    let file = factory::load_policy_file(first)?;
     let pinned_id = file.env.as_ref().map_or(&file.env_id, |e| &e.config.id);
     if let Some(id) = spec.env.as_deref().filter(|id| id != pinned_id) {
         return Err(StudyError::GridEnv {
@@ -41,7 +41,7 @@ pub(super) fn nominal_env(
             difference: format!("--env asks for {id}"),
         });
     }
-    let env = controllers::policy_env(&file, &path, None, &[], false, notes)?;
+    let env = factory::policy_env(&file, &path, None, &[], false, notes)?;
     let overrides = file
         .env
         .as_ref()
@@ -57,7 +57,7 @@ pub(super) fn nominal_env(
     }
     let here = env.pinned(&[]);
     for p in policies {
-        let other = controllers::load_policy_file(p)?;
+        let other = factory::load_policy_file(p)?;
         if let Some(difference) = other.env.as_ref().and_then(|e| e.first_difference(&here)) {
             return Err(StudyError::GridEnv {
                 policy: p.clone(),
@@ -71,10 +71,10 @@ pub(super) fn nominal_env(
 
 /// The env of one cell for `passive_car` or the study's suspension.
 pub(super) fn cell_env(
-    nominal: &HalfCarEnv,
+    nominal: &SuspensionEnv,
     plan: &CellPlan,
     passive_car: bool,
-) -> Result<(HalfCarEnv, Vec<String>), StudyError> {
+) -> Result<(SuspensionEnv, Vec<String>), StudyError> {
     let mut cfg = nominal.config().clone();
     cfg.road.kind = RoadKind::Road;
     cfg.road.classes = vec![plan.class];
@@ -91,7 +91,7 @@ pub(super) fn cell_env(
         .as_ref()
         .map(|p| p.perturbation.apply(&mut cfg, &mut plant))
         .unwrap_or_default();
-    Ok((HalfCarEnv::with_plant(cfg, plant)?, changed))
+    Ok((SuspensionEnv::with_plant(cfg, plant)?, changed))
 }
 
 /// The suspension preset of `passive-car`.

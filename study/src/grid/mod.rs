@@ -16,7 +16,7 @@ pub use perturbation::{
 };
 pub use run::grid;
 
-use crate::controllers::{ControllerName, NAMES};
+use crate::factory::{ControllerName, NAMES};
 use crate::held_out::{HeldOutRoads, RoadsReport};
 use crate::stats::Stat;
 use crate::StudyError;

@@ -4,14 +4,14 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{CarKind, EnvConfig, HalfCarEnv, RoadKind, PAYLOAD_MASS};
+use hisrl_envs::env::{CarKind, EnvConfig, RoadKind, SuspensionEnv, PAYLOAD_MASS};
 use hisrl_envs::policy::PolicyFile;
 use rayon::prelude::*;
 
 use super::cells::{cell_env, cell_plans, check_axes, nominal_env, CellPlan, PASSIVE_CAR_PRESET};
 use super::NOMINAL;
 use super::{GridCell, GridReport, GridSpec, NamedPerturbation, NominalReport, Perturbation};
-use crate::controllers::{self, ControllerName, PASSIVE_CAR, UNCONTROLLED};
+use crate::factory::{self, ControllerName, PASSIVE_CAR, UNCONTROLLED};
 use crate::held_out::{run_roads, RoadRuns};
 use crate::StudyError;
 
@@ -63,7 +63,7 @@ pub fn grid(
 
 /// The notes on the nominal env: how the full car carries a payload, and that the grid runs
 /// random roads whatever the env's own road.
-fn note_the_env(spec: &GridSpec, nominal: &HalfCarEnv, notes: &mut Vec<String>) {
+fn note_the_env(spec: &GridSpec, nominal: &SuspensionEnv, notes: &mut Vec<String>) {
     let full_car = nominal.plant().kind() == CarKind::FullCar;
     let payload = |p: &NamedPerturbation| matches!(p.perturbation, Perturbation::Payload { .. });
     if full_car && spec.perturbations.iter().any(payload) {
@@ -100,7 +100,7 @@ impl Roster {
     /// Builds `spec`'s controllers on `nominal`; those that cannot run are skipped with a note.
     fn design(
         spec: &GridSpec,
-        nominal: &HalfCarEnv,
+        nominal: &SuspensionEnv,
         like: Option<&PolicyFile>,
         notes: &mut Vec<String>,
     ) -> Result<Self, StudyError> {
@@ -109,7 +109,7 @@ impl Roster {
         let mut roster = Self {
             names: vec![ControllerName::Uncontrolled],
             labels: vec![UNCONTROLLED.to_string()],
-            ctls: vec![controllers::build(
+            ctls: vec![factory::build(
                 &ControllerName::Uncontrolled,
                 nominal,
                 like,
@@ -133,7 +133,7 @@ impl Roster {
                 ));
                 continue;
             }
-            match controllers::build(c, nominal, like) {
+            match factory::build(c, nominal, like) {
                 Ok(ctl) => roster.push(c, ctl)?,
                 Err(StudyError::Controller { name, reason }) => {
                     notes.push(format!("skipping {name}: {reason}"));
@@ -192,7 +192,7 @@ type CellRun = Result<(RoadRuns, Vec<String>), StudyError>;
 /// order.
 fn run_cells(
     spec: &GridSpec,
-    nominal: &HalfCarEnv,
+    nominal: &SuspensionEnv,
     plans: &[CellPlan],
     names: &[ControllerName],
     ctls: Vec<Box<dyn Controller>>,
@@ -284,7 +284,7 @@ fn cell_report(
 fn note_unchanged(
     p: &NamedPerturbation,
     cell: &GridCell,
-    nominal: &HalfCarEnv,
+    nominal: &SuspensionEnv,
     names: &[ControllerName],
     notes: &mut Vec<String>,
 ) {

@@ -15,13 +15,13 @@ use std::path::{Path, PathBuf};
 
 use hisrl_control::Uncontrolled;
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{env_config, ActionMode, EnvConfig, HalfCarEnv, RoadKind};
-use hisrl_envs::evaluate::EpisodeRecord;
+use hisrl_envs::env::{env_config, ActionMode, EnvConfig, RoadKind, SuspensionEnv};
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::policy::QnnPolicy;
+use hisrl_envs::runner::EpisodeRecord;
 use serde::Serialize;
 
-use crate::controllers::{build, load_policy_file, policy_env, policy_path, ControllerName};
+use crate::factory::{build, load_policy_file, policy_env, policy_path, ControllerName};
 use crate::StudyError;
 pub use claims::{claims, Claim};
 pub use peaks::{peak_table, value, PeakRow, Results, CONFIGS, PAPER_PEAKS, QNN};
@@ -116,7 +116,7 @@ pub struct PaperReport {
 fn pinned_policy(
     path: &Path,
     what: &str,
-    his_env: &HalfCarEnv,
+    his_env: &SuspensionEnv,
     same_action: bool,
 ) -> Result<(EnvConfig, QnnPolicy), StudyError> {
     let env = policy_env(
@@ -152,13 +152,13 @@ struct Controllers {
 
 /// Every configuration of [`CONFIGS`] on every scenario, on `his_env`'s suspension.
 fn study(
-    his_env: &HalfCarEnv,
+    his_env: &SuspensionEnv,
     car_cfg: &EnvConfig,
     ctl: &mut Controllers,
     files: (PathBuf, PathBuf),
 ) -> Result<SuspensionStudy, StudyError> {
     let his_cfg = his_env.config().clone();
-    let car_env = HalfCarEnv::new(car_cfg.clone())?;
+    let car_env = SuspensionEnv::new(car_cfg.clone())?;
     let mut skyhook = build(&ControllerName::Skyhook, his_env, None)?;
     let mut h2 = build(&ControllerName::H2, his_env, None)?;
     let mut results: Results = BTreeMap::new();
@@ -196,7 +196,7 @@ fn study(
 /// Runs the study `spec`.
 pub fn paper(spec: &PaperSpec) -> Result<PaperReport, StudyError> {
     let car_cfg = env_config(PASSIVE_CAR_ENV, &[])?;
-    let his_env = HalfCarEnv::new(env_config(HIS_ENV, &[])?)?;
+    let his_env = SuspensionEnv::new(env_config(HIS_ENV, &[])?)?;
     let ppo_file = policy_path(&spec.ppo)?;
     let ppo = QnnPolicy::load_for(&ppo_file, &his_env)?;
     let paper_file = policy_path(&spec.paper_policy)?;
@@ -210,7 +210,7 @@ pub fn paper(spec: &PaperSpec) -> Result<PaperReport, StudyError> {
         &mut paper_ctl,
         (ppo_file, paper_file.clone()),
     )?;
-    let classic_env = HalfCarEnv::new(env_config(CLASSIC_ENV, &[])?)?;
+    let classic_env = SuspensionEnv::new(env_config(CLASSIC_ENV, &[])?)?;
     let classic_file = policy_path(&spec.classic_policy)?;
     let classic_ppo_file = policy_path(&spec.classic_ppo)?;
     let mut classic_ctl = Controllers {

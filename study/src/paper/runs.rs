@@ -1,14 +1,14 @@
 //! One run of the paper's study: a controller on an env turned into one of the study's
 //! scenarios (the paper's bump, or a class-C test road), recorded.
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv, RoadKind};
-use hisrl_envs::evaluate::{run_episode, EpisodeRecord};
+use hisrl_envs::env::{EnvConfig, EpisodeSpec, RoadKind, SuspensionEnv};
 use hisrl_envs::physics::SuspensionConfig;
 use hisrl_envs::roads::Iso8608Class;
+use hisrl_envs::runner::{run_episode, EpisodeRecord};
 use hisrl_envs::scenario::PAPER_BUMP;
 
+use crate::fixed_scenarios::SCENARIOS;
 use crate::held_out::TEST_SEEDS;
-use crate::scenarios::SCENARIOS;
 use crate::StudyError;
 
 /// Length of the random-road run [s].
@@ -37,9 +37,9 @@ pub fn paper_run(
     let mut env = match suspension {
         Some(s) => {
             cfg.suspension = s.name.clone();
-            HalfCarEnv::with_suspension(cfg, s.clone())?
+            SuspensionEnv::with_suspension(cfg, s.clone())?
         }
-        None => HalfCarEnv::new(cfg)?,
+        None => SuspensionEnv::new(cfg)?,
     };
     let spec = EpisodeSpec {
         class: Iso8608Class::C,

@@ -4,7 +4,7 @@
 //! the retuned `his-classic` beside it; for each, which of the paper's claims (HIS below passive
 //! on every peak of Figs 11–15; its QNN below the HIS on every peak) hold.
 use hisrl_control::Uncontrolled;
-use hisrl_envs::env::{EnvConfig, HalfCarEnv, RoadKind};
+use hisrl_envs::env::{EnvConfig, RoadKind, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use hisrl_envs::physics::{AccumulatorConfig, SuspensionConfig};
 use hisrl_envs::policy::QnnPolicy;
@@ -136,7 +136,7 @@ fn variants() -> Vec<Variant> {
 /// returns the rows and the variants' suspensions (what was simulated: a caller can write them
 /// as presets and rerun any with `--suspension FILE`).
 pub fn sensitivity(
-    his_env: &HalfCarEnv,
+    his_env: &SuspensionEnv,
     qnn_cfg: &EnvConfig,
     qnn: &mut QnnPolicy,
     results: &Results,

@@ -97,7 +97,7 @@ fn one_member() -> usize {
 /// The emulator section's per-observation entries against the env's observation.
 pub(super) fn validate_emulator_for(
     e: &EmulatorSection,
-    env: &hisrl_envs::env::HalfCarEnv,
+    env: &hisrl_envs::env::SuspensionEnv,
 ) -> Result<(), ConfigError> {
     let obs_dim = hisrl_envs::env::Env::observation_space(env).dim();
     // (field, weights, what else is accepted)

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use hisrl_envs::env::parse_with_overrides;
-use hisrl_envs::evaluate::SeedSet;
+use hisrl_envs::seed_sets::SeedSet;
 use hisrl_envs::ConfigError;
 use serde::{Deserialize, Serialize};
 
@@ -244,7 +244,7 @@ impl TrainConfig {
         }
         // the environment it names, with its overrides, builds: a bad id or override is found
         // here, before a caller acts on the config (e.g. replaces a previous run)
-        let env = hisrl_envs::env::HalfCarEnv::new(hisrl_envs::env::env_config(
+        let env = hisrl_envs::env::SuspensionEnv::new(hisrl_envs::env::env_config(
             &self.env.id,
             &self.env.set,
         )?)?;

@@ -58,7 +58,7 @@ impl NetworkSection {
 pub struct EvalSection {
     /// Validation episodes per evaluation.
     pub episodes: usize,
-    /// First road seed: the validation set, 2·10⁹…3·10⁹ (`hisrl_envs::evaluate::SeedSet`);
+    /// First road seed: the validation set, 2·10⁹…3·10⁹ (`hisrl_envs::seed_sets::SeedSet`);
     /// the test set is kept for `compare`/`eval`.
     pub seed: u64,
 }

@@ -1,7 +1,7 @@
 //! Transitions for the plant emulator: contiguous pieces of episodes (observation sequence and
 //! the actions applied between), collected from a `VecEnv` with an exploratory controller.
 use hisrl_envs::controller::{Controller, PlantView};
-use hisrl_envs::env::{HalfCarEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{RunningMeanVar, SuspensionEnv, VecEnv};
 use hisrl_envs::policy::QnnPolicy;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -118,7 +118,7 @@ impl Dataset {
 /// normalised by `norm`) plus Gaussian noise of std `noise` held for `hold` steps, clipped to
 /// `[-1, 1]`; one segment per environment and episode piece.
 pub fn collect(
-    envs: &mut VecEnv<HalfCarEnv>,
+    envs: &mut VecEnv<SuspensionEnv>,
     controller: &mut QnnPolicy,
     norm: &RunningMeanVar,
     noise: f32,

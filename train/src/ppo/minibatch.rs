@@ -75,7 +75,7 @@ impl Minibatch {
     }
 
     /// Adds, for `L_S`, the observations perturbed by `ε ~ N(0, std²)` drawn from the ChaCha8
-    /// stream seeded `seed` (`seeds::spatial_noise`: one stream per minibatch).
+    /// stream seeded `seed` (`stream_seeds::spatial_noise`: one stream per minibatch).
     pub fn perturb(&mut self, std: f32, seed: u64) {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         self.perturbed_obs = self

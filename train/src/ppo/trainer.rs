@@ -6,7 +6,7 @@
 //!
 //! Reproducibility: every random number comes from the config seed (network init, the
 //! trainer's ChaCha8 stream for action noise and minibatch order, the training roads, one
-//! stream per minibatch for the spatial-smoothness noise, `seeds::spatial_noise`), and the
+//! stream per minibatch for the spatial-smoothness noise, `stream_seeds::spatial_noise`), and the
 //! environments restart their episodes at every checkpoint boundary from a seed derived from
 //! the update index. A run resumed from a checkpoint therefore continues exactly as the
 //! uninterrupted run would (same bits), on any thread count.
@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use burn::tensor::Device;
-use hisrl_envs::env::{env_config, Env, HalfCarEnv, Mirror, PinnedEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{env_config, Env, Mirror, PinnedEnv, RunningMeanVar, SuspensionEnv, VecEnv};
 use hisrl_envs::policy::PolicyFile;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -28,11 +28,11 @@ use crate::adam::Adam;
 use crate::agent::{Agent, AgentConfig};
 use crate::checkpoint::{invalid, Checkpoint, RngState, TrainerState, STATE_FORMAT, STATE_VERSION};
 use crate::config::{PpoSection, TrainConfig};
-use crate::evaluation::{EvalResult, Evaluator};
 use crate::export::{export_policy, Provenance};
 use crate::logging::ScalarLog;
 use crate::progress::Progress;
-use crate::seeds;
+use crate::stream_seeds;
+use crate::validation::{EvalResult, Evaluator};
 use crate::TrainError;
 use hisrl_envs::ConfigError;
 
@@ -78,7 +78,7 @@ pub struct PpoTrainer {
     env: PinnedEnv,
     paths: RunPaths,
     git_commit: Option<String>,
-    envs: VecEnv<HalfCarEnv>,
+    envs: VecEnv<SuspensionEnv>,
     /// The agent: the run's parameters, on the autodiff device.
     agent: Agent,
     adam: Adam,
@@ -126,10 +126,10 @@ impl PpoTrainer {
         git_commit: Option<String>,
     ) -> Result<Self, TrainError> {
         let ppo = ppo_section(&cfg)?;
-        let probe = HalfCarEnv::new(env_config(&cfg.env.id, &cfg.env.set)?)?;
+        let probe = SuspensionEnv::new(env_config(&cfg.env.id, &cfg.env.set)?)?;
         let (d, a) = (probe.observation_space().dim(), probe.action_space().dim());
         let agent = AgentConfig::for_run(&cfg, &ppo, d, a).init(&device());
-        let rng = ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::TRAINER));
+        let rng = ChaCha8Rng::seed_from_u64(stream_seeds::derive(cfg.seed, stream_seeds::TRAINER));
         let state = TrainerState {
             format: STATE_FORMAT.into(),
             version: STATE_VERSION,
@@ -150,7 +150,7 @@ impl PpoTrainer {
         git_commit: Option<String>,
     ) -> Result<Self, TrainError> {
         let env_cfg = env_config(&ckpt.config.env.id, &ckpt.config.env.set)?;
-        let today = HalfCarEnv::new(env_cfg.clone())?.pinned(&ckpt.config.env.set);
+        let today = SuspensionEnv::new(env_cfg.clone())?.pinned(&ckpt.config.env.set);
         let difference = match &ckpt.policy.env {
             Some(pinned) => pinned.first_difference(&today),
             None => Some("the checkpoint predates env pinning".into()),
@@ -192,7 +192,7 @@ impl PpoTrainer {
         })?;
         let env_cfg = env_config(&cfg.env.id, &cfg.env.set)?;
         let envs = (0..cfg.env.num_envs)
-            .map(|_| HalfCarEnv::new(env_cfg.clone()))
+            .map(|_| SuspensionEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let env = envs[0].pinned(&cfg.env.set);
         let mirror = cfg.network.mirror.then(|| envs[0].mirror()).transpose()?;

@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use super::rows::{CHATTER, FORCE, OUTPUTS, RATE};
-use hisrl_envs::env::HalfCarEnv;
+use hisrl_envs::env::SuspensionEnv;
 use hisrl_linalg::StateSpace;
 
 /// The env's actuator as the design models it: the share `α` of the way to its command the
@@ -20,7 +20,7 @@ pub(super) struct Actuator {
 impl Actuator {
     /// The actuator of `env`, `None` when the force is the command at once and no force-rate
     /// weight asks for the previous force (the design is then the plain model).
-    pub(super) fn of(env: &HalfCarEnv) -> Option<Self> {
+    pub(super) fn of(env: &SuspensionEnv) -> Option<Self> {
         let cfg = env.config();
         let latency = cfg.action.latency_steps > 0;
         if cfg.action.lag.is_none() && !latency && cfg.reward.w_rate == 0.0 {

@@ -3,10 +3,10 @@
 //! acceleration), each closed circuit's content leaking so the model is stable.
 use nalgebra::{DMatrix, DVector};
 
-use hisrl_envs::env::{HalfCarEnv, RoadKind};
-use hisrl_linalg::{sample, Sampled};
+use hisrl_envs::env::{RoadKind, SuspensionEnv};
 use hisrl_envs::physics::HalfCarModel;
 use hisrl_envs::roads::{Iso8608Class, Iso8608Config, RoadShaping};
+use hisrl_linalg::{sample, Sampled};
 
 /// Leak of each circuit's content and decay of nothing else [1/s].
 const CONTENT_LEAK: f64 = 2.0 * std::f64::consts::PI * 0.05;
@@ -43,7 +43,7 @@ pub(super) struct Continuous {
 
 impl Continuous {
     /// The model of `env`, whose plant is `model`.
-    pub(super) fn of(env: &HalfCarEnv, model: &HalfCarModel) -> Self {
+    pub(super) fn of(env: &SuspensionEnv, model: &HalfCarModel) -> Self {
         let lin = model.linear_model();
         let lay = model.layout().clone();
         let (n, nq) = (lin.a.nrows(), lay.n_q);
@@ -109,7 +109,7 @@ impl Continuous {
 /// manoeuvres, as a Gauss–Markov process `ȧ_y = −λ a_y + σ √(2λ) w`: the mean of the drawn
 /// peak `g` range (or the steady `lateral_g`) times √(share of episodes that turn) — a
 /// judgement of its size, not a model of a manoeuvre's shape. `None`: no lateral load.
-fn lateral_load(env: &HalfCarEnv, g: f64) -> Option<f64> {
+fn lateral_load(env: &SuspensionEnv, g: f64) -> Option<f64> {
     let r = &env.config().road;
     let sigma = match r.kind {
         RoadKind::Cornering | RoadKind::Fishhook => g * r.lateral_g,
@@ -125,7 +125,7 @@ fn lateral_load(env: &HalfCarEnv, g: f64) -> Option<f64> {
 /// coherence (bump and flat envs: class C at their speed). The state-feedback gain does not
 /// depend on the road's intensity; the Kalman filters' gains and the predictions do (the road
 /// noise against the sensors' and the model error).
-fn road_model(env: &HalfCarEnv) -> RoadShaping {
+fn road_model(env: &SuspensionEnv) -> RoadShaping {
     let r = &env.config().road;
     let class = match r.kind {
         RoadKind::Road => r.classes.first().copied().unwrap_or(Iso8608Class::C),

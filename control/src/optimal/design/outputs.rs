@@ -5,8 +5,8 @@ use nalgebra::DMatrix;
 use super::augment::Augmented;
 use super::continuous::Continuous;
 use super::rows::{ACC_W, FORCE, OUTPUTS, ROLL_ACC_W, ROLL_ANGLE, TRAVEL, TYRE};
-use hisrl_linalg::{Sampled, StateSpace};
 use hisrl_envs::physics::HalfCarModel;
+use hisrl_linalg::{Sampled, StateSpace};
 
 /// The discrete model over `[ξ₀ (pre-scaled); z_Wk; z_We]` (the filter states as they are) of
 /// `plant` sampled as `sampled`, with the Wk heave filter `wk` and the We roll filter `we` on

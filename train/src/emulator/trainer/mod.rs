@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use burn::module::Module;
 use burn::tensor::Device;
-use hisrl_envs::env::{env_config, Env, HalfCarEnv, PinnedEnv, RunningMeanVar, VecEnv};
+use hisrl_envs::env::{env_config, Env, PinnedEnv, RunningMeanVar, SuspensionEnv, VecEnv};
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
 use hisrl_envs::ConfigError;
 use rand::SeedableRng;
@@ -22,13 +22,13 @@ use super::model::Scales;
 use crate::adam::{parameter_values, Adam};
 use crate::checkpoint::{write_config, write_json, write_policy, write_step_dir};
 use crate::config::{EmulatorSection, TrainConfig};
-use crate::evaluation::{EvalResult, Evaluator};
 use crate::export::{export_policy, Provenance};
 use crate::logging::ScalarLog;
 use crate::ppo::{RunOutcome, RunPaths};
 use crate::progress::Progress;
 use crate::quaternion::{QuaternionMlp, QuaternionMlpConfig};
-use crate::seeds;
+use crate::stream_seeds;
+use crate::validation::{EvalResult, Evaluator};
 use crate::TrainError;
 
 mod accuracy;
@@ -58,7 +58,7 @@ pub struct EmulatorTrainer {
     env: PinnedEnv,
     paths: RunPaths,
     git_commit: Option<String>,
-    envs: VecEnv<HalfCarEnv>,
+    envs: VecEnv<SuspensionEnv>,
     obs_dim: usize,
     act_dim: usize,
     /// The controller (the policy), on the autodiff device.
@@ -100,7 +100,7 @@ impl EmulatorTrainer {
                 reason: "the emulator trainer needs an [emulator] section".into(),
             })?;
         let env_cfg = env_config(&cfg.env.id, &cfg.env.set)?;
-        let probe = HalfCarEnv::new(env_cfg.clone())?;
+        let probe = SuspensionEnv::new(env_cfg.clone())?;
         let (obs_dim, act_dim) = (probe.observation_space().dim(), probe.action_space().dim());
         // the weights' lengths and the exogenous indices are checked by `TrainConfig::validate`
         let mut exogenous = vec![0.0; obs_dim];
@@ -119,11 +119,11 @@ impl EmulatorTrainer {
         // member 0 from the single emulator's seed (one member is the paper's emulator)
         let emulators: Vec<QuaternionMlp> = (0..es.ensemble)
             .map(|m| {
-                let seed = seeds::derive(cfg.seed, seeds::EMULATOR);
+                let seed = stream_seeds::derive(cfg.seed, stream_seeds::EMULATOR);
                 let seed = if m == 0 {
                     seed
                 } else {
-                    seeds::derive(seed, m as u64)
+                    stream_seeds::derive(seed, m as u64)
                 };
                 QuaternionMlpConfig::new(emu_in, es.emulator_hidden.clone(), obs_dim)
                     .with_seed(seed)
@@ -132,10 +132,10 @@ impl EmulatorTrainer {
             })
             .collect();
         let envs = (0..cfg.env.num_envs)
-            .map(|_| HalfCarEnv::new(env_cfg.clone()))
+            .map(|_| SuspensionEnv::new(env_cfg.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let mut envs = VecEnv::new(envs, cfg.env.threads)?;
-        envs.reset(seeds::derive(cfg.seed, seeds::ROADS));
+        envs.reset(stream_seeds::derive(cfg.seed, stream_seeds::ROADS));
         Ok(Self {
             controller_adam: Adam::new(),
             emulator_adams: (0..es.ensemble).map(|_| Adam::new()).collect(),
@@ -144,7 +144,10 @@ impl EmulatorTrainer {
             horizon: es.horizon,
             dt: env_cfg.episode.control_dt as f32,
             evaluator: Evaluator::new(&env_cfg, cfg.eval.episodes, cfg.eval.seed)?,
-            rng: ChaCha8Rng::seed_from_u64(seeds::derive(cfg.seed, seeds::SPECIALIZED)),
+            rng: ChaCha8Rng::seed_from_u64(stream_seeds::derive(
+                cfg.seed,
+                stream_seeds::SPECIALIZED,
+            )),
             norm: RunningMeanVar::new(obs_dim),
             scales: None,
             data: Dataset::new(obs_dim, act_dim),

@@ -3,7 +3,7 @@
 //! values of every stored observation and of the ones after the last step.
 use super::PpoTrainer;
 use crate::ppo::acting::GaussianActor;
-use crate::seeds;
+use crate::stream_seeds;
 use crate::TrainError;
 
 impl PpoTrainer {
@@ -15,8 +15,9 @@ impl PpoTrainer {
         let (d, a) = (self.envs.obs_dim(), self.envs.act_dim());
         let ckpt_every = self.interval(self.ppo.checkpoint_every_steps);
         if self.fresh_process || self.counters.update.is_multiple_of(ckpt_every) {
-            let roads = seeds::derive(self.cfg.seed, seeds::ROADS);
-            self.envs.reset(seeds::derive(roads, self.counters.update));
+            let roads = stream_seeds::derive(self.cfg.seed, stream_seeds::ROADS);
+            self.envs
+                .reset(stream_seeds::derive(roads, self.counters.update));
             self.resetting.iter_mut().for_each(|r| *r = false);
             self.reward_scale.restart();
             self.fresh_process = false;

@@ -7,7 +7,7 @@ use super::{device, PpoTrainer};
 use crate::logging::ScalarLog;
 use crate::ppo::loss::{ppo_loss, LossCoefficients, LossStats, LossTerms};
 use crate::ppo::minibatch::Minibatch;
-use crate::seeds;
+use crate::stream_seeds;
 use crate::TrainError;
 
 /// One minibatch step of an update: where it fell and its loss, before the step.
@@ -68,7 +68,8 @@ impl PpoTrainer {
                     mb.gather_next(r, chunk);
                 }
                 if p.smooth_spatial > 0.0 {
-                    let seed = seeds::spatial_noise(self.cfg.seed, self.counters.update, epoch, i);
+                    let seed =
+                        stream_seeds::spatial_noise(self.cfg.seed, self.counters.update, epoch, i);
                     mb.perturb(p.smooth_spatial_std, seed);
                 }
                 let (loss, stats) = ppo_loss(

@@ -3,10 +3,10 @@
 //! `compare`/`eval` report), through the held-out runner every study uses; mean ISO-weighted
 //! comfort and travel, the smoothness of the commanded action, early terminations.
 use hisrl_control::Uncontrolled;
-use hisrl_envs::env::{EnvConfig, EpisodeSpec, HalfCarEnv};
-use hisrl_envs::evaluate::EvaluateError;
+use hisrl_envs::env::{EnvConfig, EpisodeSpec, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use hisrl_envs::policy::{PolicyFile, QnnPolicy};
+use hisrl_envs::runner::EvaluateError;
 use hisrl_study::held_out::{run_roads, RoadRuns};
 
 use crate::logging::{LogError, ScalarLog};
@@ -50,7 +50,7 @@ impl EvalResult {
 
 /// An evaluator with its own environment; the uncontrolled figures are computed once.
 pub struct Evaluator {
-    env: HalfCarEnv,
+    env: SuspensionEnv,
     specs: Vec<EpisodeSpec>,
     uncontrolled: Option<RoadRuns>,
 }
@@ -59,8 +59,8 @@ impl Evaluator {
     /// `episodes` held-out roads from `seed` on `cfg`.
     pub fn new(cfg: &EnvConfig, episodes: usize, seed: u64) -> Result<Self, EvaluateError> {
         Ok(Self {
-            env: HalfCarEnv::new(cfg.clone())?,
-            specs: hisrl_envs::evaluate::held_out_specs(cfg, episodes, seed),
+            env: SuspensionEnv::new(cfg.clone())?,
+            specs: hisrl_envs::seed_sets::held_out_specs(cfg, episodes, seed),
             uncontrolled: None,
         })
     }

@@ -8,7 +8,7 @@ use hisrl_envs::metrics::Metric;
 use serde::Serialize;
 
 use crate::compare::{compare, CompareSpec};
-use crate::controllers::{self, ControllerName};
+use crate::factory::{self, ControllerName};
 use crate::held_out::{HeldOutRoads, RoadRuns, RoadsReport};
 use crate::stats::Stat;
 use crate::StudyError;
@@ -62,8 +62,8 @@ pub struct EvalReport {
 
 /// Runs the study `spec`.
 pub fn evaluate(spec: &EvalSpec) -> Result<EvalReport, StudyError> {
-    let file = controllers::policy_path(&spec.checkpoint)?;
-    let pinned = controllers::load_policy_file(&spec.checkpoint)?;
+    let file = factory::policy_path(&spec.checkpoint)?;
+    let pinned = factory::load_policy_file(&spec.checkpoint)?;
     let mut r = compare(&CompareSpec {
         env: spec.env.clone(),
         set: spec.set.clone(),

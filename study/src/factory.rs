@@ -8,7 +8,7 @@ use hisrl_control::{
     Uncontrolled, H2,
 };
 use hisrl_envs::controller::Controller;
-use hisrl_envs::env::{env_config, Env, HalfCarEnv, RoadKind};
+use hisrl_envs::env::{env_config, Env, RoadKind, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use hisrl_envs::policy::{initial_layers, InitScheme, PolicyFile, QnnPolicy};
 use hisrl_envs::roads::Iso8608Class;
@@ -144,7 +144,7 @@ impl ControllerName {
 /// [`crate::compare::passive_car`]).
 pub fn build(
     name: &ControllerName,
-    env: &HalfCarEnv,
+    env: &SuspensionEnv,
     like: Option<&PolicyFile>,
 ) -> Result<Box<dyn Controller>, StudyError> {
     Ok(match name {
@@ -189,7 +189,7 @@ pub const MATCH_ROADS: usize = 8;
 /// suspension simulated on [`MATCH_ROADS`] validation roads (class-C random roads where the env
 /// runs a bump or a manoeuvre), the penalties chosen on the design model (no test road is run).
 pub fn matched_design(
-    env: &HalfCarEnv,
+    env: &SuspensionEnv,
     name: &ControllerName,
 ) -> Result<(DesignModel, EnvelopePoint), StudyError> {
     let failed = |e: DesignError| StudyError::Controller {
@@ -203,7 +203,7 @@ pub fn matched_design(
         cfg.road.kind = RoadKind::Road;
         cfg.road.classes = vec![Iso8608Class::C];
     }
-    let mut plant = HalfCarEnv::with_plant(cfg, env.plant_config().clone())?;
+    let mut plant = SuspensionEnv::with_plant(cfg, env.plant_config().clone())?;
     let mut uncontrolled = Uncontrolled::new(env);
     let specs = roads.specs(plant.config());
     let runs = run_roads(&mut plant, &mut uncontrolled, &specs, false)?;
@@ -230,7 +230,10 @@ pub fn matched_design(
 
 /// `h2`, `h2-smooth` or `lqg` for `env` at the [`matched_design`]; `lqg` with the env's sensor noise or the
 /// data sheet's ([`SensorNoise::for_env`]).
-pub fn optimal(name: &ControllerName, env: &HalfCarEnv) -> Result<Box<dyn Controller>, StudyError> {
+pub fn optimal(
+    name: &ControllerName,
+    env: &SuspensionEnv,
+) -> Result<Box<dyn Controller>, StudyError> {
     let failed = |e: DesignError| StudyError::Controller {
         name: name.label(),
         reason: e.to_string(),
@@ -333,7 +336,7 @@ pub fn policy_env(
     set: &[String],
     allow_mismatch: bool,
     notes: &mut Vec<String>,
-) -> Result<HalfCarEnv, StudyError> {
+) -> Result<SuspensionEnv, StudyError> {
     let asked = env.is_some() || !set.is_empty();
     let Some(pinned) = &file.env else {
         if !asked {
@@ -344,15 +347,15 @@ pub fn policy_env(
                 file.env_id
             ));
         }
-        return Ok(HalfCarEnv::new(env_config(
+        return Ok(SuspensionEnv::new(env_config(
             env.unwrap_or(&file.env_id),
             set,
         )?)?);
     };
     if !asked {
-        let env = HalfCarEnv::from_pinned(pinned)?;
+        let env = SuspensionEnv::from_pinned(pinned)?;
         let today = env_config(&pinned.config.id, &pinned.overrides)
-            .and_then(HalfCarEnv::new)
+            .and_then(SuspensionEnv::new)
             .map(|e| e.pinned(&pinned.overrides));
         if let Some(d) = today.ok().and_then(|t| pinned.first_difference(&t)) {
             notes.push(format!(
@@ -368,7 +371,7 @@ pub fn policy_env(
         None => pinned.overrides.iter().chain(set).cloned().collect(),
         Some(_) => set.to_vec(),
     };
-    let requested = HalfCarEnv::new(env_config(env.unwrap_or(&pinned.config.id), &overrides)?)?;
+    let requested = SuspensionEnv::new(env_config(env.unwrap_or(&pinned.config.id), &overrides)?)?;
     let other = requested.pinned(&overrides);
     match pinned.first_difference(&other) {
         Some(difference) if !allow_mismatch => Err(StudyError::EnvMismatch {
