@@ -5,4 +5,5 @@ pub mod eval;
 pub mod grid;
 pub mod paper;
 pub mod pareto;
+pub mod road;
 pub mod simulate;
