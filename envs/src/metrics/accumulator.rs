@@ -3,6 +3,7 @@
 //! the commanded actions.
 use crate::corners::PerCorner;
 use crate::iso2631::{HighPass, Weighting, WeightingFilter};
+use crate::physics::full_car::FullSignals;
 use crate::physics::Signals;
 
 use super::smoothness::SmoothnessFft;
@@ -302,6 +303,27 @@ impl<'a> RideSample<'a> {
             acc_pitch: None,
             roll_rate: s.roll_rate,
             wheel: &x[2..4],
+            travel: &s.travel,
+            tyre_load: &s.tyre_load,
+            force: &s.force,
+            pressure: &s.pressure,
+            cavitated_nodes: s.cavitated_nodes,
+            actuator_power: s.actuator_power,
+        }
+    }
+
+    /// The full car's sample: its state `[z, θ, φ, x_u,fl … x_u,rr, …]` with `n_q` positions
+    /// (the roll rate at `n_q + 1`) and its signals.
+    pub fn full_car(x: &'a [f64], n_q: usize, s: &'a FullSignals) -> Self {
+        Self {
+            heave: x[0],
+            roll: x[1],
+            pitch: x[2],
+            acc_heave: s.acc_heave,
+            acc_roll: s.acc_roll,
+            acc_pitch: Some(s.acc_pitch),
+            roll_rate: x[n_q + 1],
+            wheel: &x[3..7],
             travel: &s.travel,
             tyre_load: &s.tyre_load,
             force: &s.force,

@@ -193,23 +193,7 @@ impl Car for FullCarSimulator {
     }
     fn sample(&self) -> RideSample<'_> {
         let (x, s) = (FullCarSimulator::state(self), self.signals());
-        let nq = self.model().layout().n_q;
-        RideSample {
-            heave: x[0],
-            roll: x[1],
-            pitch: x[2],
-            acc_heave: s.acc_heave,
-            acc_roll: s.acc_roll,
-            acc_pitch: Some(s.acc_pitch),
-            roll_rate: x[nq + 1],
-            wheel: &x[3..7],
-            travel: &s.travel,
-            tyre_load: &s.tyre_load,
-            force: &s.force,
-            pressure: &s.pressure,
-            cavitated_nodes: s.cavitated_nodes,
-            actuator_power: s.actuator_power,
-        }
+        RideSample::full_car(x, self.model().layout().n_q, s)
     }
 }
 
