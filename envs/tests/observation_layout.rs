@@ -94,8 +94,8 @@ fn the_mirror_is_the_one_the_old_name_matching_gave() {
     assert!(checked > 10, "{checked} mirrors");
 }
 
-/// Quantities the half car's sensor noise changes.
-fn noisy(q: Quantity) -> bool {
+/// Quantities the half car's sensor noise or band limits change (`observation.noise`).
+fn sensed(q: Quantity) -> bool {
     matches!(
         q,
         Quantity::HeaveAcc
@@ -104,6 +104,8 @@ fn noisy(q: Quantity) -> bool {
             | Quantity::Travel
             | Quantity::TravelRate
             | Quantity::TravelDifference
+            | Quantity::LowerChamberDp
+            | Quantity::UpperChamberDp
     )
 }
 
@@ -186,7 +188,7 @@ fn every_written_entry_is_its_quantity_over_its_scale() {
             }
             let entries = env.observation_layout().entries().to_vec();
             for (i, e) in entries.iter().enumerate() {
-                if noise && noisy(e.quantity) {
+                if noise && sensed(e.quantity) {
                     continue;
                 }
                 let want = ((quantity(&mut env, e.quantity, e.corner, &command) / e.scale) as f32)

@@ -1,10 +1,15 @@
 //! `observation.noise`: off, the observations and the pinned config are those of before; on,
 //! the body-acceleration entries carry white noise of `σ = density · √(f_s/2)` (heave: one
 //! accelerometer; roll: two at the half tracks) and a per-episode offset, from a stream of the road seed
-//! alone (same seed ⇒ same bits, the plant untouched).
+//! alone (same seed ⇒ same bits, the plant untouched). The sensors' band limits are off here
+//! (`envs/tests/sensor_bandwidth.rs` tests them) but where said.
 use hisrl_envs::env::{make, Env, SuspensionEnv};
 
 const ID: &str = "HisClassic-Active-v0";
+
+/// The noise group's band limits off.
+const UNFILTERED: &str =
+    "accel_bandwidth=0.0, gyro_bandwidth=0.0, travel_bandwidth=0.0, pressure_bandwidth=0.0";
 
 fn env(set: &[&str]) -> SuspensionEnv {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
@@ -37,7 +42,8 @@ fn noise_off_leaves_observations_and_the_pinned_config_unchanged() {
         !json.contains("\"noise\""),
         "an absent noise table is not written"
     );
-    let mut noisy = env(&["observation.noise={accel_density=1.47e-3, accel_bias=0.49, gyro_density=0.0, travel_resolution=0.0}"]);
+    let set = format!("observation.noise={{accel_density=1.47e-3, accel_bias=0.49, gyro_density=0.0, travel_resolution=0.0, {UNFILTERED}}}");
+    let mut noisy = env(&[&set]);
     let (a, b) = (rollout(&mut plain, 5, 1), rollout(&mut noisy, 5, 1));
     assert_eq!(a.len(), b.len(), "the plant does not see the sensors");
     for (x, y) in a.iter().zip(&b) {
@@ -53,7 +59,7 @@ fn noise_off_leaves_observations_and_the_pinned_config_unchanged() {
 #[test]
 fn white_noise_has_the_stated_standard_deviation() {
     let density = 1.47e-3;
-    let set = format!("observation.noise={{accel_density={density}, accel_bias=0.0, gyro_density=0.0, travel_resolution=0.0}}");
+    let set = format!("observation.noise={{accel_density={density}, accel_bias=0.0, gyro_density=0.0, travel_resolution=0.0, {UNFILTERED}}}");
     let (a, b) = (
         rollout(&mut env(&[]), 9, 3),
         rollout(&mut env(&[&set]), 9, 3),
@@ -82,12 +88,12 @@ fn white_noise_has_the_stated_standard_deviation() {
 #[test]
 fn the_offset_is_constant_within_an_episode_and_differs_between_episodes() {
     // no white noise: the difference to the clean sensors is the episode's offset alone
-    let set = "observation.noise={accel_density=0.0, accel_bias=0.49, gyro_density=0.0, travel_resolution=0.0}";
+    let set = format!("observation.noise={{accel_density=0.0, accel_bias=0.49, gyro_density=0.0, travel_resolution=0.0, {UNFILTERED}}}");
     let mut offsets = Vec::new();
     for seed in [1u64, 2] {
         let (a, b) = (
             rollout(&mut env(&[]), seed, 1),
-            rollout(&mut env(&[set]), seed, 1),
+            rollout(&mut env(&[&set]), seed, 1),
         );
         let d: Vec<f64> = a
             .iter()
@@ -103,6 +109,7 @@ fn the_offset_is_constant_within_an_episode_and_differs_between_episodes() {
 
 #[test]
 fn same_seed_same_bits_another_seed_differs() {
+    // the sensors' band limits on (the defaults)
     let set = "observation.noise={accel_density=1.47e-3, accel_bias=0.49}";
     let bits = |seed| -> Vec<u32> {
         rollout(&mut env(&[set]), seed, 1)
@@ -147,7 +154,7 @@ fn bad_noise_fields_are_refused_by_name() {
 fn travels_are_rounded_to_the_sensor_resolution_and_the_gyro_is_white() {
     let q = 2.4e-4;
     let set = format!(
-        "observation.noise={{accel_density=0.0, accel_bias=0.0, gyro_density=8.7e-4, travel_resolution={q}}}"
+        "observation.noise={{accel_density=0.0, accel_bias=0.0, gyro_density=8.7e-4, travel_resolution={q}, {UNFILTERED}}}"
     );
     let (a, b) = (
         rollout(&mut env(&[]), 4, 2),

@@ -8,6 +8,7 @@ use super::episode_draw::{self, EpisodeSpec, INITIAL_STATE_SALT, SENSOR_NOISE_SA
 use super::observation::initial_pressures;
 use super::plant::{Plant, PlantConfig};
 use super::randomize::EpisodeDraw;
+use super::sensor_filters::SensorFilters;
 use super::spaces::BoxSpace;
 use super::suspension_env::SuspensionEnv;
 use super::{actuator, reward, Env, EnvError, Info, Transition};
@@ -46,6 +47,15 @@ impl SuspensionEnv {
                 *b = self.draw.noise_scale * n.accel_bias * z;
             }
         }
+        self.sensor_filters = match (&self.cfg.observation.noise, self.plant.half_car()) {
+            (Some(n), Some(_)) => SensorFilters::start(
+                n,
+                self.cfg.episode.control_dt,
+                &self.plant,
+                self.corner_pressures(),
+            ),
+            _ => None,
+        };
         let start = self.plant.sample();
         self.metrics =
             MetricsAccumulator::new(self.cfg.episode.control_dt, &self.static_load, &start)
@@ -162,6 +172,10 @@ impl Env for SuspensionEnv {
                 truncated: false,
                 info,
             });
+        }
+        let pressure = self.corner_pressures();
+        if let Some(f) = &mut self.sensor_filters {
+            f.step(&self.plant, pressure);
         }
         // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
         let weighted = self.metrics.push(&self.plant.sample());

@@ -4,8 +4,8 @@
 pub use check::{check_env, CheckError};
 pub use config::{
     ActionConfig, ActionMode, EnvConfig, EpisodeConfig, ObservationConfig, ObservationMode,
-    ObservationNoise, RandomBumps, RewardConfig, RoadKind, RoadSpec, GYRO_DENSITY,
-    TRAVEL_RESOLUTION,
+    ObservationNoise, RandomBumps, RewardConfig, RoadKind, RoadSpec, ACCEL_BANDWIDTH,
+    GYRO_BANDWIDTH, GYRO_DENSITY, PRESSURE_BANDWIDTH, TRAVEL_BANDWIDTH, TRAVEL_RESOLUTION,
 };
 pub use episode_draw::{EpisodeSpec, TRAINING_SEED_BIT};
 pub use mirror::{mirror_of, Mirror, SignedPermutation};
@@ -40,6 +40,7 @@ mod plant;
 mod randomize;
 mod registry;
 mod reward;
+mod sensor_filters;
 mod spaces;
 mod suspension_env;
 mod vector;

@@ -1,12 +1,13 @@
 //! The observation writer: each entry of the [`ObservationLayout`] filled from its quantity,
-//! `clamp(quantity / scale, ±10)`, with the half car's sensor noise (`observation.noise`)
-//! drawn first, in a fixed order.
+//! `clamp(quantity / scale, ±10)`, with the half car's sensors through their band limits
+//! (`sensor_filters.rs`) and their noise (`observation.noise`) drawn first, in a fixed order.
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::config::{EnvConfig, ObservationMode, ObservationNoise};
 use super::observation_layout::{ObservationEntry, ObservationLayout, Quantity, MPA_PER_PA};
 use super::plant::{CarKind, Plant};
+use super::sensor_filters::Sensed;
 use crate::corners::PerCorner;
 use crate::manoeuvre::Manoeuvre;
 use crate::roads::{CombinedRoad, Road, TrackSample};
@@ -40,6 +41,8 @@ pub(super) struct Sources<'a> {
     pub pressure: PerCorner<f64, 8>,
     /// The last command per strut [N].
     pub command: &'a [f64],
+    /// The filtered sensors' readings (`observation.noise.*_bandwidth`), before their noise.
+    pub sensed: Option<&'a Sensed>,
     /// The sensor noise.
     pub noise: NoiseState<'a>,
 }
@@ -71,13 +74,23 @@ impl<'a> Readings<'a> {
     fn new(src: Sources<'a>) -> Self {
         let plant = src.plant;
         let x = plant.state();
-        let mut r = Self {
-            acc: plant.body_acc(),
-            roll_rate: x[plant.n_q() + 1],
-            travel: PerCorner::from_slice(plant.travel()),
-            travel_rate: PerCorner::from_slice(plant.travel_rate()),
-            sample: None,
-            src,
+        let mut r = match src.sensed {
+            Some(s) => Self {
+                acc: [s.acc[0], s.acc[1], 0.0],
+                roll_rate: s.roll_rate,
+                travel: s.travel,
+                travel_rate: s.travel_rate,
+                sample: None,
+                src,
+            },
+            None => Self {
+                acc: plant.body_acc(),
+                roll_rate: x[plant.n_q() + 1],
+                travel: PerCorner::from_slice(plant.travel()),
+                travel_rate: PerCorner::from_slice(plant.travel_rate()),
+                sample: None,
+                src,
+            },
         };
         if let (Some(n), ObservationMode::Sensors, Some(sim)) = (
             &r.src.cfg.observation.noise,

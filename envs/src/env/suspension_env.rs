@@ -85,6 +85,7 @@ use super::observation_layout::ObservationLayout;
 use super::pinned::PinnedEnv;
 use super::plant::{CarKind, Plant, PlantConfig};
 use super::randomize::EpisodeDraw;
+use super::sensor_filters::SensorFilters;
 use super::spaces::BoxSpace;
 use super::Info;
 use crate::corners::PerCorner;
@@ -128,6 +129,8 @@ pub struct SuspensionEnv {
     pub(super) noise_rng: ChaCha8Rng,
     /// This episode's constant accelerometer offsets `[heave, left, right]` [m/s²].
     pub(super) accel_bias: [f64; 3],
+    /// The sensors' band limits of this episode (`observation.noise.*_bandwidth`).
+    pub(super) sensor_filters: Option<SensorFilters>,
     /// The last command per strut [N] (with `action.latency_steps = 1`, the one acting next);
     /// the first `corners` entries are used.
     pub(super) command: [f64; 4],
@@ -219,6 +222,7 @@ impl SuspensionEnv {
             plant_config,
             noise_rng: ChaCha8Rng::seed_from_u64(0),
             accel_bias: [0.0; 3],
+            sensor_filters: None,
             command: [0.0; 4],
             draw: EpisodeDraw::default(),
             plant_randomized: false,
@@ -369,11 +373,10 @@ impl SuspensionEnv {
 
     /// Writes the observation of the car now into `obs`.
     pub(super) fn write_observation(&mut self, obs: &mut [f32]) {
-        let pressure = corner_pressures(
-            self.corner_nodes.as_deref(),
-            &self.p0,
-            self.plant.pressure(),
-        );
+        let pressure = match &self.sensor_filters {
+            Some(f) => f.sensed().pressure,
+            None => self.corner_pressures(),
+        };
         let sources = observation::Sources {
             cfg: &self.cfg,
             plant: &self.plant,
@@ -382,6 +385,7 @@ impl SuspensionEnv {
             manoeuvre: self.manoeuvre,
             pressure,
             command: &self.command,
+            sensed: self.sensor_filters.as_ref().map(SensorFilters::sensed),
             noise: observation::NoiseState {
                 rng: &mut self.noise_rng,
                 bias: &self.accel_bias,
@@ -389,6 +393,15 @@ impl SuspensionEnv {
             },
         };
         observation::write_observation(&self.layout, sources, obs);
+    }
+
+    /// The strut chambers' pressures relative to equilibrium now [MPa].
+    pub(super) fn corner_pressures(&self) -> PerCorner<f64, 8> {
+        corner_pressures(
+            self.corner_nodes.as_deref(),
+            &self.p0,
+            self.plant.pressure(),
+        )
     }
 
     /// The step's info (its weighted accelerations and summary left to the caller).
@@ -407,11 +420,7 @@ impl SuspensionEnv {
             tyre_load,
             contact,
             cavitated_nodes: plant.cavitated_nodes(),
-            corner_pressure: corner_pressures(
-                self.corner_nodes.as_deref(),
-                &self.p0,
-                plant.pressure(),
-            ),
+            corner_pressure: self.corner_pressures(),
             force: PerCorner::from_slice(plant.force()),
             action_clipped,
             reason,

@@ -6,7 +6,8 @@
 pub use action::{ActionConfig, ActionMode};
 pub use episode::EpisodeConfig;
 pub use observation::{
-    ObservationConfig, ObservationMode, ObservationNoise, GYRO_DENSITY, TRAVEL_RESOLUTION,
+    ObservationConfig, ObservationMode, ObservationNoise, ACCEL_BANDWIDTH, GYRO_BANDWIDTH,
+    GYRO_DENSITY, PRESSURE_BANDWIDTH, TRAVEL_BANDWIDTH, TRAVEL_RESOLUTION,
 };
 pub use reward::RewardConfig;
 pub use road::{RandomBumps, RoadKind, RoadSpec};

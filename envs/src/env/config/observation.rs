@@ -70,9 +70,15 @@ impl Default for ObservationConfig {
 /// control step) carries the white noise of that difference, `σ = q/(√6 Δt)` (two independent
 /// rounding errors of variance `q²/12`). 0 reads them exactly.
 ///
+/// Before the control-rate sample each signal passes its sensor's band limit, a first-order
+/// low-pass of the `*_bandwidth` below integrated over the step (`env/sensor_filters.rs`,
+/// `docs/env.md#sensor-bandwidths`); 0 leaves that sensor unfiltered. The noise is drawn at the
+/// sample, white, as above.
+///
 /// ```
 /// let n = hisrl_envs::env::ObservationNoise::default();
 /// assert_eq!((n.accel_density, n.accel_bias), (1.47e-3, 0.49));
+/// assert_eq!((n.accel_bandwidth, n.gyro_bandwidth), (200.0, 47.0));
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -92,6 +98,15 @@ pub struct ObservationNoise {
     /// exact; the realistic env's [`GYRO_DENSITY`].
     #[serde(default, skip_serializing_if = "is_zero_f64")]
     pub gyro_density: f64,
+    /// Bandwidth of the accelerometers [Hz] ([`ACCEL_BANDWIDTH`]; 0: unfiltered).
+    pub accel_bandwidth: f64,
+    /// Bandwidth of the roll-rate gyro [Hz] ([`GYRO_BANDWIDTH`]; 0: unfiltered).
+    pub gyro_bandwidth: f64,
+    /// Bandwidth of the ride-height sensors, travel and travel rate [Hz]
+    /// ([`TRAVEL_BANDWIDTH`]; 0: unfiltered).
+    pub travel_bandwidth: f64,
+    /// Bandwidth of the chamber-pressure sensors [Hz] ([`PRESSURE_BANDWIDTH`]; 0: unfiltered).
+    pub pressure_bandwidth: f64,
 }
 
 fn is_zero_f64(v: &f64) -> bool {
@@ -105,9 +120,36 @@ impl Default for ObservationNoise {
             accel_bias: 0.49,
             travel_resolution: 0.0,
             gyro_density: 0.0,
+            accel_bandwidth: ACCEL_BANDWIDTH,
+            gyro_bandwidth: GYRO_BANDWIDTH,
+            travel_bandwidth: TRAVEL_BANDWIDTH,
+            pressure_bandwidth: PRESSURE_BANDWIDTH,
         }
     }
 }
+
+/// Bandwidth of the accelerometers [Hz]: the ADXL313's digital filter, half its output data
+/// rate (ADXL313/ADXL312 data sheets: "Bandwidth is half the output data rate"), at an output
+/// data rate of 400 Hz, twice the 200 Hz control rate so the filter's corner is not at the
+/// control rate's Nyquist frequency (the rate is a judgement; 200–800 Hz, bandwidth 100–400 Hz).
+/// Modelled as first order (a judgement: the data sheet gives the −3 dB point, not the order).
+pub const ACCEL_BANDWIDTH: f64 = 200.0;
+
+/// Bandwidth of the roll-rate gyro [Hz]: 47 Hz, the filter a Bosch BMG160/BMI088-class MEMS
+/// gyro pairs with a 400 Hz output data rate (its filter table, Linux `bmg160` IIO driver:
+/// 12–230 Hz over 100–2000 Hz); the realistic env's ADXRS150 sets its bandwidth with an external
+/// capacitor, so the setting is a judgement, 23–116 Hz.
+pub const GYRO_BANDWIDTH: f64 = 47.0;
+
+/// Bandwidth of the ride-height sensors [Hz]: a judgement, 20–200 Hz. No data sheet found
+/// gives a −3 dB point; the Bourns non-contacting chassis level sensor updates in < 1 ms, and
+/// the ECU sets the band (a damper-control height signal must pass the ~12 Hz wheel hop).
+pub const TRAVEL_BANDWIDTH: f64 = 50.0;
+
+/// Bandwidth of the chamber-pressure sensors [Hz]: a T10/90 response time of 1 ms (Bosch
+/// Motorsport PST-F data sheet), `f_c = 0.35/t₁₀₋₉₀` for a first-order sensor (calculation);
+/// 175–1750 Hz over 2–0.2 ms.
+pub const PRESSURE_BANDWIDTH: f64 = 350.0;
 
 /// Resolution of the ride-height sensors of `HisClassic-Realistic-v0` [m]: 0.24 mm, a Hall angle sensor of 0.5–4.5 V
 /// output over a 70° range (BMW I01 / E53 ride-height sensors, BMW repair information) read by
@@ -174,6 +216,20 @@ impl ObservationConfig {
                 0.01,
                 "[0, 0.01] m",
             )?;
+            for (field, hz) in [
+                ("accel_bandwidth", n.accel_bandwidth),
+                ("gyro_bandwidth", n.gyro_bandwidth),
+                ("travel_bandwidth", n.travel_bandwidth),
+                ("pressure_bandwidth", n.pressure_bandwidth),
+            ] {
+                if !(hz == 0.0 || (1.0..=1e5).contains(&hz)) {
+                    return Err(ConfigError::OutOfRange {
+                        field: format!("observation.noise.{field}"),
+                        value: hz,
+                        accepted: "0 (unfiltered) or 1 to 100000 Hz",
+                    });
+                }
+            }
         }
         Ok(())
     }
