@@ -226,3 +226,40 @@ fn a_chatter_penalty_lowers_the_force_above_20_hz_the_design_predicts_and_the_pl
         "{predicted:?} vs {acc}"
     );
 }
+
+/// The linear passive car with noisy sensors whose band limits are `bands` (a TOML list of
+/// `*_bandwidth = hz`).
+fn sensed_passive_car(bands: &str) -> SuspensionEnv {
+    let noise = format!(
+        "observation.noise={{accel_density=1.47e-3, accel_bias=0.0, gyro_density=8.7e-4, \
+         travel_resolution=2.4e-4, {bands}}}"
+    );
+    make("Passive-Active-v0", &["physics=linear".into(), noise]).unwrap()
+}
+
+#[test]
+fn lqg_reads_band_limited_sensors_through_their_filters_states() {
+    // slow sensors, so that their lag matters: a 10 Hz gyro and ride-height sensor
+    let slow = "accel_bandwidth=100.0, gyro_bandwidth=10.0, travel_bandwidth=10.0";
+    let mut env = sensed_passive_car(slow);
+    let design = DesignModel::new(&env).unwrap();
+    let gain = design.gain(&PENALTIES).unwrap();
+    let noise = SensorNoise::for_env(&env);
+    let mut aware = Lqg::from_design(&env, &design, gain, noise).unwrap();
+    let predicted = aware.predict(&design).unwrap();
+    let (acc, _) = simulated(&mut env, &mut aware);
+    // the design model, filters included, predicts the linear plant under it: 10 % as above
+    // (measured 2.4 %)
+    assert!(
+        within(predicted.rms_acc_w, acc, 0.10),
+        "{predicted:?} vs {acc}"
+    );
+    // the same law designed as if the sensors were unfiltered reads the lagged signals as
+    // the present ones, and rides worse (measured +12 %)
+    let blind_env = sensed_passive_car(
+        "accel_bandwidth=0.0, gyro_bandwidth=0.0, travel_bandwidth=0.0, pressure_bandwidth=0.0",
+    );
+    let mut blind = Lqg::new(&blind_env, PENALTIES, SensorNoise::for_env(&blind_env)).unwrap();
+    let (blind_acc, _) = simulated(&mut env, &mut blind);
+    assert!(blind_acc > 1.03 * acc, "{blind_acc} vs {acc}");
+}

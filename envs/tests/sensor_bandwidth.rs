@@ -82,7 +82,7 @@ fn a_very_wide_band_converges_on_the_unfiltered_reading() {
 #[test]
 fn the_defaults_take_the_high_frequencies_out_and_keep_the_slow_motion() {
     let (plain, filtered) = (rollout(None, 7), rollout(Some(&noiseless("")), 7));
-    // entries 0, 1: heave and roll acceleration (200 Hz accelerometers); 3: roll rate (47 Hz
+    // entries 0, 1: heave and roll acceleration (100 Hz accelerometers); 3: roll rate (47 Hz
     // gyro); 4, 5: left travel and travel rate (50 Hz ride-height sensor)
     for (i, what) in [
         (0, "heave acceleration"),
@@ -93,7 +93,7 @@ fn the_defaults_take_the_high_frequencies_out_and_keep_the_slow_motion() {
         let (rms0, change0) = rms_and_change(&plain, i);
         let (rms1, change1) = rms_and_change(&filtered, i);
         // the step-to-step change weighs the content near the control rate: a first-order
-        // filter at 47–200 Hz takes a part of it (measured 5–11 %); the rms, carried by the
+        // filter at 47–100 Hz takes a part of it (measured 5–11 %); the rms, carried by the
         // body and wheel modes at 1–15 Hz, keeps within 10 % (measured 0–6 %)
         assert!(
             change1 < 0.97 * change0,

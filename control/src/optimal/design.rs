@@ -31,6 +31,8 @@
 //! `ε = 2π·0.05 rad/s` so the design model is stable. States are balanced by their open-loop
 //! rms before the Riccati and Lyapunov solves.
 //!
+//! With band-limited sensors (`observation.noise.*_bandwidth`) each filtered signal's
+//! first-order low-pass joins `ξ₀` as a state (`sensors.rs`), and `lqg` reads it.
 //! The parts: the continuous model (`continuous.rs`), its sampled form with the weighting
 //! filters and the output rows (`outputs.rs`, `rows.rs`), the actuator's and the chatter
 //! filter's states (`augment.rs`), the prediction (`predict.rs`), the penalties and the errors.
@@ -39,6 +41,7 @@ use nalgebra::{DMatrix, DVector};
 pub use error::DesignError;
 pub use penalties::Penalties;
 pub use predict::Predicted;
+pub(crate) use sensors::{SensedSignal, SensorStates};
 
 use augment::{augment_chatter, Actuator, Augmented};
 use continuous::Continuous;
@@ -55,6 +58,7 @@ mod outputs;
 mod penalties;
 mod predict;
 mod rows;
+mod sensors;
 
 /// Weight on the squared relative command that keeps the input weight positive definite when
 /// one step of latency takes the command out of every output of its own step [–] (1e-6 of
@@ -104,6 +108,8 @@ pub struct DesignModel {
     pub(crate) blocks: Blocks,
     /// Road model in physical coordinates.
     pub(crate) road: RoadShaping,
+    /// The sensors' filter states in `ξ₀` (`None`: the env filters no sensor).
+    pub(crate) sensors: Option<SensorStates>,
     /// Largest force per strut [N].
     pub(crate) max_force: f64,
     /// Weight of the squared relative command in the input weight (non-zero only under
@@ -194,6 +200,7 @@ impl DesignModel {
             lateral,
             m0,
             road,
+            sensors,
             ..
         } = plant;
         Ok(Self {
@@ -225,6 +232,7 @@ impl DesignModel {
                 m,
             },
             road,
+            sensors,
             max_force: fmax,
             command_weight: if actuator.is_some_and(|a| a.latency) {
                 COMMAND_REGULARISER

@@ -16,7 +16,7 @@
 //! [`MODEL_ERROR_ACC`] on every plant velocity (a judgement, tuned on nothing).
 use nalgebra::DMatrix;
 
-use super::design::{DesignError, DesignModel, Penalties, Predicted};
+use super::design::{DesignError, DesignModel, Penalties, Predicted, SensedSignal};
 use super::feedback::{Feedback, Measurement};
 use crate::{half_car, Controller, HalfCarOnly, PlantView};
 use hisrl_envs::env::{GroupKind, ObservationMode, Quantity, SuspensionEnv, MPA_PER_PA};
@@ -126,7 +126,8 @@ pub(crate) fn model_error(env: &SuspensionEnv) -> Result<Vec<(usize, f64)>, Half
 
 /// The observation entries the filter reads and their measurement model: every entry of the
 /// sensors or full-state layout (`docs/env.md#observations`) and of the lateral group (its
-/// `a_y` rate left out); road preview is left out (the design model has none).
+/// `a_y` rate left out); road preview is left out (the design model has none). A sensor with
+/// a band limit is read through its filter's state.
 fn observation_model(
     env: &SuspensionEnv,
     design: &DesignModel,
@@ -187,17 +188,24 @@ fn observation_model(
             .map(|(i, e)| (i, e.scale, e.gain()))
             .unwrap_or_else(|| unreachable!("the half car's layout observes {q:?} at {corner:?}"))
     };
+    // a band-limited sensor reads its filter's state (design::sensors)
+    let filtered = |s: SensedSignal| design.sensors.as_ref().and_then(|f| f.state(s));
     match env.config().observation.mode {
         ObservationMode::Sensors => {
-            for (q, row, s) in [
-                (Quantity::HeaveAcc, nq, sigma_acc),
+            for (q, signal, row, s) in [
+                (Quantity::HeaveAcc, SensedSignal::HeaveAcc, nq, sigma_acc),
                 (
                     Quantity::RollAcc,
+                    SensedSignal::RollAcc,
                     nq + 1,
                     std::f64::consts::SQRT_2 * sigma_acc / track,
                 ),
             ] {
                 let (entry, scale, _) = at(q, None);
+                if let Some(k) = filtered(signal) {
+                    push(entry, unit(k, 1.0 / scale), [0.0; 2], s / scale);
+                    continue;
+                }
                 let mut c = vec![0.0; m];
                 for (k, v) in cont.a.row(row).iter().enumerate() {
                     c[k] = v / scale;
@@ -208,29 +216,26 @@ fn observation_model(
             let (entry, _, gain) = at(Quantity::HeaveRate, None);
             push(entry, unit(nq, gain), [0.0; 2], noise.heave_rate);
             let (entry, _, gain) = at(Quantity::RollRate, None);
-            push(
-                entry,
-                unit(nq + 1, gain),
-                [0.0; 2],
-                white(noise.gyro_density),
-            );
+            let row = filtered(SensedSignal::RollRate).unwrap_or(nq + 1);
+            push(entry, unit(row, gain), [0.0; 2], white(noise.gyro_density));
             for i in 0..2 {
                 let (entry, _, gain) = at(Quantity::Travel, Some(i));
-                push(entry, strut(i, 0, gain), [0.0; 2], noise.travel * gain);
+                let c = filtered(SensedSignal::Travel(i))
+                    .map_or_else(|| strut(i, 0, gain), |k| unit(k, gain));
+                push(entry, c, [0.0; 2], noise.travel * gain);
                 let (entry, _, gain) = at(Quantity::TravelRate, Some(i));
-                push(entry, strut(i, nq, gain), [0.0; 2], noise.travel_rate);
+                let c = filtered(SensedSignal::TravelRate(i))
+                    .map_or_else(|| strut(i, nq, gain), |k| unit(k, gain));
+                push(entry, c, [0.0; 2], noise.travel_rate);
                 if let Some(nodes) = nodes {
                     for (k, q) in [Quantity::LowerChamberDp, Quantity::UpperChamberDp]
                         .into_iter()
                         .enumerate()
                     {
                         let (entry, _, _) = at(q, Some(i));
-                        push(
-                            entry,
-                            pressure(nodes[2 * i + k]),
-                            [0.0; 2],
-                            noise.pressure * MPA_PER_PA,
-                        );
+                        let c = filtered(SensedSignal::Pressure(2 * i + k))
+                            .map_or_else(|| pressure(nodes[2 * i + k]), |s| unit(s, MPA_PER_PA));
+                        push(entry, c, [0.0; 2], noise.pressure * MPA_PER_PA);
                     }
                 }
             }

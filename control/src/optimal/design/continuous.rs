@@ -1,12 +1,15 @@
 //! The continuous plant-and-road model the design samples: the linear half car driven by the
 //! ISO 8608 road's shaping filter (and, on envs with driver manoeuvres, a Gauss–Markov lateral
-//! acceleration), each closed circuit's content leaking so the model is stable.
+//! acceleration), each closed circuit's content leaking so the model is stable, with the
+//! sensors' band limits as states.
 use nalgebra::{DMatrix, DVector};
 
 use hisrl_envs::env::{RoadKind, SuspensionEnv};
 use hisrl_envs::physics::HalfCarModel;
 use hisrl_envs::roads::{Iso8608Class, Iso8608Config, RoadShaping};
 use hisrl_linalg::{sample, Sampled};
+
+use super::sensors::{with_filters, SensorStates};
 
 /// Leak of each circuit's content and decay of nothing else [1/s].
 const CONTENT_LEAK: f64 = 2.0 * std::f64::consts::PI * 0.05;
@@ -15,7 +18,8 @@ const CONTENT_LEAK: f64 = 2.0 * std::f64::consts::PI * 0.05;
 /// driver's ramp, hold and reversal change `a_y` (a judgement, 0.1–0.5 Hz).
 const LATERAL_RATE: f64 = 2.0 * std::f64::consts::PI * 0.2;
 
-/// `ξ̇₀ = f ξ₀ + g u + gw w` over `ξ₀ = [δx; r; (a_y)]` in physical units, and the scales the
+/// `ξ̇₀ = f ξ₀ + g u + gw w` over `ξ₀ = [δx; r; (a_y); (f_s)]` in physical units (`f_s`: the
+/// sensors' filter states, [`super::sensors`]), and the scales the
 /// design samples it in.
 pub(super) struct Continuous {
     /// State matrix over `ξ₀`.
@@ -39,6 +43,8 @@ pub(super) struct Continuous {
     pub(super) m0: usize,
     /// The road model in physical coordinates.
     pub(super) road: RoadShaping,
+    /// The sensors' filter states, last in `ξ₀` ([`super::sensors`]).
+    pub(super) sensors: Option<SensorStates>,
 }
 
 impl Continuous {
@@ -81,6 +87,9 @@ impl Continuous {
         let mut pre = model.error_scales();
         pre.extend(std::iter::repeat_n(1e-2, nr));
         pre.extend(lateral.map(|_| 1.0));
+        let (f, g, pre, sensors) = with_filters(env, model, (f, g, pre), nq);
+        let m0 = f.nrows();
+        let gw = gw.resize_vertically(m0, 0.0);
         Self {
             f,
             g,
@@ -92,6 +101,7 @@ impl Continuous {
             lateral: lateral.is_some(),
             m0,
             road,
+            sensors,
         }
     }
 

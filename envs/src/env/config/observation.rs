@@ -78,7 +78,7 @@ impl Default for ObservationConfig {
 /// ```
 /// let n = hisrl_envs::env::ObservationNoise::default();
 /// assert_eq!((n.accel_density, n.accel_bias), (1.47e-3, 0.49));
-/// assert_eq!((n.accel_bandwidth, n.gyro_bandwidth), (200.0, 47.0));
+/// assert_eq!((n.accel_bandwidth, n.gyro_bandwidth), (100.0, 47.0));
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -130,10 +130,12 @@ impl Default for ObservationNoise {
 
 /// Bandwidth of the accelerometers [Hz]: the ADXL313's digital filter, half its output data
 /// rate (ADXL313/ADXL312 data sheets: "Bandwidth is half the output data rate"), at an output
-/// data rate of 400 Hz, twice the 200 Hz control rate so the filter's corner is not at the
-/// control rate's Nyquist frequency (the rate is a judgement; 200–800 Hz, bandwidth 100–400 Hz).
-/// Modelled as first order (a judgement: the data sheet gives the −3 dB point, not the order).
-pub const ACCEL_BANDWIDTH: f64 = 200.0;
+/// data rate of 200 Hz, the control rate, so the controller reads each new sample (the rate is
+/// a judgement; 200–800 Hz, bandwidth 100–400 Hz). Modelled as first order (a judgement: the
+/// data sheet gives the −3 dB point, not the order). Within a step the env filters the
+/// acceleration's Hermite path, which cannot carry the HIS's fluid modes (185–800 Hz); a corner
+/// among them (200 Hz) reads that gap as signal (`docs/env.md#sensor-bandwidths`).
+pub const ACCEL_BANDWIDTH: f64 = 100.0;
 
 /// Bandwidth of the roll-rate gyro [Hz]: 47 Hz, the filter a Bosch BMG160/BMI088-class MEMS
 /// gyro pairs with a 400 Hz output data rate (its filter table, Linux `bmg160` IIO driver:
