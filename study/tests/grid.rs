@@ -70,12 +70,15 @@ fn a_small_grid_has_paired_cells_and_perturbations_change_only_what_they_name() 
         acc_w(payload, "uncontrolled"),
     );
     assert!((b / a - 1.0).abs() > 0.01, "{a} vs {b}");
-    // sensor noise leaves the plant alone and skyhook (which reads no acceleration) unchanged,
-    // but the network sees it
-    for l in ["uncontrolled", "skyhook"] {
-        assert_eq!(acc_w(noise, l).to_bits(), acc_w(nominal, l).to_bits());
+    // sensor noise leaves the plant alone, but the controllers see it: the network all of
+    // it, skyhook the roll rate through the gyro's band limit
+    assert_eq!(
+        acc_w(noise, "uncontrolled").to_bits(),
+        acc_w(nominal, "uncontrolled").to_bits()
+    );
+    for l in ["skyhook", "untrained"] {
+        assert_ne!(acc_w(noise, l), acc_w(nominal, l), "{l}");
     }
-    assert_ne!(acc_w(noise, "untrained"), acc_w(nominal, "untrained"));
 }
 
 #[test]

@@ -103,7 +103,8 @@ pub fn default_perturbations() -> Vec<NamedPerturbation> {
         name: "sensor noise".into(),
         perturbation: Perturbation::SensorNoise(ObservationNoise::default()),
         source: "Analog Devices ADXL313 data sheet Rev. C, Table 1 (X/Y): 150 µg/√Hz, ±50 mg \
-                 zero-g offset taken as the offset's standard deviation"
+                 zero-g offset taken as the offset's standard deviation; every sensor's band \
+                 limit at its default (docs/env.md#sensor-bandwidths)"
             .into(),
     });
     p
