@@ -8,6 +8,7 @@ use super::episode_draw::{self, EpisodeSpec, INITIAL_STATE_SALT, SENSOR_NOISE_SA
 use super::observation::initial_pressures;
 use super::plant::{Plant, PlantConfig};
 use super::randomize::EpisodeDraw;
+use super::reward::CostTerms;
 use super::sensor_filters::SensorFilters;
 use super::spaces::BoxSpace;
 use super::suspension_env::SuspensionEnv;
@@ -65,6 +66,8 @@ impl SuspensionEnv {
         self.steps = 0;
         self.over = false;
         self.episode_return = 0.0;
+        self.episode_cost = CostTerms::default();
+        self.early_end_charge = 0.0;
         Ok(())
     }
 
@@ -162,7 +165,9 @@ impl Env for SuspensionEnv {
         if self.plant.step(&mut self.road, speed).is_err() {
             self.over = true;
             self.write_observation(obs);
-            let reward = -self.remaining_charge(0.0);
+            let charge = self.remaining_charge(0.0);
+            self.early_end_charge += charge;
+            let reward = -charge;
             self.episode_return += reward;
             let mut info = self.info(clipped, Some("numerical failure"));
             info.episode = Some(self.summary());
@@ -178,33 +183,36 @@ impl Env for SuspensionEnv {
             f.step(&self.plant, pressure);
         }
         // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
-        let weighted = self.metrics.push(&self.plant.sample());
+        let signals = self.metrics.push(&self.plant.sample());
         self.metrics.push_action((0..n).map(a));
-        let cost = reward::step_cost(
+        let terms = reward::step_cost(
             &self.cfg.reward,
             &self.cfg.action,
             &self.plant,
-            &weighted,
+            &signals,
             &self.static_load,
             &previous_force,
         );
+        let cost = terms.total();
+        self.episode_cost.add_scaled(&terms, self.cfg.reward.scale);
         let terminated = self
             .plant
             .travel()
             .iter()
             .any(|s| s.abs() > self.cfg.episode.travel_limit);
-        let reward = -self.cfg.reward.scale * cost
-            - if terminated {
-                self.remaining_charge(cost)
-            } else {
-                0.0
-            };
+        let charge = if terminated {
+            self.remaining_charge(cost)
+        } else {
+            0.0
+        };
+        self.early_end_charge += charge;
+        let reward = -self.cfg.reward.scale * cost - charge;
         let truncated = !terminated && self.steps >= self.max_steps;
         self.episode_return += reward;
         self.over = terminated || truncated;
         self.write_observation(obs);
         let mut info = self.info(clipped, terminated.then_some("travel limit"));
-        [info.acc_w, info.roll_acc_w, info.pitch_acc_w] = weighted.rms();
+        [info.acc_w, info.roll_acc_w, info.pitch_acc_w] = signals.weighted.rms();
         if self.over {
             info.episode = Some(self.summary());
         }

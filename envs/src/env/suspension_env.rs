@@ -85,6 +85,7 @@ use super::observation_layout::ObservationLayout;
 use super::pinned::PinnedEnv;
 use super::plant::{CarKind, Plant, PlantConfig};
 use super::randomize::EpisodeDraw;
+use super::reward::CostTerms;
 use super::sensor_filters::SensorFilters;
 use super::spaces::BoxSpace;
 use super::Info;
@@ -121,6 +122,10 @@ pub struct SuspensionEnv {
     pub(super) p0: Vec<f64>,
     pub(super) min_opening: Vec<f64>,
     pub(super) episode_return: f64,
+    /// This episode's cost so far by term, `scale` included.
+    pub(super) episode_cost: CostTerms,
+    /// This episode's charge for ending early.
+    pub(super) early_end_charge: f64,
     /// The episode's driver manoeuvre, if any.
     pub(super) manoeuvre: Option<Manoeuvre>,
     /// The car it was built on.
@@ -216,6 +221,8 @@ impl SuspensionEnv {
             p0,
             min_opening,
             episode_return: 0.0,
+            episode_cost: CostTerms::default(),
+            early_end_charge: 0.0,
             manoeuvre: None,
             plant,
             cfg,
@@ -435,10 +442,22 @@ impl SuspensionEnv {
 
     /// The finished episode's return, length and metrics.
     pub(super) fn summary(&self) -> super::EpisodeSummary {
+        let mut metrics = self.metrics.finish();
+        let c = &self.episode_cost;
+        metrics.episode_cost = Some(-self.episode_return);
+        metrics.cost_comfort = Some(c.comfort);
+        metrics.cost_roll = Some(c.roll);
+        metrics.cost_roll_angle = Some(c.roll_angle);
+        metrics.cost_travel = Some(c.travel);
+        metrics.cost_tyre = Some(c.tyre);
+        metrics.cost_force = Some(c.force);
+        metrics.cost_rate = Some(c.rate);
+        metrics.cost_chatter = Some(c.chatter);
+        metrics.cost_early_end = Some(self.early_end_charge);
         super::EpisodeSummary {
             episode_return: self.episode_return,
             length: self.steps,
-            metrics: self.metrics.finish(),
+            metrics,
         }
     }
 }

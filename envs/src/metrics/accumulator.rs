@@ -8,6 +8,15 @@ use crate::physics::Signals;
 
 use super::smoothness::SmoothnessFft;
 use super::weighting::{BodyRates, BodyWeighting, Weighted};
+
+/// What one step's signals give the reward.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepSignals {
+    /// The ISO 2631-1 weighted accelerations.
+    pub weighted: Weighted,
+    /// `Σ_i F_hf,i²` over the struts of the acting force above 20 Hz [N²] (`rms_force_hf`'s).
+    pub force_hf_square: f64,
+}
 use super::Metrics;
 
 /// Running accumulator of one run's metrics.
@@ -128,9 +137,9 @@ impl MetricsAccumulator {
         self.action_width = width;
     }
 
-    /// Adds the signals of one control step. Returns this step's weighted accelerations,
-    /// the signals the environment's reward uses.
-    pub fn push(&mut self, s: &RideSample) -> Weighted {
+    /// Adds the signals of one control step. Returns this step's weighted accelerations and
+    /// force above 20 Hz, the signals the environment's reward uses.
+    pub fn push(&mut self, s: &RideSample) -> StepSignals {
         self.n += 1;
         let weighted = self.weighting.step(s.body_rates());
         self.sum_acc_w2 += weighted.mean_square[0];
@@ -165,9 +174,11 @@ impl MetricsAccumulator {
             self.min_pressure = self.min_pressure.min(p);
         }
         self.energy += s.actuator_power.abs() * self.dt;
+        let mut force_hf_square = 0.0;
         for (hp, &f) in self.force_hf.iter_mut().zip(s.force) {
             let hf = hp.process(f);
             self.sum_force_hf2 += hf * hf;
+            force_hf_square += hf * hf;
         }
         self.peak_roll_rate = self.peak_roll_rate.max(s.roll_rate.abs());
         let (left, right) = side_sums(s.tyre_load);
@@ -182,7 +193,10 @@ impl MetricsAccumulator {
         } else {
             self.recent_roll[(self.n - 1) % cap] = s.roll;
         }
-        weighted
+        StepSignals {
+            weighted,
+            force_hf_square,
+        }
     }
 
     /// The metrics so far (zeros before the first step).
@@ -223,6 +237,16 @@ impl MetricsAccumulator {
             },
             peak_roll_rate: self.peak_roll_rate,
             peak_ltr: self.peak_ltr,
+            episode_cost: None,
+            cost_comfort: None,
+            cost_roll: None,
+            cost_roll_angle: None,
+            cost_travel: None,
+            cost_tyre: None,
+            cost_force: None,
+            cost_rate: None,
+            cost_chatter: None,
+            cost_early_end: None,
         }
     }
 

@@ -89,6 +89,16 @@ metric_names! {
     SteadyRoll => steady_roll,
     PeakRollRate => peak_roll_rate,
     PeakLtr => peak_ltr,
+    EpisodeCost => episode_cost,
+    CostComfort => cost_comfort,
+    CostRoll => cost_roll,
+    CostRollAngle => cost_roll_angle,
+    CostTravel => cost_travel,
+    CostTyre => cost_tyre,
+    CostForce => cost_force,
+    CostRate => cost_rate,
+    CostChatter => cost_chatter,
+    CostEarlyEnd => cost_early_end,
 }
 
 impl Metric {
@@ -172,6 +182,24 @@ mod tests {
         let mut m = MetricsAccumulator::new(0.005, &[3000.0; 4], &RideSample::at_rest(4)).finish();
         m.peak_pressure = Some(1.0e5);
         m.min_pressure = Some(0.9e5);
+        // and an env episode's cost terms
+        for (i, c) in [
+            &mut m.episode_cost,
+            &mut m.cost_comfort,
+            &mut m.cost_roll,
+            &mut m.cost_roll_angle,
+            &mut m.cost_travel,
+            &mut m.cost_tyre,
+            &mut m.cost_force,
+            &mut m.cost_rate,
+            &mut m.cost_chatter,
+            &mut m.cost_early_end,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            *c = Some(i as f64);
+        }
         let json = serde_json::to_value(&m).unwrap();
         let mut keys: Vec<&str> = json
             .as_object()

@@ -4,7 +4,7 @@
 //! values, dynamic tyre load, contact loss and cavitation shares, pressure extremes and actuator
 //! energy; under lateral load the steady and peak roll, the peak roll rate and the load transfer
 //! ratio; from the commanded actions, the CAPS smoothness score. [`Metric`] names each one.
-pub use accumulator::{MetricsAccumulator, RideSample, CHATTER_HZ};
+pub use accumulator::{MetricsAccumulator, RideSample, StepSignals, CHATTER_HZ};
 pub use metric::Metric;
 pub use smoothness::smoothness;
 pub use summary::Metrics;

@@ -65,6 +65,37 @@ pub struct Metrics {
     /// Peak load transfer ratio `|F_R − F_L| / (F_R + F_L)` of the tyre loads [–], each side's
     /// summed (1 = a side's wheels lift off; `contact_loss_frac` says for how long).
     pub peak_ltr: f64,
+    /// The episode's cost, minus its return: `scale` times the reward's cost summed over the
+    /// steps, with the charge for ending early [–] (an env's episodes only: absent elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub episode_cost: Option<f64>,
+    /// The episode's cost of `w_acc a_w²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_comfort: Option<f64>,
+    /// The episode's cost of `w_roll (k_rx θ̈_w)²` (and the full car's pitch), `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_roll: Option<f64>,
+    /// The episode's cost of `w_roll_angle θ²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_roll_angle: Option<f64>,
+    /// The episode's cost of `w_travel Σ s_i²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_travel: Option<f64>,
+    /// The episode's cost of `w_tyre Σ (F_dyn,i/F_t0,i)²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_tyre: Option<f64>,
+    /// The episode's cost of `w_force Σ (u_i/F_max)²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_force: Option<f64>,
+    /// The episode's cost of `w_rate Σ (Δu_i/F_max)²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_rate: Option<f64>,
+    /// The episode's cost of `w_chatter Σ (F_hf,i/F_max)²`, `scale` times its sum over the steps [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_chatter: Option<f64>,
+    /// The episode's charge for ending early (`reward.charge_remaining`) [–].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost_early_end: Option<f64>,
 }
 
 impl Metrics {

@@ -4,8 +4,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{non_negative, positive, ConfigError};
 
 /// Reward `r = −scale (w_acc a_w² + w_roll (k_rx θ̈_w)² + w_roll_angle θ² + w_travel Σ s_i² +
-/// w_tyre Σ (F_dyn,i/F_t0)² + w_force Σ (u_i/F_max)² + w_rate Σ (Δu_i/F_max)²)`, ISO-weighted
-/// signals from the metrics' filters.
+/// w_tyre Σ (F_dyn,i/F_t0)² + w_force Σ (u_i/F_max)² + w_rate Σ (Δu_i/F_max)² +
+/// w_chatter Σ (F_hf,i/F_max)²)`, ISO-weighted signals and the force above 20 Hz from the
+/// metrics' filters.
 ///
 /// Defaults put each term of the passive car on a class-C road at 15 m/s near 0.05–0.4 per
 /// step, comfort first: `a_w` ≈ 0.6 m/s² → 0.36; roll `k_rx θ̈_w` ≈ 0.25 → 0.06; travel
@@ -31,6 +32,12 @@ pub struct RewardConfig {
     /// Weight of the squared change of the relative actuator forces per control step,
     /// `Σ ((u_t − u_{t−1})/F_max)²` [–]: against chattering actuators.
     pub w_rate: f64,
+    /// Weight of the squared relative actuator force above 20 Hz, `Σ (F_hf,i/F_max)²` [–], with
+    /// `F_hf` the acting force through the `rms_force_hf` metric's own high-pass
+    /// ([`crate::metrics::CHATTER_HZ`]): chatter priced inside the objective (0, the default:
+    /// not priced, and the config serialises as before).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub w_chatter: f64,
     /// Overall scale [–].
     pub scale: f64,
     /// On termination, charge the terminating step's cost — at least that of one strut at
@@ -50,6 +57,7 @@ impl Default for RewardConfig {
             w_force: 0.1,
             w_roll_angle: 0.0,
             w_rate: 0.0,
+            w_chatter: 0.0,
             scale: 1.0,
             charge_remaining: true,
         }
@@ -69,10 +77,15 @@ impl RewardConfig {
             ("reward.w_force", w.w_force),
             ("reward.w_roll_angle", w.w_roll_angle),
             ("reward.w_rate", w.w_rate),
+            ("reward.w_chatter", w.w_chatter),
         ] {
             non_negative(f, v)?;
         }
         positive("reward.scale", w.scale)?;
         Ok(())
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
