@@ -22,8 +22,10 @@ pub struct CompareArgs {
     /// Controllers to compare, comma separated (`uncontrolled` — no force on this env's
     /// suspension, i.e. the uncontrolled HIS on an HIS env — is always included):
     /// uncontrolled, passive-car (the passive car of Table 1 on the same roads), skyhook,
-    /// groundhook, lqr (oracle), h2 (the H2-optimal ISO-weighted oracle at matched travel), h2-smooth (h2 with its force above 20 Hz penalised to 30 N), lqg
-    /// (h2's gain on a Kalman filter of the policy's observation), untrained.
+    /// groundhook, lqr (oracle), h2 (the LQ optimum of the env's reward, an oracle), lqg (h2's
+    /// gain on a Kalman filter of the policy's observation), h2-matched and lqg-matched (the
+    /// same at the uncontrolled travel), h2-smooth (h2-matched with its force above 20 Hz held
+    /// to 30 N), untrained.
     #[arg(long, default_value = DEFAULT_BASELINES)]
     baselines: String,
     /// A frozen policy file or checkpoint directory to compare (repeatable); reported as

@@ -30,8 +30,8 @@ pub struct GridArgs {
     #[arg(long)]
     policy: Vec<PathBuf>,
     /// Baselines, comma separated (`uncontrolled` is always included). Default: every
-    /// controller name (uncontrolled, passive-car, skyhook, groundhook, lqr, h2, h2-smooth, lqg,
-    /// untrained).
+    /// controller name (uncontrolled, passive-car, skyhook, groundhook, lqr, h2, lqg,
+    /// h2-matched, lqg-matched, h2-smooth, untrained).
     #[arg(long)]
     controllers: Option<String>,
     /// Test roads per cell (the same road seeds in every cell).

@@ -90,7 +90,8 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value_t = PhysicsArg::Nonlinear)]
     physics: PhysicsArg,
     /// Controller of the active strut forces (±2 kN): uncontrolled (the suspension alone),
-    /// skyhook, groundhook, lqr, h2, h2-smooth, lqg, untrained, policy:FILE (a policy trained on an env
+    /// skyhook, groundhook, lqr, h2, lqg, h2-matched, lqg-matched, h2-smooth, untrained,
+    /// policy:FILE (a policy trained on an env
     /// with sensors observations).
     #[arg(long, default_value = "uncontrolled")]
     controller: String,

@@ -87,3 +87,86 @@ pub fn bar_chart(
         message: e.to_string(),
     })
 }
+
+/// Writes a stacked bar chart: one bar per category, each `layers` entry's value for it stacked
+/// in order (negative or non-finite values are drawn as 0).
+pub fn stacked_bar_chart(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    categories: &[String],
+    layers: &[(String, Vec<f64>)],
+) -> Result<(), PlotError> {
+    register_font()?;
+    let height = |i: usize| -> f64 {
+        layers
+            .iter()
+            .map(|(_, v)| v.get(i).copied().filter(|x| x.is_finite()).unwrap_or(0.0).max(0.0))
+            .sum()
+    };
+    let top = (0..categories.len()).map(height).fold(0.0f64, f64::max);
+    if categories.is_empty() || layers.is_empty() || top <= 0.0 {
+        return Err(PlotError::Empty {
+            title: title.into(),
+        });
+    }
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let n = categories.len() as f64;
+        let mut ctx = ChartBuilder::on(&root)
+            .caption(title, (FONT, 30))
+            .margin(20)
+            .x_label_area_size(60)
+            .y_label_area_size(100)
+            .build_cartesian_2d(0.0..n, 0.0..(1.25 * top))?;
+        let cats = categories.to_vec();
+        ctx.configure_mesh()
+            .disable_x_mesh()
+            .x_labels(categories.len() * 2 + 1)
+            .x_label_formatter(&|x: &f64| {
+                let i = x.floor() as usize;
+                if (x - x.floor() - 0.5).abs() < 0.26 && i < cats.len() {
+                    cats[i].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(y_label)
+            .label_style((FONT, 18))
+            .axis_desc_style((FONT, 22))
+            .draw()?;
+        let mut base = vec![0.0; categories.len()];
+        for (j, (name, vals)) in layers.iter().enumerate() {
+            let color = PALETTE[(j + 1) % PALETTE.len()];
+            let mut bars = Vec::new();
+            for (i, b) in base.iter_mut().enumerate() {
+                let v = vals.get(i).copied().filter(|x| x.is_finite()).unwrap_or(0.0);
+                let v = v.max(0.0);
+                let x0 = i as f64 + 0.15;
+                bars.push(Rectangle::new(
+                    [(x0, *b), (x0 + 0.7, *b + v)],
+                    color.filled(),
+                ));
+                *b += v;
+            }
+            ctx.draw_series(bars)?
+                .label(name.as_str())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.filled())
+                });
+        }
+        ctx.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FONT, 18))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}

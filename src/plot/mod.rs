@@ -5,7 +5,7 @@ use std::sync::OnceLock;
 
 use plotters::prelude::*;
 
-pub use bar::bar_chart;
+pub use bar::{bar_chart, stacked_bar_chart};
 pub use heat::{heat_map, HeatMap};
 pub use line::line_chart;
 

@@ -11,7 +11,7 @@ use hisrl_study::factory::PASSIVE_CAR;
 use hisrl_study::fixed_scenarios::SCENARIOS;
 use hisrl_study::stats::Stat;
 
-use crate::plot::{bar_chart, line_chart, Chart, PlotError, Series};
+use crate::plot::{bar_chart, line_chart, stacked_bar_chart, Chart, PlotError, Series};
 
 /// `value (change [CI])` of a change, in percent.
 fn percent(c: &Stat) -> String {
@@ -49,8 +49,9 @@ pub fn markdown(r: &CompareReport) -> String {
         r.reference,
         r.reference,
     );
+    s += &objective(r);
     s += &format!(
-        "| metric | {} |\n|---|{}\n",
+        "\n## Metrics\n\n| metric | {} |\n|---|{}\n",
         labels.join(" | "),
         "---|".repeat(labels.len())
     );
@@ -139,6 +140,89 @@ pub fn markdown(r: &CompareReport) -> String {
             }
             s += "\n";
         }
+    }
+    s
+}
+
+/// The cost terms of the reward, as `cost_*` metrics, with their names in reports.
+pub const COST_TERMS: [(Metric, &str); 9] = [
+    (Metric::CostComfort, "comfort"),
+    (Metric::CostRoll, "roll"),
+    (Metric::CostRollAngle, "roll angle"),
+    (Metric::CostTravel, "travel"),
+    (Metric::CostTyre, "tyre"),
+    (Metric::CostForce, "force"),
+    (Metric::CostRate, "force rate"),
+    (Metric::CostChatter, "chatter"),
+    (Metric::CostEarlyEnd, "early end"),
+];
+
+/// `compare.md`'s first section: each controller's return, its episode cost against the
+/// uncontrolled suspension, its score against the reward's LQ optima, and the cost by term.
+fn objective(r: &CompareReport) -> String {
+    let labels = &r.order;
+    let mut s = "## The objective\n\nThe env's reward, summed over each episode: the return \
+                 (mean [95 % CI]), the episode cost (minus the return; change vs the \
+                 reference [paired CI]) and the score `(C_u − C)/(C_u − C_LQ)` against the LQ \
+                 optimum of the same reward on the policy's sensors (`lqg`) and on the true \
+                 state (`h2 (oracle)`): 1 = level with it, above 1 = beyond it \
+                 (docs/evaluation.md#the-score).\n\n"
+        .to_string();
+    let references: Vec<&str> = hisrl_study::score::SCORE_REFERENCES
+        .iter()
+        .copied()
+        .filter(|l| r.score.values().any(|m| m.contains_key(*l)))
+        .collect();
+    s += "| controller | return | episode cost |";
+    for l in &references {
+        s += &format!(" score vs `{l}` |");
+    }
+    s += &format!("\n|---|---|---|{}\n", "---|".repeat(references.len()));
+    let interval = |st: &Stat, digits: usize| {
+        format!(
+            "{:.*} [{:.*}, {:.*}]",
+            digits, st.mean, digits, st.ci95[0], digits, st.ci95[1]
+        )
+    };
+    for l in labels {
+        s += &format!("| {l} |");
+        s += &r
+            .returns
+            .get(l)
+            .map_or(" – |".into(), |st| format!(" {} |", interval(st, 1)));
+        let cost = r.controllers[l].get(&Metric::EpisodeCost);
+        let change = r
+            .change_vs_uncontrolled
+            .get(l)
+            .and_then(|c| c.get(&Metric::EpisodeCost));
+        s += &match (cost, change) {
+            (Some(c), Some(d)) => format!(" {:.1} ({}) |", c.mean, percent(d)),
+            (Some(c), None) => format!(" {:.1} |", c.mean),
+            _ => " – |".into(),
+        };
+        for reference in &references {
+            s += &r
+                .score
+                .get(l)
+                .and_then(|m| m.get(*reference))
+                .map_or(" – |".into(), |st| format!(" {} |", interval(st, 3)));
+        }
+        s += "\n";
+    }
+    s += &format!(
+        "\nThe episode cost by the reward's terms (mean per episode; `cost_terms.png`):\n\n\
+         | term | {} |\n|---|{}\n",
+        labels.join(" | "),
+        "---|".repeat(labels.len())
+    );
+    for (metric, name) in COST_TERMS {
+        s += &format!("| {name} |");
+        for l in labels {
+            s += &r.controllers[l]
+                .get(&metric)
+                .map_or(" – |".into(), |st| format!(" {:.1} |", st.mean));
+        }
+        s += "\n";
     }
     s
 }
@@ -256,5 +340,28 @@ pub fn plots(r: &CompareReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         &bars,
     )?;
     written.push(path);
+    // the episode cost by term, one stacked bar per controller
+    let layers: Vec<(String, Vec<f64>)> = COST_TERMS
+        .iter()
+        .map(|(metric, name)| {
+            let vals = labels
+                .iter()
+                .map(|l| r.controllers[l].get(metric).map_or(f64::NAN, |s| s.mean))
+                .collect();
+            (name.to_string(), vals)
+        })
+        .filter(|(_, v): &(String, Vec<f64>)| v.iter().any(|x| *x > 0.0))
+        .collect();
+    if !layers.is_empty() {
+        let path = out.join("cost_terms.png");
+        stacked_bar_chart(
+            &path,
+            &format!("{id}: the reward's episode cost by term, held-out road means"),
+            "episode cost (minus the return) [–]",
+            labels,
+            &layers,
+        )?;
+        written.push(path);
+    }
     Ok(written)
 }

@@ -1,11 +1,12 @@
 //! The controllers a study can name: `uncontrolled`, `passive-car`, `skyhook`, `groundhook`,
-//! `lqr`, `h2`, `h2-smooth`, `lqg`, `untrained` and `policy:FILE`, their gains, and the environment a policy file is run
-//! on (the one pinned in it).
+//! `lqr`, `h2`, `lqg` (the LQ optimum of the env's reward), `h2-matched`, `lqg-matched`,
+//! `h2-smooth` (designs at matched travel), `untrained` and `policy:FILE`, their gains, and the
+//! environment a policy file is run on (the one pinned in it).
 use std::path::{Path, PathBuf};
 
 use hisrl_control::{
-    DesignError, DesignModel, Envelope, EnvelopePoint, Groundhook, Lqg, Lqr, SensorNoise, Skyhook,
-    Uncontrolled, H2,
+    DesignError, DesignModel, Envelope, EnvelopePoint, Groundhook, Lqg, Lqr, Penalties,
+    SensorNoise, Skyhook, Uncontrolled, H2,
 };
 use hisrl_envs::controller::Controller;
 use hisrl_envs::env::{env_config, Env, RoadKind, SuspensionEnv};
@@ -19,8 +20,8 @@ use crate::shipped::shipped_path;
 use crate::StudyError;
 
 /// The accepted controller names.
-pub const NAMES: &str =
-    "uncontrolled, passive-car, skyhook, groundhook, lqr, h2, h2-smooth, lqg, untrained, policy:FILE";
+pub const NAMES: &str = "uncontrolled, passive-car, skyhook, groundhook, lqr, h2, lqg, h2-matched, \
+                         lqg-matched, h2-smooth, untrained, policy:FILE";
 
 /// The force above 20 Hz `h2-smooth` is held to [N] (`rms_force_hf`): the bound the project set
 /// for a controller fit for a car, near skyhook's 27 N on the realistic plant (a requirement,
@@ -57,13 +58,18 @@ pub enum ControllerName {
     Groundhook,
     /// The LQR oracle (reads the true state).
     Lqr,
-    /// The H2-optimal ISO-weighted oracle at matched travel ([`optimal`]).
+    /// The LQ optimum of the env's reward, an oracle ([`optimal`]): its travel, tyre, force,
+    /// rate and chatter weights as the design's penalties.
     H2,
-    /// `h2` with the force above 20 Hz penalised until the design model predicts at most
-    /// [`SMOOTH_CAP`] ([`Envelope::smooth`]).
-    H2Smooth,
     /// The same gain on a Kalman filter of the policy's observation.
     Lqg,
+    /// The H2-optimal ISO-weighted oracle at matched travel ([`matched_design`]).
+    H2Matched,
+    /// `h2-matched`'s gain on a Kalman filter of the policy's observation.
+    LqgMatched,
+    /// `h2-matched` with the force above 20 Hz penalised until the design model predicts at
+    /// most [`SMOOTH_CAP`] ([`Envelope::smooth`]).
+    H2Smooth,
     /// A quaternion policy at its initialisation.
     Untrained,
     /// A frozen policy file, or a checkpoint directory holding one.
@@ -81,8 +87,10 @@ impl std::str::FromStr for ControllerName {
             "groundhook" => Self::Groundhook,
             "lqr" => Self::Lqr,
             "h2" => Self::H2,
-            "h2-smooth" => Self::H2Smooth,
             "lqg" => Self::Lqg,
+            "h2-matched" => Self::H2Matched,
+            "lqg-matched" => Self::LqgMatched,
+            "h2-smooth" => Self::H2Smooth,
             "untrained" => Self::Untrained,
             other if other.starts_with("policy:") && other.len() > "policy:".len() => {
                 Self::Policy(PathBuf::from(&other["policy:".len()..]))
@@ -126,8 +134,10 @@ impl ControllerName {
             Self::Groundhook => "groundhook".into(),
             Self::Lqr => "lqr".into(),
             Self::H2 => "h2".into(),
-            Self::H2Smooth => "h2-smooth".into(),
             Self::Lqg => "lqg".into(),
+            Self::H2Matched => "h2-matched".into(),
+            Self::LqgMatched => "lqg-matched".into(),
+            Self::H2Smooth => "h2-smooth".into(),
             Self::Untrained => "untrained".into(),
             Self::Policy(p) => format!(
                 "policy:{}",
@@ -157,7 +167,11 @@ pub fn build(
             name: "lqr".into(),
             reason: e.to_string(),
         })?),
-        ControllerName::H2 | ControllerName::H2Smooth | ControllerName::Lqg => optimal(name, env)?,
+        ControllerName::H2
+        | ControllerName::Lqg
+        | ControllerName::H2Matched
+        | ControllerName::LqgMatched
+        | ControllerName::H2Smooth => optimal(name, env)?,
         ControllerName::Untrained => match like {
             Some(file) => untrained_like(file),
             None => {
@@ -228,8 +242,30 @@ pub fn matched_design(
     Ok((design, matched))
 }
 
-/// `h2`, `h2-smooth` or `lqg` for `env` at the [`matched_design`]; `lqg` with the env's sensor noise or the
-/// data sheet's ([`SensorNoise::for_env`]).
+/// The design model of `env` and the LQ optimum of its reward: the reward's travel, tyre,
+/// force and chatter weights as the penalties (its comfort, roll, roll-angle and rate weights
+/// are the model's own), on the chatter filter's model when the reward prices chatter.
+pub fn reward_design(
+    env: &SuspensionEnv,
+    name: &ControllerName,
+) -> Result<(DesignModel, Penalties), StudyError> {
+    let w = &env.config().reward;
+    let penalties = Penalties::of_reward(w);
+    let design = if penalties.chatter > 0.0 {
+        DesignModel::with_chatter(env)
+    } else {
+        DesignModel::new(env)
+    }
+    .map_err(|e| StudyError::Controller {
+        name: name.label(),
+        reason: e.to_string(),
+    })?;
+    Ok((design, penalties))
+}
+
+/// `h2` or `lqg` for `env` at the LQ optimum of its reward ([`reward_design`]); `h2-matched`,
+/// `lqg-matched` or `h2-smooth` at the [`matched_design`]; each `lqg` with the env's sensor
+/// noise or the data sheet's ([`SensorNoise::for_env`]).
 pub fn optimal(
     name: &ControllerName,
     env: &SuspensionEnv,
@@ -238,13 +274,19 @@ pub fn optimal(
         name: name.label(),
         reason: e.to_string(),
     };
-    let (design, matched) = matched_design(env, name)?;
-    let gain = design.gain(&matched.penalties).map_err(failed)?;
+    let (design, penalties) = match name {
+        ControllerName::H2 | ControllerName::Lqg => reward_design(env, name)?,
+        _ => {
+            let (design, matched) = matched_design(env, name)?;
+            (design, matched.penalties)
+        }
+    };
+    let gain = design.gain(&penalties).map_err(failed)?;
     Ok(match name {
-        ControllerName::Lqg => Box::new(
+        ControllerName::Lqg | ControllerName::LqgMatched => Box::new(
             Lqg::from_design(env, &design, gain, SensorNoise::for_env(env)).map_err(failed)?,
         ),
-        _ => Box::new(H2::from_design(env, &design, gain, matched.penalties).map_err(failed)?),
+        _ => Box::new(H2::from_design(env, &design, gain, penalties).map_err(failed)?),
     })
 }
 

@@ -12,6 +12,7 @@ pub mod grid;
 pub mod held_out;
 pub mod paper;
 pub mod pareto;
+pub mod score;
 pub mod shipped;
 pub mod simulate;
 pub mod soak;

@@ -153,7 +153,7 @@ pub fn pareto(
     if env.config().action.mode != ActionMode::Active || env.plant().kind() == CarKind::FullCar {
         return Ok(None);
     }
-    let (design, matched) = matched_design(&env, &ControllerName::H2)?;
+    let (design, matched) = matched_design(&env, &ControllerName::H2Matched)?;
     let uncontrolled = design.predict(&design.zero_gain()).map_err(design_failed)?;
     let specs = spec.roads.specs(env.config());
     let probe = probe_at(&env, &design, matched.penalties)?;

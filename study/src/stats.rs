@@ -1,6 +1,7 @@
 //! Statistics of per-road results: the mean with a percentile bootstrap interval, and the
-//! paired bootstrap of a controller's relative change against a reference on the same roads
-//! (resampling roads, not controllers: the road-to-road spread cancels in the ratio).
+//! paired bootstraps of a controller's relative change against a reference on the same roads
+//! and of its score against an optimum (resampling roads, not controllers: the road-to-road
+//! spread cancels in the ratio).
 //!
 //! Every study seeds its bootstraps with the first road seed of its roads (see
 //! [`crate::held_out::HeldOutRoads::bootstrap_seed`]): the resampled roads are the same for every
@@ -81,6 +82,26 @@ pub fn paired_change(x: &[f64], reference: &[f64], seed: u64) -> Option<Stat> {
     })
 }
 
+/// The share of `reference`'s cost reduction from `uncontrolled` that `x` achieves over the
+/// same roads, `(Σ u − Σ x) / (Σ u − Σ ref)` (1: level with the reference; above 1: beyond
+/// it), with the paired bootstrap interval of this ratio of means; `None` when the lengths
+/// differ, there are no roads, or the reference does not lower the cost on all roads or on
+/// some resample (the score is then not defined).
+pub fn paired_score(x: &[f64], uncontrolled: &[f64], reference: &[f64], seed: u64) -> Option<Stat> {
+    if x.len() != uncontrolled.len() || x.len() != reference.len() {
+        return None;
+    }
+    percentile_bootstrap(x.len(), seed, |idx| {
+        let sum = |v: &[f64]| idx.iter().map(|&i| v[i]).sum::<f64>();
+        let (u, r) = (sum(uncontrolled), sum(reference));
+        if u > r {
+            (u - sum(x)) / (u - r)
+        } else {
+            f64::NAN
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,6 +124,21 @@ mod tests {
         // unpaired, the two means' intervals overlap: the difference would look uncertain
         let (a, b) = (bootstrap(&x, 1).unwrap(), bootstrap(&reference, 2).unwrap());
         assert!(a.ci95[1] > b.ci95[0], "{a:?} {b:?}");
+    }
+
+    #[test]
+    fn the_score_is_one_at_the_reference_and_undefined_where_it_gains_nothing() {
+        let u = [10.0, 20.0, 30.0, 40.0];
+        let reference = [5.0, 10.0, 15.0, 20.0];
+        let at = paired_score(&reference, &u, &reference, 1).unwrap();
+        assert_eq!((at.mean, at.ci95), (1.0, [1.0, 1.0]));
+        // half the reference's reduction on every road: 0.5 on every resample
+        let half = [7.5, 15.0, 22.5, 30.0];
+        let s = paired_score(&half, &u, &reference, 1).unwrap();
+        assert!((s.mean - 0.5).abs() < 1e-12 && (s.ci95[1] - 0.5).abs() < 1e-12);
+        // a reference no better than uncontrolled: no score
+        assert!(paired_score(&half, &u, &u, 1).is_none());
+        assert!(paired_score(&half, &u, &reference[..3], 1).is_none());
     }
 
     #[test]

@@ -15,6 +15,7 @@ pub use plants::{ideal_plant, passive_car};
 
 use crate::factory::{self, ControllerName};
 use crate::held_out::{run_roads, HeldOutRoads, RoadRuns, RoadsReport};
+use crate::score;
 use crate::stats::Stat;
 use crate::StudyError;
 use runs::{high_band_ratios, run_scenarios, runnable};
@@ -119,6 +120,13 @@ pub struct CompareReport {
     pub reference: String,
     /// Controller labels in report order.
     pub order: Vec<String>,
+    /// Per controller: its return, mean and 95 % bootstrap CI (minus its `episode_cost`, whose
+    /// terms are the `cost_*` metrics).
+    pub returns: BTreeMap<String, Stat>,
+    /// Per controller: its score against each LQ optimum of the env's reward that ran (`lqg`,
+    /// `h2 (oracle)`), `(C_u − C)/(C_u − C_LQ)` of the mean episode costs with its paired 95 %
+    /// CI ([`crate::score`]).
+    pub score: BTreeMap<String, BTreeMap<String, Stat>>,
     /// Per controller: metric → mean and 95 % bootstrap CI.
     pub controllers: BTreeMap<String, BTreeMap<Metric, Stat>>,
     /// Per controller but the reference: metric → relative change against it on the same roads
@@ -204,6 +212,8 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
         speeds: specs.iter().map(|s| s.speed).collect(),
         reference: labels[0].clone(),
         order: labels.clone(),
+        returns: score::returns(&labels, &runs, seed),
+        score: BTreeMap::new(),
         controllers: BTreeMap::new(),
         change_vs_uncontrolled: BTreeMap::new(),
         change_vs_passive_car: BTreeMap::new(),
@@ -231,6 +241,7 @@ pub fn compare(spec: &CompareSpec) -> Result<CompareReport, StudyError> {
                 .insert(label.clone(), r.change_against(&runs[car], seed));
         }
     }
+    report.score = score::scores(&labels, &runs, seed, &mut report.notes);
     report.runs = runs;
     Ok(report)
 }

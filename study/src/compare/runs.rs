@@ -29,15 +29,19 @@ pub(super) fn runnable(
             c,
             ControllerName::Lqr
                 | ControllerName::H2
-                | ControllerName::H2Smooth
                 | ControllerName::Lqg
+                | ControllerName::H2Matched
+                | ControllerName::LqgMatched
+                | ControllerName::H2Smooth
         );
         // the full car has its own lqr; the ISO-weighted designs are the half car's
         let half_car_only = matches!(
             c,
             ControllerName::H2
-                | ControllerName::H2Smooth
                 | ControllerName::Lqg
+                | ControllerName::H2Matched
+                | ControllerName::LqgMatched
+                | ControllerName::H2Smooth
                 | ControllerName::PassiveCar
         );
         if half_car_only && full_car {

@@ -161,7 +161,7 @@ fn study(
     let his_cfg = his_env.config().clone();
     let car_env = SuspensionEnv::new(car_cfg.clone())?;
     let mut skyhook = build(&ControllerName::Skyhook, his_env, None)?;
-    let mut h2 = build(&ControllerName::H2, his_env, None)?;
+    let mut h2 = build(&ControllerName::H2Matched, his_env, None)?;
     let mut results: Results = BTreeMap::new();
     let mut records: BTreeMap<String, Vec<EpisodeRecord>> = BTreeMap::new();
     for (kind, name) in PAPER_SCENARIOS {

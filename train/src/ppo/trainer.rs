@@ -328,11 +328,7 @@ impl PpoTrainer {
                 let step = self.counters.global_step;
                 e.log(&mut log, step)?;
                 self.last_eval = Some(e);
-                progress.note(&format!(
-                    "step {step}: validation rms_acc_w {:.3} m/s² ({:+.1} % vs uncontrolled)",
-                    e.rms_acc_w,
-                    100.0 * e.change_vs_uncontrolled
-                ));
+                progress.note(&format!("step {step}: {}", e.summary()));
             }
             if update % ckpt_every == 0 || last {
                 let dir = self

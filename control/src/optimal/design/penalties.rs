@@ -1,5 +1,6 @@
 //! The penalties a design trades comfort against.
 use super::DesignError;
+use hisrl_envs::env::RewardConfig;
 
 /// The penalties a design trades comfort against, in the reward's units.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -21,6 +22,18 @@ fn is_zero(v: &f64) -> bool {
 }
 
 impl Penalties {
+    /// The reward's own weights as penalties: `w_travel`, `w_tyre`, `w_force`, `w_chatter` (its
+    /// comfort, roll, roll-angle and rate weights the design model takes itself), so that the
+    /// design's cost is the reward's step cost term by term.
+    pub fn of_reward(w: &RewardConfig) -> Self {
+        Self {
+            travel: w.w_travel,
+            tyre: w.w_tyre,
+            force: w.w_force,
+            chatter: w.w_chatter,
+        }
+    }
+
     /// `Ok` when every penalty is a finite number > 0 and the chatter one ≥ 0; otherwise the
     /// error naming the first that is not.
     pub(super) fn check(&self) -> Result<(), DesignError> {

@@ -353,10 +353,9 @@ impl EmulatorTrainer {
             let e = self.evaluator.evaluate(self.policy_file())?;
             e.log(&mut log, step)?;
             progress.note(&format!(
-                "round {}: controller objective {j:.4}; validation rms_acc_w {:.3} m/s² ({:+.1} % vs uncontrolled)",
+                "round {}: controller objective {j:.4}; {}",
                 round + 1,
-                e.rms_acc_w,
-                100.0 * e.change_vs_uncontrolled
+                e.summary()
             ));
             eval = Some(e);
             self.round = round + 1;
