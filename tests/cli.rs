@@ -585,6 +585,41 @@ fn compare_writes_json_markdown_and_plots_with_cis() {
             "{row}"
         );
     }
+    // every controller's return, its cost by term and its score against the reward's optima
+    for row in [
+        "uncontrolled",
+        "skyhook",
+        "lqr (oracle)",
+        "h2 (oracle)",
+        "lqg",
+    ] {
+        let ret = v["returns"][row]["mean"].as_f64().unwrap();
+        let cost = v["controllers"][row]["episode_cost"]["mean"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (ret + cost).abs() < 1e-9 * cost.abs(),
+            "{row}: {ret} vs {cost}"
+        );
+        assert!(
+            v["controllers"][row]["cost_travel"]["mean"].is_number(),
+            "{row}"
+        );
+        for reference in ["lqg", "h2 (oracle)"] {
+            assert!(
+                v["score"][row][reference]["mean"].is_number(),
+                "{row} {reference}"
+            );
+        }
+    }
+    assert_eq!(v["score"]["lqg"]["lqg"]["mean"], 1.0);
+    assert_eq!(v["score"]["uncontrolled"]["lqg"]["mean"], 0.0);
+    let md = std::fs::read_to_string(dir.path().join("compare.md")).unwrap();
+    assert!(
+        md.contains("## The objective") && md.contains("score vs `lqg`"),
+        "{md}"
+    );
+    assert!(is_png(&dir.path().join("cost_terms.png")));
     let front: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("pareto.json")).unwrap()).unwrap();
     // three h2 fronts over travel, skyhook's gain, h2's chatter penalty

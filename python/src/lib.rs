@@ -24,6 +24,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bench::rust_single_steps_per_second, m)?)?;
     m.add_function(wrap_pyfunction!(study::bootstrap, m)?)?;
     m.add_function(wrap_pyfunction!(study::paired_change, m)?)?;
+    m.add_function(wrap_pyfunction!(study::paired_score, m)?)?;
     m.add_function(wrap_pyfunction!(study::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(study::compare, m)?)?;
     m.add_class::<env::NativeEnv>()?;

@@ -9,7 +9,7 @@ use hisrl_envs::controller::{Controller, PlantView};
 use hisrl_envs::env::{env_config, SuspensionEnv};
 use hisrl_envs::metrics::Metric;
 use hisrl_study::compare::{compare as run_compare, CompareSpec};
-use hisrl_study::factory::ControllerName;
+use hisrl_study::factory::{self, ControllerName};
 use hisrl_study::held_out::{run_roads, HeldOutRoads};
 use hisrl_study::stats;
 use hisrl_study::StudyError;
@@ -46,6 +46,20 @@ pub fn bootstrap(values: Vec<f64>, seed: u64) -> Option<(f64, f64, f64)> {
 #[pyfunction]
 pub fn paired_change(values: Vec<f64>, baseline: Vec<f64>, seed: u64) -> Option<(f64, f64, f64)> {
     stats::paired_change(&values, &baseline, seed).map(triple)
+}
+
+/// The share of `reference`'s cost reduction from `uncontrolled` that `values` achieve over the
+/// same roads, `(Σ u − Σ x)/(Σ u − Σ ref)`, with its paired bootstrap 95 % interval (`seed`):
+/// `(score, low, high)`; `None` when the lengths differ or the reference does not lower the
+/// cost on the roads or on a resample.
+#[pyfunction]
+pub fn paired_score(
+    values: Vec<f64>,
+    uncontrolled: Vec<f64>,
+    reference: Vec<f64>,
+    seed: u64,
+) -> Option<(f64, f64, f64)> {
+    stats::paired_score(&values, &uncontrolled, &reference, seed).map(triple)
 }
 
 /// A Python callable `act(obs[1, d]) -> float32 action[act_dim]` as a controller; the first exception it raises
@@ -103,27 +117,35 @@ fn by_name(metrics: BTreeMap<Metric, f64>) -> BTreeMap<String, f64> {
         .collect()
 }
 
-/// Runs `act` (or, with `act=None`, the uncontrolled suspension) over `episodes` held-out roads
-/// from `first_seed` on env `env_id` with `overrides`, through the runner `hisrl compare` uses.
+/// Runs `act` (or the controller named `controller`, e.g. `lqg`; with neither, the uncontrolled
+/// suspension) over `episodes` held-out roads from `first_seed` on env `env_id` with
+/// `overrides`, through the runner `hisrl compare` uses.
 #[pyfunction]
-#[pyo3(signature = (env_id, act, episodes, first_seed, overrides = Vec::new()))]
+#[pyo3(signature = (env_id, act, episodes, first_seed, overrides = Vec::new(), controller = None))]
 pub fn evaluate(
     env_id: &str,
     act: Option<Py<PyAny>>,
     episodes: usize,
     first_seed: u64,
     overrides: Vec<String>,
+    controller: Option<String>,
 ) -> PyResult<Vec<EpisodeRow>> {
     let roads = HeldOutRoads::named(episodes, first_seed, ["episodes", "first_seed"])
         .map_err(errors::config)?;
     let cfg = env_config(env_id, &overrides).map_err(errors::config)?;
     let mut env = SuspensionEnv::new(cfg).map_err(errors::config)?;
     let specs = roads.specs(env.config());
-    let mut uncontrolled = Uncontrolled::new(&env);
+    let mut named: Box<dyn Controller> = match controller {
+        Some(name) => {
+            let name: ControllerName = name.parse().map_err(errors::config)?;
+            factory::build(&name, &env, None).map_err(study_error)?
+        }
+        None => Box::new(Uncontrolled::new(&env)),
+    };
     let mut python = act.map(|act| PyController { act, error: None });
     let ctl: &mut dyn Controller = match python.as_mut() {
         Some(p) => p,
-        None => &mut uncontrolled,
+        None => named.as_mut(),
     };
     let runs =
         run_roads(&mut env, ctl, &specs, false).map_err(|e| study_error(StudyError::from(e)))?;

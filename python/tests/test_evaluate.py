@@ -84,3 +84,25 @@ def test_a_shipped_policy_loads_from_any_directory(tmp_path: Path, monkeypatch: 
     monkeypatch.chdir(tmp_path)
     policy = hisrl.Policy.load("checkpoints/ppo-default")
     assert policy.env_id == "HisClassic-Realistic-v0"
+
+
+def test_any_policy_gets_the_score_compare_gives() -> None:
+    # a Python policy (here: zero force) against the reward's LQ optimum on the env's sensors
+    env_id, n = "Passive-Active-v0", 3
+    overrides = {"episode": {"seconds": 2.0}}
+    zero = hisrl.evaluate(env_id, lambda obs: np.zeros(2, np.float32), n, overrides=overrides)
+    uncontrolled = hisrl.evaluate(env_id, None, n, overrides=overrides)
+    lqg = hisrl.evaluate(env_id, "lqg", n, overrides=overrides)
+    cost = lambda rows: [r["metrics"]["episode_cost"] for r in rows]  # noqa: E731
+    assert all(r["metrics"]["episode_cost"] == pytest.approx(-r["r"]) for r in lqg)
+    s = hisrl.score(cost(zero), cost(uncontrolled), cost(lqg))
+    assert s["score"] == pytest.approx(0.0, abs=1e-12)
+    at = hisrl.score(cost(lqg), cost(uncontrolled), cost(lqg))
+    assert at["score"] == 1.0 and at["low"] == 1.0
+    report = hisrl.compare(env_id, baselines="lqg", episodes=n, overrides=overrides, scenarios=False)
+    assert report["score"]["lqg"]["lqg"]["mean"] == 1.0
+    assert report["returns"]["lqg"]["mean"] == pytest.approx(np.mean([r["r"] for r in lqg]))
+    with pytest.raises(ValueError, match="not defined"):
+        hisrl.score(cost(lqg), cost(uncontrolled), cost(uncontrolled))
+    with pytest.raises(ValueError, match="controller"):
+        hisrl.evaluate(env_id, "no-such-controller", n)

@@ -101,7 +101,13 @@ pub fn stacked_bar_chart(
     let height = |i: usize| -> f64 {
         layers
             .iter()
-            .map(|(_, v)| v.get(i).copied().filter(|x| x.is_finite()).unwrap_or(0.0).max(0.0))
+            .map(|(_, v)| {
+                v.get(i)
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .unwrap_or(0.0)
+                    .max(0.0)
+            })
             .sum()
     };
     let top = (0..categories.len()).map(height).fold(0.0f64, f64::max);
@@ -141,7 +147,11 @@ pub fn stacked_bar_chart(
             let color = PALETTE[(j + 1) % PALETTE.len()];
             let mut bars = Vec::new();
             for (i, b) in base.iter_mut().enumerate() {
-                let v = vals.get(i).copied().filter(|x| x.is_finite()).unwrap_or(0.0);
+                let v = vals
+                    .get(i)
+                    .copied()
+                    .filter(|x| x.is_finite())
+                    .unwrap_or(0.0);
                 let v = v.max(0.0);
                 let x0 = i as f64 + 0.15;
                 bars.push(Rectangle::new(

@@ -7,7 +7,8 @@ use hisrl_study::eval::EvalReport;
 /// the CAPS smoothness score of the commanded action.
 const CHATTER_METRICS: [Metric; 2] = [Metric::RmsForceHf, Metric::Smoothness];
 
-/// The markdown table: the policy, the uncontrolled suspension and the paired change.
+/// The markdown table: the policy, the uncontrolled suspension and the paired change, then the
+/// policy's return and its score against the reward's LQ optima.
 pub fn table(r: &EvalReport) -> String {
     let set = serde_json::to_value(r.roads.set)
         .ok()
@@ -33,6 +34,18 @@ pub fn table(r: &EvalReport) -> String {
                 m.mean, m.ci95[0], m.ci95[1], p.mean,
             );
         }
+    }
+    if let (Some(ret), Some(cost)) = (&r.episode_return, r.uncontrolled.get(&Metric::EpisodeCost)) {
+        s += &format!(
+            "| return | {:.1} [{:.1}, {:.1}] | {:.1} | |\n",
+            ret.mean, ret.ci95[0], ret.ci95[1], -cost.mean
+        );
+    }
+    for (reference, score) in &r.score {
+        s += &format!(
+            "| score vs `{reference}` | {:.3} [{:.3}, {:.3}] | 0 | |\n",
+            score.mean, score.ci95[0], score.ci95[1]
+        );
     }
     let n = |who: &str| r.early_terminations[who].values().sum::<usize>();
     s += &format!(

@@ -168,7 +168,68 @@ pub fn plots(r: &GridReport, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
         heat_map(&path, &map)?;
         written.push(path);
     }
+    if let Some(path) = score_map(r, out)? {
+        written.push(path);
+    }
     Ok(written)
+}
+
+/// The score of every controller against `lqg` in every cell (`grid_score.png`, coloured by
+/// `score − 1`), `None` when no cell has one.
+fn score_map(r: &GridReport, out: &Path) -> Result<Option<PathBuf>, PlotError> {
+    let reference = hisrl_study::score::SCORE_REFERENCES[0];
+    let score = |c: &GridCell, l: &str| c.score.get(l).and_then(|m| m.get(reference)).copied();
+    let columns: Vec<String> = compared(r)
+        .iter()
+        .filter(|l| r.cells.iter().any(|c| score(c, l).is_some()))
+        .cloned()
+        .collect();
+    if columns.is_empty() {
+        return Ok(None);
+    }
+    let map = HeatMap {
+        title: format!(
+            "{}: score vs {reference}, (C_u − C)/(C_u − C_lqg), designed at nominal ({} test roads)",
+            r.env, r.episodes
+        ),
+        rows: r
+            .cells
+            .iter()
+            .map(|c| {
+                c.perturbation
+                    .clone()
+                    .unwrap_or_else(|| format!("class {:?}, {} m/s", c.class, c.speed))
+            })
+            .collect(),
+        columns: columns.clone(),
+        row_label: "cell".into(),
+        column_label: "controller".into(),
+        values: r
+            .cells
+            .iter()
+            .map(|c| columns.iter().map(|l| score(c, l).map(|s| s.mean - 1.0)).collect())
+            .collect(),
+        text: r
+            .cells
+            .iter()
+            .map(|c| {
+                columns
+                    .iter()
+                    .map(|l| {
+                        score(c, l).map_or("–".into(), |s| {
+                            format!("{:.2}\n[{:.2}, {:.2}]", s.mean, s.ci95[0], s.ci95[1])
+                        })
+                    })
+                    .collect()
+            })
+            .collect(),
+        scale_label: "score − 1".into(),
+        limit: 1.0,
+        tick_scale: 1.0,
+    };
+    let path = out.join("grid_score.png");
+    heat_map(&path, &map)?;
+    Ok(Some(path))
 }
 
 /// `+1.2 % [+1.0, +1.3]`, or `–`.

@@ -1,6 +1,7 @@
-//! `eval`: one policy against the uncontrolled suspension on held-out roads — the
-//! [`compare`](crate::compare::compare) study with those two controllers and no fixed
-//! scenarios, so its means and intervals are `compare`'s.
+//! `eval`: one policy against the uncontrolled suspension on held-out roads, with its return
+//! and its score against the LQ optima of the env's reward (`lqg`, `h2`, where they can be
+//! designed) — the [`compare`](crate::compare::compare) study with those controllers and no
+//! fixed scenarios, so its means and intervals are `compare`'s.
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -51,6 +52,12 @@ pub struct EvalReport {
     pub uncontrolled: BTreeMap<Metric, Stat>,
     /// The policy's change against it on the same roads, paired 95 % CI (negative = lower).
     pub change_vs_uncontrolled: BTreeMap<Metric, Stat>,
+    /// The policy's return: mean and 95 % bootstrap CI.
+    #[serde(rename = "return")]
+    pub episode_return: Option<Stat>,
+    /// The policy's score against each LQ optimum that ran (`lqg`, `h2 (oracle)`), with its
+    /// paired 95 % CI ([`crate::score`]).
+    pub score: BTreeMap<String, Stat>,
     /// Why episodes ended early, counted, for `policy` and `uncontrolled`.
     pub early_terminations: BTreeMap<String, BTreeMap<String, usize>>,
     /// What the reader should know.
@@ -71,6 +78,8 @@ pub fn evaluate(spec: &EvalSpec) -> Result<EvalReport, StudyError> {
         controllers: vec![
             ControllerName::Uncontrolled,
             ControllerName::Policy(spec.checkpoint.clone()),
+            ControllerName::Lqg,
+            ControllerName::H2,
         ],
         roads: spec.roads,
         scenarios: false,
@@ -110,6 +119,8 @@ pub fn evaluate(spec: &EvalSpec) -> Result<EvalReport, StudyError> {
         metrics,
         uncontrolled,
         change_vs_uncontrolled: change,
+        episode_return: r.returns.remove(&label),
+        score: r.score.remove(&label).unwrap_or_default(),
         early_terminations: ended,
         notes: r.notes,
         policy_runs: r.runs.swap_remove(1),

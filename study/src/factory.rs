@@ -20,7 +20,8 @@ use crate::shipped::shipped_path;
 use crate::StudyError;
 
 /// The accepted controller names.
-pub const NAMES: &str = "uncontrolled, passive-car, skyhook, groundhook, lqr, h2, lqg, h2-matched, \
+pub const NAMES: &str =
+    "uncontrolled, passive-car, skyhook, groundhook, lqr, h2, lqg, h2-matched, \
                          lqg-matched, h2-smooth, untrained, policy:FILE";
 
 /// The force above 20 Hz `h2-smooth` is held to [N] (`rms_force_hf`): the bound the project set

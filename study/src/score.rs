@@ -37,7 +37,8 @@ pub fn scores(
         };
         let c_ref = cost(&runs[k]);
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        if !(mean(&u) > mean(&c_ref)) {
+        let lowers = mean(&u) > mean(&c_ref);
+        if !lowers {
             notes.push(format!(
                 "score against {reference} not defined: its mean episode cost {:.1} does not \
                  lower the uncontrolled {:.1}",

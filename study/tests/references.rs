@@ -1,5 +1,5 @@
-//! The optimal references in a comparison: `h2` and `lqg` rows at matched travel, and the
-//! Pareto study beside it; `h2-smooth` held to the chatter cap.
+//! The travel-matched references in a comparison: `h2-matched` and `lqg-matched` rows at the
+//! uncontrolled travel, and the Pareto study beside it; `h2-smooth` held to the chatter cap.
 use hisrl_study::compare::{compare, CompareSpec};
 use hisrl_study::factory::{ControllerName, SMOOTH_CAP};
 use hisrl_study::held_out::HeldOutRoads;
@@ -23,7 +23,7 @@ fn spec(env: &str, controllers: &str, episodes: usize) -> CompareSpec {
 fn h2_at_matched_travel_beats_the_best_skyhook_and_its_front_the_lqr_on_the_his_and_the_passive_car(
 ) {
     for env in ["HisClassic-Active-v0", "Passive-Active-v0"] {
-        let s = spec(env, "skyhook,lqr,h2,lqg", 4);
+        let s = spec(env, "skyhook,lqr,h2-matched,lqg-matched", 4);
         let report = compare(&s).unwrap();
         let change = |c: &str, k: &str| report.change_vs_uncontrolled[c][k].mean;
         let front = pareto(&s, &report)
@@ -34,7 +34,7 @@ fn h2_at_matched_travel_beats_the_best_skyhook_and_its_front_the_lqr_on_the_his_
             .iter()
             .map(|p| p.rms_acc_w)
             .fold(f64::INFINITY, f64::min);
-        for label in ["h2 (oracle)", "lqg"] {
+        for label in ["h2-matched (oracle)", "lqg-matched"] {
             assert!(
                 report.order.contains(&label.to_string()),
                 "{:?}",
@@ -107,12 +107,12 @@ fn a_semi_active_env_skips_the_references_and_has_no_front() {
 
 #[test]
 fn h2_smooth_holds_the_force_above_20_hz_to_the_cap_on_the_realistic_plant_at_matched_travel() {
-    let mut s = spec("HisClassic-Realistic-v0", "h2,h2-smooth", 3);
+    let mut s = spec("HisClassic-Realistic-v0", "h2-matched,h2-smooth", 3);
     s.pareto = false;
     let report = compare(&s).unwrap();
     let mean = |c: &str, k: &str| report.controllers[c][k].mean;
     let change = |c: &str, k: &str| report.change_vs_uncontrolled[c][k].mean;
-    let (sharp, smooth) = ("h2 (oracle)", "h2-smooth (oracle)");
+    let (sharp, smooth) = ("h2-matched (oracle)", "h2-smooth (oracle)");
     // the cap is met on the design model; on the plant the tyre's footprint adds a third: 43 N
     // on these roads, 30 N with a point contact (the oracle estimates the road it feels through
     // the footprint's rational fit, `docs/evaluation.md#h2-and-lqg`), so 1.5× the cap

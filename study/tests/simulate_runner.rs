@@ -31,7 +31,25 @@ fn uncontrolled_through_the_env_is_the_plain_simulator_run() {
         .unwrap();
         assert_eq!(traj.rows.len(), plain.rows.len(), "{suspension}");
         assert_eq!(traj.rows, plain.rows, "{suspension}");
-        assert_eq!(traj.metrics, plain.metrics, "{suspension}");
+        // the env's episode also carries the reward's cost by term, which a bare simulator run
+        // has not; every ride metric is the same
+        let mut ride = traj.metrics.clone();
+        assert!(ride.episode_cost.is_some(), "{suspension}");
+        for cost in [
+            &mut ride.episode_cost,
+            &mut ride.cost_comfort,
+            &mut ride.cost_roll,
+            &mut ride.cost_roll_angle,
+            &mut ride.cost_travel,
+            &mut ride.cost_tyre,
+            &mut ride.cost_force,
+            &mut ride.cost_rate,
+            &mut ride.cost_chatter,
+            &mut ride.cost_early_end,
+        ] {
+            *cost = None;
+        }
+        assert_eq!(ride, plain.metrics, "{suspension}");
         assert_eq!(
             traj.circuit_contents, plain.circuit_contents,
             "{suspension}"

@@ -226,8 +226,16 @@ fn config_errors_name_the_field() {
         let e = err(set);
         assert!(e.contains(field) && e.contains(']'), "{set}: {e}");
     }
-    // a spatial term (the default recipe's 0.3) needs a perturbation to measure
-    let e = err("ppo.smooth_spatial_std=0");
+    // a spatial term needs a perturbation to measure
+    let e = TrainConfig::load(
+        None,
+        &[
+            "ppo.smooth_spatial=0.3".into(),
+            "ppo.smooth_spatial_std=0".into(),
+        ],
+    )
+    .unwrap_err()
+    .to_string();
     assert!(
         e.contains("`ppo.smooth_spatial_std`") && e.contains("(0, 10] when ppo.smooth_spatial > 0"),
         "{e}"
@@ -682,9 +690,9 @@ fn every_shipped_config_parses_and_validates() {
 #[test]
 fn caps_smoothing_is_off_unless_asked() {
     // the documented default (docs/learning.md, `[ppo]`): absent keys are 0, and 0 is off;
-    // the default recipe asks for it
+    // the default recipe takes its smoothness from the reward's chatter term instead
     for (path, expected) in [
-        ("configs/ppo.toml", (0.3, 0.3, 0.05)),
+        ("configs/ppo.toml", (0.0, 0.0, 0.0)),
         ("configs/ppo-passive.toml", (0.0, 0.0, 0.0)),
     ] {
         let cfg = TrainConfig::load(Some(Path::new(path)), &[]).unwrap();

@@ -102,6 +102,8 @@ pub struct DesignModel {
     noise0: DMatrix<f64>,
     /// Cost weights of the reward's own rows: a_w, θ̈_w, θ, ΔF.
     comfort: [f64; 4],
+    /// The env reward's weight on each output row (its step cost, [`Predicted::step_cost`]).
+    reward_weights: [f64; rows::OUTPUTS],
     /// The continuous plant-and-road model `[A₀ | B₀]` over `ξ₀` in physical units
     /// (measurement rows of the filters).
     pub(crate) continuous: StateSpace,
@@ -192,6 +194,12 @@ impl DesignModel {
         ) = balance(discrete, &plant.pre)?;
         let m = a.nrows();
         let w = &cfg.reward;
+        let comfort = [
+            w.w_acc,
+            w.w_roll * w.k_rx * w.k_rx,
+            w.w_roll_angle,
+            w.w_rate,
+        ];
         let Continuous {
             f,
             g,
@@ -211,12 +219,8 @@ impl DesignModel {
             outputs,
             outputs_noise,
             noise0: sampled.noise,
-            comfort: [
-                w.w_acc,
-                w.w_roll * w.k_rx * w.k_rx,
-                w.w_roll_angle,
-                w.w_rate,
-            ],
+            comfort,
+            reward_weights: row_weights(comfort, &Penalties::of_reward(w)),
             continuous: StateSpace {
                 a: f,
                 b: g,
@@ -249,17 +253,7 @@ impl DesignModel {
             return Err(DesignError::NoChatterFilter);
         }
         let m = self.blocks.m;
-        let mut weights = [0.0; rows::OUTPUTS];
-        weights[rows::ACC_W] = self.comfort[0];
-        weights[rows::ROLL_ACC_W] = self.comfort[1];
-        weights[rows::ROLL_ANGLE] = self.comfort[2];
-        for i in 0..2 {
-            weights[rows::TRAVEL + i] = penalties.travel;
-            weights[rows::TYRE + i] = penalties.tyre;
-            weights[rows::FORCE + i] = penalties.force;
-            weights[rows::RATE + i] = self.comfort[3];
-            weights[rows::CHATTER + i] = penalties.chatter;
-        }
+        let weights = row_weights(self.comfort, penalties);
         let q = (0..rows::OUTPUTS).fold(DMatrix::<f64>::zeros(m + 2, m + 2), |acc, r| {
             let o = self.outputs.row(r);
             acc + o.transpose() * o * weights[r]
@@ -285,6 +279,23 @@ impl DesignModel {
     pub fn zero_gain(&self) -> DMatrix<f64> {
         DMatrix::zeros(2, self.blocks.m)
     }
+}
+
+/// The cost weight of each output row: the reward's `comfort` weights (a_w, θ̈_w, θ, ΔF) and
+/// the design's `penalties`.
+fn row_weights(comfort: [f64; 4], penalties: &Penalties) -> [f64; rows::OUTPUTS] {
+    let mut weights = [0.0; rows::OUTPUTS];
+    weights[rows::ACC_W] = comfort[0];
+    weights[rows::ROLL_ACC_W] = comfort[1];
+    weights[rows::ROLL_ANGLE] = comfort[2];
+    for i in 0..2 {
+        weights[rows::TRAVEL + i] = penalties.travel;
+        weights[rows::TYRE + i] = penalties.tyre;
+        weights[rows::FORCE + i] = penalties.force;
+        weights[rows::RATE + i] = comfort[3];
+        weights[rows::CHATTER + i] = penalties.chatter;
+    }
+    weights
 }
 
 /// `model` in balanced coordinates, each state divided by its open-loop rms (unexcited states

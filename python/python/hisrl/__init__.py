@@ -10,7 +10,7 @@ vectorization_mode="vector_entry_point")`` the native :class:`SuspensionVectorEn
 
 from hisrl._native import TEST_SEEDS, VALIDATION_SEEDS, __version__, env_ids
 from hisrl.env import HalfCarEnv, SuspensionEnv
-from hisrl.evaluate import bootstrap, compare, evaluate, paired_change
+from hisrl.evaluate import bootstrap, compare, evaluate, paired_change, score
 from hisrl.policy import Policy
 from hisrl.registration import register_envs
 from hisrl.vector import HalfCarVectorEnv, SuspensionVectorEnv
@@ -29,6 +29,7 @@ __all__ = [
     "env_ids",
     "evaluate",
     "paired_change",
+    "score",
     "register_envs",
 ]
 

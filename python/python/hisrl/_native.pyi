@@ -16,12 +16,16 @@ def bootstrap(values: list[float], seed: int) -> tuple[float, float, float] | No
 def paired_change(
     values: list[float], baseline: list[float], seed: int
 ) -> tuple[float, float, float] | None: ...
+def paired_score(
+    values: list[float], uncontrolled: list[float], reference: list[float], seed: int
+) -> tuple[float, float, float] | None: ...
 def evaluate(
     env_id: str,
     act: Callable[[npt.NDArray[np.float32]], npt.NDArray[np.float32]] | None,
     episodes: int,
     first_seed: int,
     overrides: list[str] = ...,
+    controller: str | None = ...,
 ) -> list[tuple[float, int, dict[str, float], str | None]]: ...
 def compare(
     env_id: str | None,

@@ -98,6 +98,10 @@ pub struct GridCell {
     pub change_vs_uncontrolled: BTreeMap<String, BTreeMap<Metric, Stat>>,
     /// Per controller: why episodes ended early, counted.
     pub early_terminations: BTreeMap<String, BTreeMap<String, usize>>,
+    /// Per controller: its score against the LQ optima of the env's reward designed at the
+    /// nominal point and run unchanged here (`lqg`, `h2 (oracle)`; [`crate::score`]), with its
+    /// paired 95 % CI; none where a reference does not lower this cell's uncontrolled cost.
+    pub score: BTreeMap<String, BTreeMap<String, Stat>>,
 }
 
 /// The result of [`grid`]; serialises as `grid.json`.

@@ -267,6 +267,7 @@ fn cell_report(
         controllers: BTreeMap::new(),
         change_vs_uncontrolled: BTreeMap::new(),
         early_terminations: BTreeMap::new(),
+        score: crate::score::scores(labels, &runs, seed, &mut Vec::new()),
     };
     for (i, (label, r)) in labels.iter().zip(&runs).enumerate() {
         cell.controllers.insert(label.clone(), r.stats(seed));

@@ -2,7 +2,7 @@
 //! covariance read through the output rows.
 use nalgebra::DMatrix;
 
-use super::rows::{ACC_W, CHATTER, FORCE, ROLL_ACC_W, TRAVEL, TYRE};
+use super::rows::{ACC_W, CHATTER, FORCE, OUTPUTS, ROLL_ACC_W, TRAVEL, TYRE};
 use super::{DesignError, DesignModel};
 use hisrl_linalg::dlyap;
 
@@ -24,6 +24,9 @@ pub struct Predicted {
     /// filter only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rms_force_hf: Option<f64>,
+    /// The env reward's mean step cost, unscaled [–]: `Σ w_r E[y_r²]` over its terms with the
+    /// reward's own weights (its chatter term only on the chatter filter's model).
+    pub step_cost: f64,
 }
 
 impl DesignModel {
@@ -78,6 +81,10 @@ impl DesignModel {
                 .max(0.0)
         };
         let pair = |r: usize| (0.5 * (var(r) + var(r + 1))).sqrt();
+        let step_cost = (0..OUTPUTS)
+            .filter(|&r| self.reward_weights[r] > 0.0)
+            .map(|r| self.reward_weights[r] * var(r))
+            .sum();
         Ok(Predicted {
             rms_acc_w: var(ACC_W).sqrt(),
             rms_roll_acc_w: var(ROLL_ACC_W).sqrt(),
@@ -85,6 +92,7 @@ impl DesignModel {
             rms_tyre_dyn: pair(TYRE),
             rms_force: pair(FORCE) * self.max_force,
             rms_force_hf: self.blocks.chatter.map(|_| pair(CHATTER) * self.max_force),
+            step_cost,
         })
     }
 }
