@@ -89,7 +89,7 @@ def test_a_shipped_policy_loads_from_any_directory(tmp_path: Path, monkeypatch: 
 def test_any_policy_gets_the_score_compare_gives() -> None:
     # a Python policy (here: zero force) against the reward's LQ optimum on the env's sensors
     env_id, n = "Passive-Active-v0", 3
-    overrides = {"episode": {"seconds": 2.0}}
+    overrides = ["episode.seconds=2.0"]
     zero = hisrl.evaluate(env_id, lambda obs: np.zeros(2, np.float32), n, overrides=overrides)
     uncontrolled = hisrl.evaluate(env_id, None, n, overrides=overrides)
     lqg = hisrl.evaluate(env_id, "lqg", n, overrides=overrides)

@@ -1,9 +1,47 @@
 //! Grouped bar charts: one group per category, one bar per series.
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{register_font, PlotError, FONT, HEIGHT, PALETTE, WIDTH};
+
+/// The chart of a bar plot on `root`: one unit of x per category, labelled at its middle, and
+/// the y range `y` with its label.
+fn category_axes<'a, 'b>(
+    root: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    categories: &[String],
+    y: std::ops::Range<f64>,
+) -> Result<
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    Box<dyn std::error::Error>,
+> {
+    let n = categories.len() as f64;
+    let mut ctx = ChartBuilder::on(root)
+        .caption(title, (FONT, 30))
+        .margin(20)
+        .x_label_area_size(60)
+        .y_label_area_size(100)
+        .build_cartesian_2d(0.0..n, y)?;
+    ctx.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(categories.len() * 2 + 1)
+        .x_label_formatter(&|x: &f64| {
+            let i = x.floor() as usize;
+            if (x - x.floor() - 0.5).abs() < 0.26 && i < categories.len() {
+                categories[i].clone()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_label)
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 22))
+        .draw()?;
+    Ok(ctx)
+}
 
 /// Writes a grouped bar chart: one group per category, one bar per series in it.
 pub fn bar_chart(
@@ -29,28 +67,7 @@ pub fn bar_chart(
         let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE)?;
         let n = categories.len() as f64;
-        let mut ctx = ChartBuilder::on(&root)
-            .caption(title, (FONT, 30))
-            .margin(20)
-            .x_label_area_size(60)
-            .y_label_area_size(100)
-            .build_cartesian_2d(0.0..n, (lo - pad)..(hi + pad))?;
-        let cats = categories.to_vec();
-        ctx.configure_mesh()
-            .disable_x_mesh()
-            .x_labels(categories.len() * 2 + 1)
-            .x_label_formatter(&|x: &f64| {
-                let i = x.floor() as usize;
-                if (x - x.floor() - 0.5).abs() < 0.26 && i < cats.len() {
-                    cats[i].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc(y_label)
-            .label_style((FONT, 20))
-            .axis_desc_style((FONT, 22))
-            .draw()?;
+        let mut ctx = category_axes(&root, title, y_label, categories, (lo - pad)..(hi + pad))?;
         let k = series.len() as f64;
         let width = 0.8 / k;
         for (j, (name, vals)) in series.iter().enumerate() {
@@ -119,29 +136,7 @@ pub fn stacked_bar_chart(
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
         root.fill(&WHITE)?;
-        let n = categories.len() as f64;
-        let mut ctx = ChartBuilder::on(&root)
-            .caption(title, (FONT, 30))
-            .margin(20)
-            .x_label_area_size(60)
-            .y_label_area_size(100)
-            .build_cartesian_2d(0.0..n, 0.0..(1.25 * top))?;
-        let cats = categories.to_vec();
-        ctx.configure_mesh()
-            .disable_x_mesh()
-            .x_labels(categories.len() * 2 + 1)
-            .x_label_formatter(&|x: &f64| {
-                let i = x.floor() as usize;
-                if (x - x.floor() - 0.5).abs() < 0.26 && i < cats.len() {
-                    cats[i].clone()
-                } else {
-                    String::new()
-                }
-            })
-            .y_desc(y_label)
-            .label_style((FONT, 18))
-            .axis_desc_style((FONT, 22))
-            .draw()?;
+        let mut ctx = category_axes(&root, title, y_label, categories, 0.0..(1.25 * top))?;
         let mut base = vec![0.0; categories.len()];
         for (j, (name, vals)) in layers.iter().enumerate() {
             let color = PALETTE[(j + 1) % PALETTE.len()];
