@@ -21,6 +21,7 @@ REQUIRED = [
     "losses/explained_variance",
     "eval/rms_acc_w",
     "eval/change_vs_uncontrolled",
+    "eval/return",
 ]
 
 

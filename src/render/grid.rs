@@ -223,9 +223,9 @@ fn score_map(r: &GridReport, out: &Path) -> Result<Option<PathBuf>, PlotError> {
                     .collect()
             })
             .collect(),
-        scale_label: "score − 1".into(),
+        scale_label: "score − 1 [%]".into(),
         limit: 1.0,
-        tick_scale: 1.0,
+        tick_scale: 100.0,
     };
     let path = out.join("grid_score.png");
     heat_map(&path, &map)?;
