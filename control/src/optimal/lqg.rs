@@ -294,9 +294,14 @@ fn observation_model(
             .map(|(i, e)| (i, e.gain()))
             .unwrap_or_else(|| unreachable!("the lateral group observes θ"));
         push(entry, unit(1, gain), [0.0; 2], noise.travel * gain / track);
+        // the difference of the two travels as the env reads them: through their filters
+        // where the ride-height sensors are band-limited
         let (entry, _, gain) = at(Quantity::TravelDifference, None);
-        let mut diff = strut(0, 0, gain);
-        for (k, v) in strut(1, 0, gain).iter().enumerate() {
+        let side = |i: usize| {
+            filtered(SensedSignal::Travel(i)).map_or_else(|| strut(i, 0, gain), |k| unit(k, gain))
+        };
+        let mut diff = side(0);
+        for (k, v) in side(1).iter().enumerate() {
             diff[k] -= v;
         }
         push(entry, diff, [0.0; 2], noise.travel * gain);

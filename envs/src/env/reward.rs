@@ -27,23 +27,16 @@ pub struct CostTerms {
 }
 
 impl CostTerms {
-    /// The terms in the order of the reward, with their metric names' suffixes.
-    pub fn named(&self) -> [(&'static str, f64); 8] {
-        [
-            ("comfort", self.comfort),
-            ("roll", self.roll),
-            ("roll_angle", self.roll_angle),
-            ("travel", self.travel),
-            ("tyre", self.tyre),
-            ("force", self.force),
-            ("rate", self.rate),
-            ("chatter", self.chatter),
-        ]
-    }
-
     /// Their sum, the step's cost.
     pub fn total(&self) -> f64 {
-        self.named().iter().map(|(_, v)| v).sum()
+        self.comfort
+            + self.roll
+            + self.roll_angle
+            + self.travel
+            + self.tyre
+            + self.force
+            + self.rate
+            + self.chatter
     }
 
     /// Adds `scale` times `other`, term by term.

@@ -55,7 +55,8 @@ impl LowPass {
         at_end + (y0 - at_start) * self.decay
     }
 
-    /// The filter `hz` [Hz] applied to `input` when it has one, else the step's end value.
+    /// `filter` applied to the step's `input` from `y0`, or, without one, the input's value at
+    /// the step's end.
     fn apply(filter: Option<Self>, y0: f64, input: [f64; 4]) -> f64 {
         match filter {
             Some(f) => f.step(y0, input),

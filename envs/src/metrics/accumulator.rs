@@ -9,6 +9,8 @@ use crate::physics::Signals;
 use super::smoothness::SmoothnessFft;
 use super::weighting::{BodyRates, BodyWeighting, Weighted};
 
+use super::Metrics;
+
 /// What one step's signals give the reward.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepSignals {
@@ -17,7 +19,6 @@ pub struct StepSignals {
     /// `Σ_i F_hf,i²` over the struts of the acting force above 20 Hz [N²] (`rms_force_hf`'s).
     pub force_hf_square: f64,
 }
-use super::Metrics;
 
 /// Running accumulator of one run's metrics.
 #[derive(Clone, Debug)]

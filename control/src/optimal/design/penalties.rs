@@ -17,6 +17,11 @@ pub struct Penalties {
     pub chatter: f64,
 }
 
+/// The least travel, tyre and force penalty the reward's design takes [–]: 1e-9, far below
+/// any weight in use (the reward's defaults are 0.1–1000), so a zero weight stays negligible
+/// while the Riccati equation keeps a positive definite input weight.
+pub const MIN_REWARD_PENALTY: f64 = 1e-9;
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -24,12 +29,13 @@ fn is_zero(v: &f64) -> bool {
 impl Penalties {
     /// The reward's own weights as penalties: `w_travel`, `w_tyre`, `w_force`, `w_chatter` (its
     /// comfort, roll, roll-angle and rate weights the design model takes itself), so that the
-    /// design's cost is the reward's step cost term by term.
+    /// design's cost is the reward's step cost term by term. A zero travel, tyre or force weight
+    /// (the reward accepts one) becomes [`MIN_REWARD_PENALTY`], which the design needs positive.
     pub fn of_reward(w: &RewardConfig) -> Self {
         Self {
-            travel: w.w_travel,
-            tyre: w.w_tyre,
-            force: w.w_force,
+            travel: w.w_travel.max(MIN_REWARD_PENALTY),
+            tyre: w.w_tyre.max(MIN_REWARD_PENALTY),
+            force: w.w_force.max(MIN_REWARD_PENALTY),
             chatter: w.w_chatter,
         }
     }
