@@ -43,6 +43,30 @@ fn category_axes<'a, 'b>(
     Ok(ctx)
 }
 
+/// Draws the legend of `ctx` at the upper right in `font` px and writes `root` out.
+fn legend_and_present<'a, 'b: 'a>(
+    ctx: &mut ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    root: &DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    font: u32,
+) -> Result<(), Box<dyn std::error::Error>> {
+    ctx.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((FONT, font))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// `result` of drawing `path`, its error as a [`PlotError::Draw`].
+fn drawn(path: &Path, result: Result<(), Box<dyn std::error::Error>>) -> Result<(), PlotError> {
+    result.map_err(|e| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
 /// Writes a grouped bar chart: one group per category, one bar per series in it.
 pub fn bar_chart(
     path: &Path,
@@ -90,19 +114,9 @@ pub fn bar_chart(
             vec![(0.0, 0.0), (n, 0.0)],
             BLACK.stroke_width(1),
         ))?;
-        ctx.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 20))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
-        root.present()?;
-        Ok(())
+        legend_and_present(&mut ctx, &root, 20)
     };
-    draw().map_err(|e| PlotError::Draw {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    drawn(path, draw())
 }
 
 /// Writes a stacked bar chart: one bar per category, each `layers` entry's value for it stacked
@@ -161,17 +175,7 @@ pub fn stacked_bar_chart(
                     Rectangle::new([(x, y - 6), (x + 20, y + 6)], color.filled())
                 });
         }
-        ctx.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT, 18))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
-        root.present()?;
-        Ok(())
+        legend_and_present(&mut ctx, &root, 18)
     };
-    draw().map_err(|e| PlotError::Draw {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    drawn(path, draw())
 }
