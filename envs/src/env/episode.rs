@@ -178,9 +178,12 @@ impl Env for SuspensionEnv {
                 info,
             });
         }
-        let pressure = self.corner_pressures();
-        if let Some(f) = &mut self.sensor_filters {
-            f.step(&self.plant, pressure);
+        if self.sensor_filters.is_some() {
+            // the chamber pressures only where a sensor filter reads them
+            let pressure = self.corner_pressures();
+            if let Some(f) = &mut self.sensor_filters {
+                f.step(&self.plant, pressure);
+            }
         }
         // the metrics' ISO filters give the reward's weighted signals: one filter pass per step
         let signals = self.metrics.push(&self.plant.sample());
