@@ -263,3 +263,30 @@ fn lqg_reads_band_limited_sensors_through_their_filters_states() {
     let (blind_acc, _) = simulated(&mut env, &mut blind);
     assert!(blind_acc > 1.03 * acc, "{blind_acc} vs {acc}");
 }
+
+#[test]
+fn lqg_reads_the_current_frame_of_a_stacked_observation() {
+    // the realistic plant (noise, band limits, lagged actuator, a turn), alone and with two
+    // past frames: the filter reads the current frame and rides bit for bit the same
+    let set = |extra: &[&str]| {
+        let mut s = vec!["observation.lateral=true".to_string()];
+        s.extend(extra.iter().map(|e| e.to_string()));
+        s
+    };
+    let spec = EpisodeSpec {
+        class: Iso8608Class::C,
+        speed: 15.0,
+        road_seed: 9000,
+    };
+    let mut cost = Vec::new();
+    for extra in [
+        &[][..],
+        &["observation.history=2", "observation.history_stride=5"],
+    ] {
+        let mut env = make("HisClassic-Realistic-v0", &set(extra)).unwrap();
+        let mut lqg = Lqg::new(&env, PENALTIES, SensorNoise::for_env(&env)).unwrap();
+        let run = run_episode(&mut env, &mut lqg, spec, false).unwrap();
+        cost.push(run.summary.metrics.rms_acc_w.to_bits());
+    }
+    assert_eq!(cost[0], cost[1]);
+}

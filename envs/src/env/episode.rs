@@ -57,6 +57,9 @@ impl SuspensionEnv {
             ),
             _ => None,
         };
+        if let Some(frames) = &mut self.frames {
+            frames.clear();
+        }
         let start = self.plant.sample();
         self.metrics =
             MetricsAccumulator::new(self.cfg.episode.control_dt, &self.static_load, &start)

@@ -32,6 +32,7 @@ mod check;
 mod config;
 mod episode;
 mod episode_draw;
+mod frame_history;
 mod mirror;
 mod observation;
 mod observation_layout;

@@ -173,6 +173,9 @@ pub struct ObservationGroup {
     pub start: usize,
     /// Number of entries.
     pub len: usize,
+    /// Control steps back its frame was observed (0: the current frame;
+    /// `observation.history`).
+    pub lag: usize,
 }
 
 /// One observation entry: `obs = clamp(quantity / scale, ±10)`.
@@ -321,6 +324,47 @@ impl ObservationLayout {
             );
         }
         b.finish(car, cfg.action.max_force)
+            .with_history(cfg.observation.history, cfg.observation.history_stride)
+    }
+
+    /// The current frame followed by `history` copies of it, the `k`-th observed
+    /// `k · stride` control steps back: its groups with their lag, each entry mirrored within
+    /// its own frame, the names prefixed `(t-lag)`.
+    fn with_history(mut self, history: usize, stride: usize) -> Self {
+        let n = self.entries.len();
+        let n_groups = self.groups.len();
+        for k in 1..=history {
+            let lag = k * stride;
+            for g in 0..n_groups {
+                let group = self.groups[g].clone();
+                self.groups.push(ObservationGroup {
+                    start: group.start + k * n,
+                    lag,
+                    ..group
+                });
+            }
+            for i in 0..n {
+                let e = self.entries[i];
+                self.entries.push(ObservationEntry {
+                    group: e.group + k * n_groups,
+                    mirror: e.mirror + k * n,
+                    ..e
+                });
+                let name = self.names[i].replacen(": ", &format!(" (t-{lag}): "), 1);
+                self.names.push(name);
+            }
+        }
+        self
+    }
+
+    /// Entries of one frame (the current one): the observation's length over
+    /// `1 + observation.history`.
+    pub fn frame_len(&self) -> usize {
+        self.groups
+            .iter()
+            .filter(|g| g.lag == 0)
+            .map(|g| g.len)
+            .sum()
     }
 
     /// The car it is laid out for.
@@ -353,20 +397,20 @@ impl ObservationLayout {
         &self.names
     }
 
-    /// The first entry of `quantity` at `corner`, with its index (groups in order: the body's
-    /// roll before the lateral group's).
+    /// The first entry of `quantity` at `corner` in the current frame, with its index (groups
+    /// in order: the body's roll before the lateral group's).
     pub fn find(
         &self,
         quantity: Quantity,
         corner: Option<usize>,
     ) -> Option<(usize, &ObservationEntry)> {
-        self.entries
-            .iter()
-            .enumerate()
-            .find(|(_, e)| e.quantity == quantity && e.corner == corner)
+        self.entries.iter().enumerate().find(|(_, e)| {
+            self.groups[e.group].lag == 0 && e.quantity == quantity && e.corner == corner
+        })
     }
 
-    /// The entry of `quantity` at `corner` in the first group of kind `group`, with its index.
+    /// The entry of `quantity` at `corner` in the current frame's first group of kind `group`,
+    /// with its index.
     pub fn find_in(
         &self,
         group: GroupKind,
@@ -374,7 +418,8 @@ impl ObservationLayout {
         corner: Option<usize>,
     ) -> Option<(usize, &ObservationEntry)> {
         self.entries.iter().enumerate().find(|(_, e)| {
-            self.groups[e.group].kind == group && e.quantity == quantity && e.corner == corner
+            let g = &self.groups[e.group];
+            g.lag == 0 && g.kind == group && e.quantity == quantity && e.corner == corner
         })
     }
 }
@@ -399,6 +444,7 @@ impl Builder {
             corner,
             start: self.entries.len(),
             len: entries.len(),
+            lag: 0,
         });
         self.entries
             .extend(entries.iter().map(|&(q, c)| (g, q, c.or(corner))));

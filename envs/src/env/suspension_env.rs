@@ -80,6 +80,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::config::{EnvConfig, RoadKind};
 use super::episode_draw::{self, EpisodeSpec};
+use super::frame_history::FrameHistory;
 use super::observation::{self, corner_pressures, initial_pressures, OBS_BOUND};
 use super::observation_layout::ObservationLayout;
 use super::pinned::PinnedEnv;
@@ -136,6 +137,8 @@ pub struct SuspensionEnv {
     pub(super) accel_bias: [f64; 3],
     /// The sensors' band limits of this episode (`observation.noise.*_bandwidth`).
     pub(super) sensor_filters: Option<SensorFilters>,
+    /// The past frames the observation appends (`observation.history`).
+    pub(super) frames: Option<FrameHistory>,
     /// The last command per strut [N] (with `action.latency_steps = 1`, the one acting next);
     /// the first `corners` entries are used.
     pub(super) command: [f64; 4],
@@ -196,6 +199,11 @@ impl SuspensionEnv {
         let p0 = initial_pressures(&plant, corner_nodes.as_deref());
         let min_opening = plant.valve_min_openings();
         let layout = ObservationLayout::new(&cfg, plant.kind());
+        let frames = FrameHistory::new(
+            layout.frame_len(),
+            cfg.observation.history,
+            cfg.observation.history_stride,
+        );
         let static_load = plant.static_tyre_loads();
         let max_steps = (cfg.episode.seconds / cfg.episode.control_dt).round() as usize;
         let mut env = Self {
@@ -230,6 +238,7 @@ impl SuspensionEnv {
             noise_rng: ChaCha8Rng::seed_from_u64(0),
             accel_bias: [0.0; 3],
             sensor_filters: None,
+            frames,
             command: [0.0; 4],
             draw: EpisodeDraw::default(),
             plant_randomized: false,
@@ -399,7 +408,11 @@ impl SuspensionEnv {
                 scale: self.draw.noise_scale,
             },
         };
-        observation::write_observation(&self.layout, sources, obs);
+        let n = self.layout.frame_len();
+        observation::write_observation(&self.layout, sources, &mut obs[..n]);
+        if let Some(frames) = &mut self.frames {
+            frames.append(obs);
+        }
     }
 
     /// The strut chambers' pressures relative to equilibrium now [MPa].

@@ -38,6 +38,29 @@ pub struct ObservationConfig {
     /// state and the observation is not Markov).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub actuator: bool,
+    /// Past frames appended to the observation, most recent first (0, the default: the
+    /// current frame alone). Each is the whole current frame as it was `k · history_stride`
+    /// control steps ago, `k = 1..=history`, noise and all; an episode starts with every past
+    /// frame equal to its first. The policy stays a function of its input, with the memory
+    /// of a finite-impulse-response filter over the sensors.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub history: usize,
+    /// Control steps between the stacked frames (1, the default: consecutive steps).
+    #[serde(skip_serializing_if = "is_one")]
+    pub history_stride: usize,
+}
+
+/// Most past frames `observation.history` accepts.
+pub const MAX_HISTORY: usize = 16;
+/// Longest `observation.history_stride` accepted [control steps].
+pub const MAX_HISTORY_STRIDE: usize = 100;
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 impl Default for ObservationConfig {
@@ -48,6 +71,8 @@ impl Default for ObservationConfig {
             lateral: false,
             noise: None,
             actuator: false,
+            history: 0,
+            history_stride: 1,
         }
     }
 }
@@ -164,8 +189,22 @@ pub const TRAVEL_RESOLUTION: f64 = 2.4e-4;
 pub const GYRO_DENSITY: f64 = 8.7e-4;
 
 impl ObservationConfig {
-    /// Checks the preview distances and the noise model.
+    /// Checks the preview distances, the history and the noise model.
     pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        if self.history > MAX_HISTORY {
+            return Err(ConfigError::OutOfRange {
+                field: "observation.history".into(),
+                value: self.history as f64,
+                accepted: "0 to 16 past frames",
+            });
+        }
+        if !(1..=MAX_HISTORY_STRIDE).contains(&self.history_stride) {
+            return Err(ConfigError::OutOfRange {
+                field: "observation.history_stride".into(),
+                value: self.history_stride as f64,
+                accepted: "1 to 100 control steps",
+            });
+        }
         if !self.preview.len().is_multiple_of(2) {
             return Err(ConfigError::OutOfRange {
                 field: "observation.preview".into(),
