@@ -676,9 +676,31 @@ fn bench_json_has_the_figures() {
         "vec_env_threads",
         "ppo_env_steps_per_s",
         "env_nonlinear_substeps_per_step",
+        "env_recipe_steps_per_s",
+        "ppo_vs_one_env",
     ] {
         assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
     }
+    // the profile names every phase of the loop, and its rows add up to the wall time per
+    // step: the environment and the learner both take time
+    let profile = v["ppo_us_per_step"].as_object().unwrap();
+    let us = |k: &str| profile[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    for k in [
+        "env step",
+        "rollout inference",
+        "loss forward",
+        "loss backward",
+        "optimizer",
+    ] {
+        assert!(us(k) > 0.0, "{k}: {profile:?}");
+    }
+    let total: f64 = profile.values().filter_map(|u| u.as_f64()).sum();
+    let end_to_end = 1e6 / v["ppo_env_steps_per_s"].as_f64().unwrap();
+    // the rows are the wall time split: equal up to rounding (1e-9 relative)
+    assert!(
+        (total / end_to_end - 1.0).abs() < 1e-9,
+        "{total} vs {end_to_end}"
+    );
 }
 
 #[test]

@@ -1,13 +1,17 @@
 //! `hisrl bench`: throughput on this machine — one env (`--env`) in nonlinear and
 //! linear physics, single thread; a `VecEnv` of 8 on 1 and on all threads; the frozen QNN
 //! policy (16 → 64 → 64 → 4) per action against burn's batch-1 forward of the same network;
-//! the full PPO loop (rollouts + updates) of the default training config.
+//! one env with the default training recipe's overrides, and the recipe's full PPO loop
+//! (rollouts + updates) on it, with where its time goes per environment step (env stepping,
+//! rollout inference, values, GAE, minibatch gathering, the loss's forward and backward,
+//! the optimiser, logging, evaluation, checkpoints).
 //! `--env all` gives the one-env figures (with the integrator's sub-steps per control step) of
 //! every registered env, and the full cars' simulator (one thread, a class-C road at 15 m/s,
 //! 5 ms steps, no env yet). Wall-clock figures: for the benchmark report, never for tests.
 use clap::Args;
 use hisrl::envs::env::make;
 use hisrl::envs::limits::{count, positive_at_most, MAX_THREADS};
+use hisrl::train::config::TrainConfig;
 
 use super::output::to_json;
 use super::CliError;
@@ -55,7 +59,12 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
     let vecn = vector(&args.env, threads, args.seconds)?;
     let (policy_ns, burn_ns) = policy_figures(args.seconds.min(1.0));
     let recipe = recipe_on(&env);
+    // one env as the recipe runs it: its overrides (randomisation, manoeuvres, noise)
+    let recipe_set = TrainConfig::load(None, &recipe)?.env.set;
+    let mut recipe_env = make(&args.env, &recipe_set)?;
+    let as_trained = single(&mut recipe_env, args.seconds);
     let ppo = ppo_figure(&recipe, args.seconds)?;
+    let profile = ppo.per_step_us();
     let report = serde_json::json!({
         "env": args.env,
         "env_nonlinear_steps_per_s": nonlinear.steps_per_s,
@@ -69,9 +78,16 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
         "vec_env_speedup": vecn / vec1,
         "policy_ns_per_action": policy_ns,
         "burn_forward_ns_per_action": burn_ns,
-        "ppo_env_steps_per_s": ppo,
+        "env_recipe_steps_per_s": as_trained.steps_per_s,
+        "env_recipe_overrides": recipe_set,
+        "ppo_env_steps_per_s": ppo.steps_per_s,
+        "ppo_vs_one_env": ppo.steps_per_s / as_trained.steps_per_s,
         "ppo_env": args.env,
         "ppo_overrides": recipe,
+        "ppo_us_per_step": profile
+            .iter()
+            .map(|(name, us)| (name.to_string(), serde_json::json!(us)))
+            .collect::<serde_json::Map<_, _>>(),
     });
     if args.json {
         println!("{}", to_json(&report, "bench")?);
@@ -98,9 +114,23 @@ pub fn run(args: BenchArgs) -> Result<(), CliError> {
             burn_ns / policy_ns
         );
         println!(
-            "  PPO, default config, end to end {ppo:>11.0} env steps/s ({})",
+            "  one env, the recipe's overrides {:>11.0} steps/s",
+            as_trained.steps_per_s
+        );
+        println!(
+            "  PPO, default config, end to end {:>11.0} env steps/s ({:.2}× one env with the recipe's overrides; {})",
+            ppo.steps_per_s,
+            ppo.steps_per_s / as_trained.steps_per_s,
             recipe.join(" ")
         );
+        println!(
+            "  where PPO's time goes, per env step ({:.0} steps in {:.1} s):",
+            ppo.steps, ppo.wall
+        );
+        let total: f64 = profile.iter().map(|(_, us)| us).sum();
+        for (name, us) in &profile {
+            println!("    {name:<20} {us:>8.2} µs  {:>5.1} %", 100.0 * us / total);
+        }
     }
     Ok(())
 }

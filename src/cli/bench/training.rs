@@ -7,7 +7,7 @@ use hisrl::envs::controller::{Controller, PlantView};
 use hisrl::envs::env::{CarKind, SuspensionEnv};
 use hisrl::envs::policy::QnnPolicy;
 use hisrl::train::config::TrainConfig;
-use hisrl::train::ppo::{PpoTrainer, RunPaths};
+use hisrl::train::ppo::{PhaseTimes, PpoTrainer, RunPaths};
 use hisrl::train::quaternion::QuaternionMlpConfig;
 
 use crate::cli::CliError;
@@ -57,10 +57,11 @@ pub(super) fn recipe_on(env: &SuspensionEnv) -> Vec<String> {
     set
 }
 
-/// Environment steps per second of the default training config's full PPO loop (rollouts,
-/// values, GAE, updates) with overrides `set`, over about `seconds` of updates; logs and
-/// checkpoints go to a temporary directory.
-pub(super) fn ppo_figure(set: &[String], seconds: f64) -> Result<f64, CliError> {
+/// The default training config's full PPO loop (rollouts, values, GAE, updates) with
+/// overrides `set`, over about `seconds` of updates: its environment steps per second, and
+/// where the time went per phase [s] over those updates; logs and checkpoints go to a
+/// temporary directory.
+pub(super) fn ppo_figure(set: &[String], seconds: f64) -> Result<PpoFigure, CliError> {
     let cfg = TrainConfig::load(None, set)?;
     let dir = std::env::temp_dir().join(format!("hisrl-bench-ppo-{}", std::process::id()));
     let paths = RunPaths {
@@ -70,11 +71,45 @@ pub(super) fn ppo_figure(set: &[String], seconds: f64) -> Result<f64, CliError> 
     let mut trainer = PpoTrainer::new(cfg.clone(), paths, None)?;
     // one warm-up update, then as many as fit the time at the 20 000 steps/s goal
     trainer.run(Some(1))?;
+    let warm = trainer.phase_times();
     let batch = cfg.ppo().map_or(1, |p| p.batch_size(cfg.env.num_envs)) as f64;
     let updates = ((seconds * 20_000.0 / batch).ceil() as u64).max(2);
     let start = Instant::now();
     trainer.run(Some(1 + updates))?;
-    let sps = updates as f64 * batch / start.elapsed().as_secs_f64();
+    let wall = start.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&dir);
-    Ok(sps)
+    Ok(PpoFigure {
+        steps_per_s: updates as f64 * batch / wall,
+        steps: updates as f64 * batch,
+        wall,
+        times: trainer.phase_times().since(&warm),
+    })
+}
+
+/// The PPO loop's figures.
+pub(super) struct PpoFigure {
+    /// Environment steps per second, end to end.
+    pub steps_per_s: f64,
+    /// Environment steps timed.
+    pub steps: f64,
+    /// Their wall time [s].
+    pub wall: f64,
+    /// Its phases' seconds over those steps.
+    pub times: PhaseTimes,
+}
+
+impl PpoFigure {
+    /// Each phase's microseconds per environment step, in loop order, and the rest of the
+    /// wall time (the loop's own bookkeeping) last.
+    pub(super) fn per_step_us(&self) -> Vec<(&'static str, f64)> {
+        let us = |s: f64| s * 1e6 / self.steps;
+        let mut rows: Vec<_> = self
+            .times
+            .named()
+            .into_iter()
+            .map(|(name, s)| (name, us(s)))
+            .collect();
+        rows.push(("other", us(self.wall - self.times.total())));
+        rows
+    }
 }

@@ -3,6 +3,7 @@
 //! module per step of the loop.
 pub use loss::{ppo_loss, LossCoefficients, LossStats, LossTerms};
 pub use minibatch::Minibatch;
+pub use profile::PhaseTimes;
 pub use rollout::Rollout;
 pub use trainer::{MinibatchRecord, PpoTrainer, RunOutcome, RunPaths, UpdateReport};
 
@@ -13,5 +14,6 @@ mod gaussian;
 mod loss;
 mod minibatch;
 mod normalize;
+mod profile;
 mod rollout;
 mod trainer;

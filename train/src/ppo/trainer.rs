@@ -23,6 +23,7 @@ pub use update::{MinibatchRecord, UpdateReport};
 
 use super::episodes::EpisodeStats;
 use super::normalize::{ObservationNormalizer, RewardScaler};
+use super::profile::{Phase, PhaseTimes};
 use super::rollout::Rollout;
 use crate::adam::Adam;
 use crate::agent::{Agent, AgentConfig};
@@ -102,6 +103,8 @@ pub struct PpoTrainer {
     last_eval: Option<EvalResult>,
     /// The updates this process ran, in order.
     reports: Vec<UpdateReport>,
+    /// Where this process's time went, by phase.
+    times: PhaseTimes,
 }
 
 /// The training device (burn's Flex CPU backend with autodiff).
@@ -224,6 +227,7 @@ impl PpoTrainer {
             episodes: EpisodeStats::default(),
             last_eval: None,
             reports: Vec::new(),
+            times: PhaseTimes::default(),
             env,
             paths,
             git_commit,
@@ -239,6 +243,11 @@ impl PpoTrainer {
     /// The resolved configuration.
     pub fn config(&self) -> &TrainConfig {
         &self.cfg
+    }
+
+    /// Where this process's time went so far, by phase [s].
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.times
     }
 
     /// What each update this process ran did, in order (a resumed run's start after its
@@ -313,31 +322,41 @@ impl PpoTrainer {
             let started = Instant::now();
             let lr = self.learning_rate(updates);
             self.collect()?;
+            let lap = Instant::now();
             self.rollout
                 .compute_advantages(self.ppo.gamma, self.ppo.gae_lambda);
+            self.times.lap(Phase::Gae, lap);
             let stats = self.learn(lr);
             self.counters.update += 1;
             let elapsed = started.elapsed().as_secs_f64();
             self.counters.wall_seconds += elapsed;
             let sps = self.batch_size() as f64 / elapsed.max(1e-9);
+            let lap = Instant::now();
             self.log_update(&mut log, &stats, sps)?;
+            self.times.lap(Phase::Logging, lap);
             self.reports.push(stats);
             let (update, last) = (self.counters.update, self.counters.update == updates);
             if update % eval_every == 0 || last {
+                let lap = Instant::now();
                 let e = self.evaluate()?;
+                self.times.lap(Phase::Evaluation, lap);
                 let step = self.counters.global_step;
                 e.log(&mut log, step)?;
                 self.last_eval = Some(e);
                 progress.note(&format!("step {step}: {}", e.summary()));
             }
             if update % ckpt_every == 0 || last {
+                let lap = Instant::now();
                 let dir = self
                     .checkpoint()
                     .save(&self.paths.checkpoint_dir, self.cfg.checkpoint.keep_last)?;
+                self.times.lap(Phase::Checkpoint, lap);
                 progress.note(&format!("checkpoint {}", dir.display()));
                 last_checkpoint = Some(dir);
             }
+            let lap = Instant::now();
             log.flush()?;
+            self.times.lap(Phase::Logging, lap);
             progress.set(
                 self.counters.global_step,
                 sps,

@@ -1,8 +1,11 @@
 //! One rollout of the vector env under the frozen Gaussian actor: normalised observations,
 //! sampled actions and their log-probabilities, scaled rewards, episode ends, and the critic's
 //! values of every stored observation and of the ones after the last step.
+use std::time::Instant;
+
 use super::PpoTrainer;
 use crate::ppo::acting::GaussianActor;
+use crate::ppo::profile::Phase;
 use crate::stream_seeds;
 use crate::TrainError;
 
@@ -34,6 +37,8 @@ impl PpoTrainer {
         );
         let mut actions = vec![0.0f32; n * a];
         let r = &mut self.rollout;
+        let times = &mut self.times;
+        let mut lap = Instant::now();
         for t in 0..t_max {
             for i in 0..n {
                 let k = t * n + i;
@@ -46,10 +51,12 @@ impl PpoTrainer {
                 r.actions[k * a..(k + 1) * a].copy_from_slice(act);
                 r.valid[k] = valid;
             }
+            lap = times.lap(Phase::Inference, lap);
             self.envs.step(&actions).map_err(|(i, e)| TrainError::Env {
                 index: i,
                 source: e,
             })?;
+            lap = times.lap(Phase::EnvStep, lap);
             for i in 0..n {
                 let k = t * n + i;
                 let (terminated, truncated) = (self.envs.terminated[i], self.envs.truncated[i]);
@@ -71,6 +78,7 @@ impl PpoTrainer {
                 self.resetting[i] = ended;
             }
             self.counters.global_step += n as u64;
+            lap = times.lap(Phase::Inference, lap);
         }
         // values of every stored observation and of the observations after the last step
         let rows = n * t_max;
@@ -82,6 +90,7 @@ impl PpoTrainer {
         }
         r.values
             .copy_from_slice(&self.agent.values_of(&all, rows + n));
+        times.lap(Phase::Values, lap);
         Ok(())
     }
 }

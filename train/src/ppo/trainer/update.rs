@@ -1,12 +1,15 @@
 //! One update: epochs × minibatches of the clipped objective on the rollout (each minibatch's
 //! loss terms recorded), Adam steps with global-norm clipping, the early stop on the epoch's
 //! KL; and the update's scalars in the log.
+use std::time::Instant;
+
 use rand::seq::SliceRandom;
 
 use super::{device, PpoTrainer};
 use crate::logging::ScalarLog;
 use crate::ppo::loss::{ppo_loss, LossCoefficients, LossStats, LossTerms};
 use crate::ppo::minibatch::Minibatch;
+use crate::ppo::profile::Phase;
 use crate::stream_seeds;
 use crate::TrainError;
 
@@ -63,6 +66,7 @@ impl PpoTrainer {
             idx.shuffle(&mut self.rng);
             let (mut epoch_kl, mut epoch_batches) = (0.0, 0);
             for (i, chunk) in idx.chunks(p.minibatch_size).enumerate() {
+                let lap = Instant::now();
                 let mut mb = Minibatch::gather(r, chunk, p.normalize_advantages);
                 if p.smooth_temporal > 0.0 {
                     mb.gather_next(r, chunk);
@@ -72,6 +76,7 @@ impl PpoTrainer {
                         stream_seeds::spatial_noise(self.cfg.seed, self.counters.update, epoch, i);
                     mb.perturb(p.smooth_spatial_std, seed);
                 }
+                let lap = self.times.lap(Phase::Gather, lap);
                 let (loss, stats) = ppo_loss(
                     &self.agent,
                     &mb,
@@ -80,11 +85,14 @@ impl PpoTrainer {
                     self.rest_normalised.as_deref(),
                     &device,
                 );
+                let lap = self.times.lap(Phase::Forward, lap);
                 let grads = loss.backward();
+                let lap = self.times.lap(Phase::Backward, lap);
                 let (agent, norm) = self
                     .adam
                     .step(self.agent.clone(), &grads, lr, p.max_grad_norm);
                 self.agent = agent;
+                self.times.lap(Phase::Optimizer, lap);
                 grad_norm += norm;
                 sum.add(&stats);
                 minibatches.push(MinibatchRecord {
