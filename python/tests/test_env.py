@@ -83,3 +83,20 @@ def test_the_gymnasium_name_of_an_id_works_wherever_an_id_does() -> None:
     episodes = hisrl.evaluate("hisrl/Passive-Active-v0", None, 1, overrides=["episode.seconds=0.1"])
     assert episodes[0]["l"] == 20
     vector.close()
+
+
+def test_observation_history_is_gymnasiums_frame_stack_most_recent_first() -> None:
+    # Gymnasium's FrameStackObservation (padding with the reset frame) on the plain env gives
+    # the frames oldest first; observation.history gives them most recent first, in one vector
+    env_id, k = "HisClassic-Realistic-v0", 2
+    stacked = hisrl.SuspensionEnv(env_id, [f"observation.history={k}"])
+    framed = gym.wrappers.FrameStackObservation(hisrl.SuspensionEnv(env_id), k + 1, padding_type="reset")
+    a, _ = stacked.reset(seed=5)
+    b, _ = framed.reset(seed=5)
+    for t in range(8):
+        np.testing.assert_array_equal(a, np.asarray(b)[::-1].reshape(-1), err_msg=f"step {t}")
+        action = np.full(2, 0.5 if t % 2 else -0.4, dtype=np.float32)
+        a, *_ = stacked.step(action)
+        b, *_ = framed.step(action)
+    names = stacked.observation_names
+    assert names[len(names) // (k + 1)].startswith("body (t-1): ")
