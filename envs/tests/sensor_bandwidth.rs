@@ -2,7 +2,8 @@
 //! the plant as before, bit for bit; at a very wide band they converge on the unfiltered
 //! reading; at the realistic env's defaults they take the HIS's high-frequency content out of
 //! the accelerations and leave the slow motion; a bad bandwidth is refused by name.
-use hisrl_envs::env::{make, Env, SuspensionEnv};
+mod common;
+use hisrl_envs::env::make;
 
 const ID: &str = "HisClassic-Active-v0";
 
@@ -25,18 +26,7 @@ fn all_at(hz: f64) -> String {
 /// Observations of one episode from `seed` under a fixed action pattern (`set` on the env).
 fn rollout(set: Option<&str>, seed: u64) -> Vec<Vec<f32>> {
     let set: Vec<String> = set.into_iter().map(str::to_string).collect();
-    let mut env: SuspensionEnv = make(ID, &set).unwrap();
-    let (obs, _) = env.reset(Some(seed));
-    let mut rows = vec![obs];
-    for k in 0.. {
-        let a = [((k % 13) as f32 / 6.0 - 1.0) * 0.3, 0.1];
-        let s = env.step(&a).unwrap();
-        rows.push(s.obs);
-        if s.terminated || s.truncated {
-            break;
-        }
-    }
-    rows
+    common::rollout(&mut make(ID, &set).unwrap(), seed, 1)
 }
 
 /// The rms of entry `i` over the rows, and the rms of its change from one step to the next.

@@ -3,7 +3,9 @@
 //! accelerometer; roll: two at the half tracks) and a per-episode offset, from a stream of the road seed
 //! alone (same seed ⇒ same bits, the plant untouched). The sensors' band limits are off here
 //! (`envs/tests/sensor_bandwidth.rs` tests them) but where said.
-use hisrl_envs::env::{make, Env, SuspensionEnv};
+mod common;
+use common::rollout;
+use hisrl_envs::env::{make, SuspensionEnv};
 
 const ID: &str = "HisClassic-Active-v0";
 
@@ -14,24 +16,6 @@ const UNFILTERED: &str =
 fn env(set: &[&str]) -> SuspensionEnv {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     make(ID, &set).unwrap()
-}
-
-/// Observations of `episodes` episodes from `seed` under a fixed action pattern.
-fn rollout(env: &mut SuspensionEnv, seed: u64, episodes: usize) -> Vec<Vec<f32>> {
-    let mut rows = Vec::new();
-    for e in 0..episodes {
-        let (obs, _) = env.reset(Some(seed + e as u64));
-        rows.push(obs);
-        for k in 0.. {
-            let a = [((k % 13) as f32 / 6.0 - 1.0) * 0.3, 0.1];
-            let s = env.step(&a).unwrap();
-            rows.push(s.obs);
-            if s.terminated || s.truncated {
-                break;
-            }
-        }
-    }
-    rows
 }
 
 #[test]
